@@ -1,0 +1,16 @@
+# Benchmarks: programs, not tests. Each bench/core/*.cpp links the core only;
+# each bench/adapt/*.cpp links the adaptation library.
+file(GLOB ANISOMETRIC_CORE_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
+foreach(src ${ANISOMETRIC_CORE_BENCHES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE anisometric::core anisometric_warnings)
+endforeach()
+if(TARGET anisometric_adapt)
+  file(GLOB ANISOMETRIC_ADAPT_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/adapt/*.cpp)
+  foreach(src ${ANISOMETRIC_ADAPT_BENCHES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE anisometric_adapt anisometric_warnings)
+  endforeach()
+endif()

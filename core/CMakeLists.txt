@@ -1,0 +1,10 @@
+# core: the metric theory. Depends on Eigen, fmt and GiNaC (expression parsing) only;
+# never on gmsh, VTK or FreeFem.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
+
+file(GLOB ANISOMETRIC_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(anisometric_core ${ANISOMETRIC_CORE_SOURCES})
+add_library(anisometric::core ALIAS anisometric_core)
+target_include_directories(anisometric_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(anisometric_core PUBLIC Eigen3::Eigen fmt::fmt PRIVATE PkgConfig::GINAC anisometric_warnings)

@@ -1,0 +1,23 @@
+#pragma once
+// The m-th derivatives of a function at every vertex of a mesh, whatever their origin
+// (exact, parsed expression, recovery from discrete data). Metric code only sees this.
+#include <span>
+#include <stdexcept>
+#include <vector>
+
+namespace anisometric {
+
+struct DerivativeField {
+  int order = 2;                 // m: 2 (Hessian, for P1) or 3 (third derivatives, for P2)
+  std::vector<double> values;    // (order + 1) per vertex: d^m f / dx^(m-i) dy^i, i = 0..m
+
+  std::size_t size() const { return values.size() / static_cast<std::size_t>(order + 1); }
+  std::span<const double> at(std::size_t v) const {
+    return {values.data() + v * static_cast<std::size_t>(order + 1), static_cast<std::size_t>(order + 1)};
+  }
+  std::span<double> at(std::size_t v) {
+    return {values.data() + v * static_cast<std::size_t>(order + 1), static_cast<std::size_t>(order + 1)};
+  }
+};
+
+}  // namespace anisometric

@@ -1,0 +1,68 @@
+#pragma once
+// From derivatives to a Riemannian metric: shape matrix -> equidistribution exponent ->
+// global scaling to a requested number of triangles -> h_min/h_max clamps.
+// Spec "From shape matrix to metric"; thesis sections secOptAniso4p2 and eq. optMetric.
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "anisometric/derivative_field.hpp"
+#include "anisometric/mesh.hpp"
+#include "anisometric/sym2.hpp"
+
+namespace anisometric {
+
+enum class Norm { Lp, W1p };  // L2 = Lp with p = 2; H1 = W1p with p = 2
+
+struct MetricSpec {
+  Norm norm = Norm::Lp;
+  double p = 2;      // 1 <= p <= infinity (std::numeric_limits<double>::infinity())
+  int degree = 1;    // Lagrange degree k; derivative order m = k + 1
+  double alpha = 0;  // anisotropy limit (cond(h) <= alpha^2); 0 = the generator's raw form
+
+  int order() const { return degree + 1; }
+  // Throws std::invalid_argument when p < 1, degree not in {1,2}, alpha in (0,1).
+  void validate() const;
+};
+
+// Parse "L2", "Lp", "H1", "W1p" (case-insensitive); L2/H1 force p = 2. Throws on others.
+Norm parse_norm(const std::string& name, double* p_if_fixed = nullptr);
+std::string norm_name(Norm norm, double p);
+
+// Shape matrix of one point from the m-th derivatives v_i = d^m f/dx^(m-i)dy^i.
+// Applies the anisotropy limit alpha (see metric_field.cpp for how, per generator).
+// Throws std::invalid_argument on non-finite input.
+Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> derivatives);
+
+// The equidistribution exponent e: h = C (det H)^e H.
+//   L^p:     e = -1 / (m p + 2)                 (p = inf: 0)
+//   W^{1,p}: e = -tau / (2 p), 1/tau = (m-1)/2 + 1/p   (p = inf: 0)
+double equidistribution_exponent(const MetricSpec& spec);
+
+struct MetricOptions {
+  MetricSpec spec;
+  double target_triangles = 2000;  // requested complexity
+  double hmin = 1e-6;              // smallest edge length allowed (eigenvalues <= 1/hmin^2)
+  double hmax = 1.0;               // largest edge length allowed (eigenvalues >= 1/hmax^2)
+  void validate() const;
+};
+
+struct MetricFieldResult {
+  std::vector<Sym2> metric;     // per vertex
+  double scale = 1;             // the global constant C
+  double predicted_triangles = 0;  // (4/sqrt 3) * integral of sqrt(det h) after clamps
+};
+
+// Metric at every vertex of `mesh`, scaled so that the predicted triangle count
+// (4/sqrt 3) * integral sqrt(det h) equals target_triangles (to 1e-6 relative, clamps
+// included) when the clamps allow it. Never returns NaN/Inf; every metric is SPD with
+// eigenvalues in [1/hmax^2, 1/hmin^2].
+MetricFieldResult build_metric_field(const TriangleMesh& mesh, const DerivativeField& derivatives,
+                                     const MetricOptions& options);
+
+// (4/sqrt 3) * integral of sqrt(det h) over the mesh, h linear per triangle in its entries
+// (vertex values averaged per triangle, the integrand evaluated at the barycentre).
+double predicted_triangle_count(const TriangleMesh& mesh, std::span<const Sym2> metric);
+
+}  // namespace anisometric

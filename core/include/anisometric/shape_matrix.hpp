@@ -1,0 +1,42 @@
+#pragma once
+// Shape matrices: the ellipse (or metric) that the local m-th derivative pi_z asks for,
+// before equidistribution and scaling. See spec "Shape matrices" and the thesis sections
+// secOptAniso4 (L^p) and subSecOptMet (W^{1,p}).
+//
+// Every generator is rotation-equivariant: shape(pi o U) = U^T shape(pi) U for U in O(2).
+#include "anisometric/homogeneous_polynomial.hpp"
+#include "anisometric/sym2.hpp"
+
+namespace anisometric {
+
+// ---- L^p, P1 (m = 2) ------------------------------------------------------------------
+// h_pi = |[pi]| (Proposition propEllipseMax, part 1): the largest ellipse in {|pi| <= 1}.
+Sym2 shape_lp_p1(const Quadratic& pi);
+// Diameter-constrained variant (eq. family2): eigenvalues max(|lambda_i|, alpha).
+Sym2 shape_lp_p1(const Quadratic& pi, double alpha);
+
+// ---- L^p, P2 (m = 3) ------------------------------------------------------------------
+// h_pi of Proposition propEllipseMax parts 2 and 3 (disc != 0), by the change of variables
+// phi_pi of Lemma lemmaChgVar. For disc = 0 there is no bounded optimum; the function then
+// returns the limit along the constrained family, which may be degenerate: use
+// shape_lp_p2(pi, alpha) for metrics.
+Sym2 shape_lp_p2(const Cubic& pi);
+// h_{pi,alpha}: the diameter-constrained optimum of eq. hConstrained (Proposition family3,
+// four regimes). Bounded, SPD (>= alpha Id) and continuous in pi for every alpha > 0.
+Sym2 shape_lp_p2(const Cubic& pi, double alpha);
+
+// The change of variables of Lemma lemmaChgVar: pi o phi = x(x^2 - 3y^2) (disc > 0) or
+// x(x^2 + 3y^2) (disc < 0). Precondition: disc(pi) != 0.
+Mat2 change_of_variables(const Cubic& pi);
+
+// ---- W^{1,p}, P1 and P2 -----------------------------------------------------------------
+// M_2(pi) = 4 [pi]^2 (eq. defMP1): |grad pi(z)|^2 = z^T M_2 z.
+Sym2 shape_w1p_p1(const Quadratic& pi);
+// M_3(pi) = sqrt([d_x pi]^2 + [d_y pi]^2) (eq. defMP2).
+Sym2 shape_w1p_p2(const Cubic& pi);
+
+// ---- Anisotropy cap (eq. defMAlpha) ---------------------------------------------------
+// M = R^T diag(l, mu) R, l >= mu  ->  R^T diag(l, max(l / alpha^2, mu)) R; cond <= alpha^2.
+Sym2 cap_anisotropy(const Sym2& m, double alpha);
+
+}  // namespace anisometric

@@ -1,0 +1,17 @@
+find_package(doctest REQUIRED)
+include(doctest)
+
+file(GLOB ANISOMETRIC_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
+add_executable(test_core ${ANISOMETRIC_CORE_TESTS})
+target_link_libraries(test_core PRIVATE anisometric::core doctest::doctest anisometric_warnings)
+doctest_discover_tests(test_core)
+
+if(ANISOMETRIC_BUILD_ADAPT AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/adapt/CMakeLists.txt)
+  add_subdirectory(adapt)
+endif()
+if(TARGET anisometric_fem AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
+  add_subdirectory(fem)
+endif()
+if(ANISOMETRIC_BUILD_PLUGIN AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plugin/CMakeLists.txt)
+  add_subdirectory(plugin)
+endif()
