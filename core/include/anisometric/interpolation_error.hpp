@@ -1,0 +1,55 @@
+#pragma once
+// Errors of P1/P2 Lagrange finite element functions against a known function, in L^p and
+// the W^{1,p} semi-norm: the interpolation errors of the thesis' tables, and the true errors
+// ||u - u_h|| of a discrete solution.
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "anisometric/mesh.hpp"
+#include "anisometric/smooth_function.hpp"
+
+namespace anisometric {
+
+enum class ErrorNorm { Lp, W1p };  // W1p is the semi-norm |grad(u - u_h)|_{L^p}
+
+struct QuadratureOptions {
+  // Composite rule: each triangle is split into subdivisions^2 similar sub-triangles and a
+  // degree-`degree`-exact Dunavant rule is applied on each (see interpolation_error.cpp).
+  int subdivisions = 4;
+  // p = infinity: the max over the sub-triangle quadrature points and vertices.
+};
+
+// A P1 (degree 1: values at vertices) or P2 (degree 2: values at vertices then at edge
+// midpoints in build_edges(mesh) order) Lagrange function.
+struct FeFunction {
+  int degree = 1;
+  std::vector<double> vertex_values;
+  std::vector<double> edge_values;  // degree 2 only
+};
+
+// The Lagrange interpolant of f of degree 1 or 2.
+FeFunction interpolate(const TriangleMesh& mesh, const EdgeTable& edges, const SmoothFunction& f, int degree);
+
+struct ErrorResult {
+  double total = 0;                       // (sum_T e_T^p)^(1/p), or max for p = inf
+  std::vector<double> per_triangle;       // e_T = ||.||_{L^p(T)} (or the max on T)
+};
+
+ErrorResult fe_error(const TriangleMesh& mesh, const EdgeTable& edges, const FeFunction& uh,
+                     const SmoothFunction& u, ErrorNorm norm, double p,
+                     const QuadratureOptions& quadrature = {});
+
+// ||f - I_k f|| for the Lagrange interpolant of degree k.
+ErrorResult interpolation_error(const TriangleMesh& mesh, const EdgeTable& edges, const SmoothFunction& f,
+                                int degree, ErrorNorm norm, double p,
+                                const QuadratureOptions& quadrature = {});
+
+// The four errors of the thesis' table (p = 2).
+struct InterpolationErrors {
+  double L2_P1 = 0, H1_P1 = 0, L2_P2 = 0, H1_P2 = 0;
+};
+InterpolationErrors interpolation_errors(const TriangleMesh& mesh, const SmoothFunction& f,
+                                         const QuadratureOptions& quadrature = {});
+
+}  // namespace anisometric

@@ -1,0 +1,43 @@
+#pragma once
+// Measuring a mesh against a metric: thesis W^{1,p} chapter, section "Quality of a
+// triangulation generated from a metric", and Proposition propSTan for the sliverness.
+#include <span>
+#include <vector>
+
+#include "anisometric/mesh.hpp"
+#include "anisometric/sym2.hpp"
+
+namespace anisometric {
+
+// Sliverness S(T) = max(1, tan(theta/2)), theta the largest angle of T (Proposition propSTan).
+double sliverness(Vec2 p, Vec2 q, Vec2 r);
+// rho(T) = diam(T)^2 / |T| (4/sqrt 3 for an equilateral triangle).
+double rho(Vec2 p, Vec2 q, Vec2 r);
+// rho(sqrt(h) T): the same, measured in the constant metric h.
+double rho_in_metric(Vec2 p, Vec2 q, Vec2 r, const Sym2& h);
+// Length of the edge pq in the metric h: sqrt((q-p)^T h (q-p)).
+double metric_length(Vec2 p, Vec2 q, const Sym2& h);
+
+// Per-triangle values, with the metric h_T = h(barycentre) interpolated linearly from the
+// vertex metrics (entry-wise, the mean of the three vertex matrices).
+struct TriangleQuality {
+  std::vector<double> sliverness;       // S(T)
+  std::vector<double> rho;              // rho(sqrt(h_T) T)
+  std::vector<double> log_size;         // e_T = ln(|T| sqrt(det h_T))
+};
+TriangleQuality triangle_quality(const TriangleMesh& mesh, std::span<const Sym2> vertex_metric);
+
+struct MeshQuality {
+  double S = 0;      // sqrt(mean S(T)^2)
+  double rho = 0;    // mean rho(sqrt(h_T) T)
+  double sigma = 0;  // exp(mean |e_T - mean e|)
+};
+MeshQuality mesh_quality(const TriangleMesh& mesh, std::span<const Sym2> vertex_metric);
+MeshQuality summarize(const TriangleQuality& q);
+
+// Edge lengths in the metric (the average of the two end-point metrics' lengths), one per
+// edge of build_edges(mesh).
+std::vector<double> metric_edge_lengths(const TriangleMesh& mesh, const EdgeTable& edges,
+                                        std::span<const Sym2> vertex_metric);
+
+}  // namespace anisometric
