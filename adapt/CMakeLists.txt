@@ -1,0 +1,52 @@
+# adapt: the standalone adaptation program on gmsh (BAMG), VTK, cairo. The core stays free of
+# all of these; this library glues the core's metrics to a remesher and writes the outputs.
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY gmsh REQUIRED)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+add_library(gmsh_sdk INTERFACE)
+target_include_directories(gmsh_sdk SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
+target_link_libraries(gmsh_sdk INTERFACE ${GMSH_LIBRARY})
+
+file(GLOB ANISOMETRIC_ADAPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM ANISOMETRIC_ADAPT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/command_metric.cpp)
+  set(ANISOMETRIC_HAVE_METRIC_COMMAND 1)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/command_study.cpp)
+  set(ANISOMETRIC_HAVE_STUDY_COMMAND 1)
+endif()
+
+# Static, so that the interposed gmsh symbol (gmsh_metric_fix.cpp) lands in each executable;
+# every executable linking it must export its symbols (anisometric_enable_gmsh_fix below).
+add_library(anisometric_adapt STATIC ${ANISOMETRIC_ADAPT_SOURCES})
+add_library(anisometric::adapt ALIAS anisometric_adapt)
+target_include_directories(anisometric_adapt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(anisometric_adapt
+  PUBLIC anisometric::core gmsh_sdk Eigen3::Eigen fmt::fmt
+  PRIVATE ${VTK_LIBRARIES} PkgConfig::CAIRO CLI11::CLI11 nlohmann_json::nlohmann_json anisometric_warnings)
+if(TARGET anisometric_fem)
+  target_link_libraries(anisometric_adapt PUBLIC anisometric_fem)
+endif()
+target_compile_definitions(anisometric_adapt PRIVATE
+  ANISOMETRIC_VERSION="${PROJECT_VERSION}"
+  $<$<BOOL:${ANISOMETRIC_HAVE_METRIC_COMMAND}>:ANISOMETRIC_HAVE_METRIC_COMMAND=1>
+  $<$<BOOL:${ANISOMETRIC_HAVE_STUDY_COMMAND}>:ANISOMETRIC_HAVE_STUDY_COMMAND=1>)
+find_program(FFBAMG_EXECUTABLE ffbamg)
+if(FFBAMG_EXECUTABLE)
+  target_compile_definitions(anisometric_adapt PRIVATE ANISOMETRIC_FFBAMG="${FFBAMG_EXECUTABLE}")
+endif()
+# -rdynamic: libgmsh's internal calls to intersection(SMetric3, SMetric3) resolve to ours.
+set_target_properties(anisometric_adapt PROPERTIES INTERFACE_LINK_OPTIONS "-rdynamic")
+
+add_executable(anisometric src/main.cpp)
+set_target_properties(anisometric PROPERTIES ENABLE_EXPORTS ON)
+target_link_libraries(anisometric PRIVATE anisometric_adapt anisometric_warnings)
+target_compile_definitions(anisometric PRIVATE
+  ANISOMETRIC_VERSION="${PROJECT_VERSION}"
+  $<$<BOOL:${ANISOMETRIC_HAVE_METRIC_COMMAND}>:ANISOMETRIC_HAVE_METRIC_COMMAND=1>
+  $<$<BOOL:${ANISOMETRIC_HAVE_STUDY_COMMAND}>:ANISOMETRIC_HAVE_STUDY_COMMAND=1>)
