@@ -61,8 +61,8 @@ struct MetricFieldResult {
 MetricFieldResult build_metric_field(const TriangleMesh& mesh, const DerivativeField& derivatives,
                                      const MetricOptions& options);
 
-// (4/sqrt 3) * integral of sqrt(det h) over the mesh, h linear per triangle in its entries
-// (vertex values averaged per triangle, the integrand evaluated at the barycentre).
+// (4/sqrt 3) * integral of sqrt(det h) over the mesh, with sqrt(det h) interpolated linearly
+// between the vertices (the mean of the three vertex values times |T|).
 double predicted_triangle_count(const TriangleMesh& mesh, std::span<const Sym2> metric);
 
 }  // namespace anisometric

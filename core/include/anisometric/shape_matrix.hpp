@@ -29,6 +29,10 @@ Sym2 shape_lp_p2(const Cubic& pi, double alpha);
 // x(x^2 + 3y^2) (disc < 0). Precondition: disc(pi) != 0.
 Mat2 change_of_variables(const Cubic& pi);
 
+// mu_pi of Proposition family3: mu_pi^(-1/2) = min{|z| : |pi(z)| = 1}, i.e.
+// mu_pi = (max_{|z|=1} |pi(z)|)^(2/3); the disc mu_pi^(-1/2) D is the largest one in Lambda_pi.
+double largest_inscribed_disc(const Cubic& pi);
+
 // ---- W^{1,p}, P1 and P2 -----------------------------------------------------------------
 // M_2(pi) = 4 [pi]^2 (eq. defMP1): |grad pi(z)|^2 = z^T M_2 z.
 Sym2 shape_w1p_p1(const Quadratic& pi);

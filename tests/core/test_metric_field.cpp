@@ -1,0 +1,152 @@
+// Metric fields: exponents, exact complexity, clamps and degenerate input.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "anisometric/metric_field.hpp"
+
+using namespace anisometric;
+
+namespace {
+
+DerivativeField constant_field(const TriangleMesh& mesh, std::vector<double> v) {
+  DerivativeField d;
+  d.order = static_cast<int>(v.size()) - 1;
+  for (std::size_t i = 0; i < mesh.num_vertices(); ++i) d.values.insert(d.values.end(), v.begin(), v.end());
+  return d;
+}
+
+bool spd_bounded(const Sym2& h, double hmin, double hmax) {
+  if (!h.finite()) return false;
+  const Eigen2 e = eigen(h);
+  return e.l2 >= (1 - 1e-12) / (hmax * hmax) && e.l1 <= (1 + 1e-12) / (hmin * hmin);
+}
+
+}  // namespace
+
+TEST_CASE("equidistribution exponents (secOptAniso4p2, eq. optMetric)") {
+  const double inf = std::numeric_limits<double>::infinity();
+  CHECK(equidistribution_exponent({Norm::Lp, 2, 1, 0}) == doctest::Approx(-1.0 / 6));
+  CHECK(equidistribution_exponent({Norm::Lp, 2, 2, 0}) == doctest::Approx(-1.0 / 8));
+  CHECK(equidistribution_exponent({Norm::W1p, 2, 1, 0}) == doctest::Approx(-1.0 / 4));
+  CHECK(equidistribution_exponent({Norm::W1p, 2, 2, 0}) == doctest::Approx(-1.0 / 6));
+  CHECK(equidistribution_exponent({Norm::Lp, 1, 1, 0}) == doctest::Approx(-1.0 / 4));
+  CHECK(equidistribution_exponent({Norm::Lp, inf, 2, 0}) == 0);
+  CHECK(equidistribution_exponent({Norm::W1p, inf, 1, 0}) == 0);
+}
+
+TEST_CASE("norm names") {
+  double p = 7;
+  CHECK(parse_norm("L2", &p) == Norm::Lp);
+  CHECK(p == 2);
+  CHECK(parse_norm("h1") == Norm::W1p);
+  CHECK(parse_norm("W1p") == Norm::W1p);
+  CHECK_THROWS_AS(parse_norm("H2"), std::invalid_argument);
+}
+
+TEST_CASE("exact complexity on an analytic field: f = a x^2 + c y^2, L2-P1") {
+  // [pi] = diag(a, c), h = C (ac)^(-1/6) diag(a, c), sqrt det h = C (ac)^(1/3),
+  // N = 4/sqrt3 * |Omega| * C (ac)^(1/3).
+  const TriangleMesh mesh = structured_rectangle(0, 2, 0, 1, 10, 5);
+  const double a = 3, c = 0.5, N = 1234;
+  MetricOptions opt;
+  opt.spec = {Norm::Lp, 2, 1, 0};
+  opt.target_triangles = N;
+  opt.hmin = 1e-8;
+  opt.hmax = 10;
+  const auto result = build_metric_field(mesh, constant_field(mesh, {2 * a, 0, 2 * c}), opt);
+  CHECK(result.predicted_triangles == doctest::Approx(N).epsilon(1e-9));
+  CHECK(predicted_triangle_count(mesh, result.metric) == doctest::Approx(N).epsilon(1e-9));
+  const double C = N * std::sqrt(3.0) / (4 * 2 * std::cbrt(a * c));
+  const double s = C * std::pow(a * c, -1.0 / 6);
+  for (const Sym2& h : result.metric) {
+    CHECK(h.a == doctest::Approx(s * a).epsilon(1e-9));
+    CHECK(h.b == doctest::Approx(0).epsilon(1e-9));
+    CHECK(h.c == doctest::Approx(s * c).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("requested complexity is hit with active clamps, on a varying field") {
+  const TriangleMesh mesh = structured_rectangle(-1, 1, -1, 1, 40, 40);
+  DerivativeField d;
+  d.order = 2;
+  for (const Vec2& z : mesh.vertices) {
+    // Hessian of exp(4x) + y^4: grows fast in x, vanishes along y = 0 in y
+    d.values.insert(d.values.end(), {16 * std::exp(4 * z.x), 0, 12 * z.y * z.y});
+  }
+  for (Norm norm : {Norm::Lp, Norm::W1p}) {
+    MetricOptions opt;
+    opt.spec = {norm, 2, 1, 100};
+    opt.hmin = 1e-3;
+    opt.hmax = 0.2;  // active: the flat part wants larger triangles
+    for (double N : {500.0, 5000.0, 50000.0}) {
+      opt.target_triangles = N;
+      const auto r = build_metric_field(mesh, d, opt);
+      CHECK(r.predicted_triangles == doctest::Approx(N).epsilon(1e-6));
+      CHECK(predicted_triangle_count(mesh, r.metric) == doctest::Approx(N).epsilon(1e-6));
+      for (const Sym2& h : r.metric) CHECK(spd_bounded(h, opt.hmin, opt.hmax));
+    }
+  }
+}
+
+TEST_CASE("unreachable targets saturate at the clamps instead of failing") {
+  const TriangleMesh mesh = structured_rectangle(0, 1, 0, 1, 4, 4);
+  MetricOptions opt;
+  opt.spec = {Norm::Lp, 2, 1, 0};
+  opt.hmin = 0.1;
+  opt.hmax = 0.5;
+  opt.target_triangles = 1;  // fewer than hmax allows
+  auto r = build_metric_field(mesh, constant_field(mesh, {2, 0, 2}), opt);
+  CHECK(r.predicted_triangles == doctest::Approx(4 / std::sqrt(3.0) * 4));  // |Omega| / hmax^2
+  opt.target_triangles = 1e9;  // more than hmin allows
+  r = build_metric_field(mesh, constant_field(mesh, {2, 0, 2}), opt);
+  CHECK(r.predicted_triangles == doctest::Approx(4 / std::sqrt(3.0) * 100));
+}
+
+TEST_CASE("degenerate derivatives give finite SPD metrics bounded by hmax, never NaN") {
+  const TriangleMesh mesh = structured_rectangle(0, 1, 0, 1, 3, 3);
+  const std::vector<std::vector<double>> p1_inputs = {{0, 0, 0}, {2, 0, 0}, {0, 1, 0}, {1e-300, 0, 0}, {1e150, 0, 0}};
+  const std::vector<std::vector<double>> p2_inputs = {{0, 0, 0, 0}, {6, 0, 0, 0},  {0, 2, 0, 0},
+                                                      {0, 0, 0, 1e-300}, {1e100, 0, 0, 0}, {6, 0, 6, 0}};
+  for (Norm norm : {Norm::Lp, Norm::W1p})
+    for (double alpha : {0.0, 10.0}) {
+      for (int degree : {1, 2}) {
+        for (const auto& v : degree == 1 ? p1_inputs : p2_inputs) {
+          MetricOptions opt;
+          opt.spec = {norm, 2, degree, alpha};
+          opt.target_triangles = 100;
+          opt.hmin = 1e-4;
+          opt.hmax = 0.3;
+          const auto r = build_metric_field(mesh, constant_field(mesh, v), opt);
+          for (const Sym2& h : r.metric) CHECK(spd_bounded(h, opt.hmin, opt.hmax));
+          CHECK(std::isfinite(r.predicted_triangles));
+        }
+      }
+    }
+}
+
+TEST_CASE("bad input is refused with an exception, not a NaN") {
+  const TriangleMesh mesh = structured_rectangle(0, 1, 0, 1, 2, 2);
+  MetricOptions opt;
+  opt.spec = {Norm::Lp, 2, 1, 0};
+  auto d = constant_field(mesh, {1, 0, 1});
+  d.values[4] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(build_metric_field(mesh, d, opt), std::invalid_argument);
+  d = constant_field(mesh, {1, 0, 1, 0});  // order 3 for degree 1
+  CHECK_THROWS_AS(build_metric_field(mesh, d, opt), std::invalid_argument);
+  d = constant_field(mesh, {1, 0, 1});
+  d.values.pop_back();
+  CHECK_THROWS_AS(build_metric_field(mesh, d, opt), std::invalid_argument);
+  opt.hmin = 2, opt.hmax = 1;
+  CHECK_THROWS_AS(build_metric_field(mesh, constant_field(mesh, {1, 0, 1}), opt), std::invalid_argument);
+  opt.hmin = 0.01, opt.hmax = 1, opt.target_triangles = -5;
+  CHECK_THROWS_AS(build_metric_field(mesh, constant_field(mesh, {1, 0, 1}), opt), std::invalid_argument);
+  opt.target_triangles = 10;
+  opt.spec.p = 0.5;
+  CHECK_THROWS_AS(build_metric_field(mesh, constant_field(mesh, {1, 0, 1}), opt), std::invalid_argument);
+  opt.spec.p = 2;
+  opt.spec.alpha = 0.5;
+  CHECK_THROWS_AS(build_metric_field(mesh, constant_field(mesh, {1, 0, 1}), opt), std::invalid_argument);
+}
