@@ -1,0 +1,455 @@
+// Parsed expressions: GiNaC parser + compilation to a flat Jet<N> instruction list.
+// See expression.hpp for the method.
+#include "anisometric/expression.hpp"
+
+#include <ginac/ginac.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "anisometric/jet.hpp"
+
+namespace anisometric {
+
+ExpressionError::ExpressionError(const std::string& problem, std::size_t position)
+    : std::invalid_argument("position " + std::to_string(position) + ": " + problem), position_(position) {}
+
+namespace {
+
+// ---- the compiled program -------------------------------------------------------------
+enum class Op : std::uint8_t {
+  Const, X, Y, Add, Sub, Mul, Div, Neg, AddC, MulC, PowI, PowD, PowJ,
+  Exp, Log, Sqrt, Sin, Cos, Tan, Sinh, Cosh, Tanh, Asin, Acos, Atan, Asinh, Acosh, Atanh, Abs, Atan2
+};
+
+struct Instr {
+  Op op;
+  int a = -1, b = -1;  // operand registers
+  int n = 0;           // integer exponent
+  double k = 0;        // constant
+};
+
+const std::map<std::string, Op>& unary_functions() {
+  static const std::map<std::string, Op> table = {
+      {"exp", Op::Exp},   {"log", Op::Log},     {"sin", Op::Sin},     {"cos", Op::Cos},     {"tan", Op::Tan},
+      {"sinh", Op::Sinh}, {"cosh", Op::Cosh},   {"tanh", Op::Tanh},   {"asin", Op::Asin},   {"acos", Op::Acos},
+      {"atan", Op::Atan}, {"asinh", Op::Asinh}, {"acosh", Op::Acosh}, {"atanh", Op::Atanh}, {"abs", Op::Abs}};
+  return table;
+}
+
+// Names accepted by the lexical check (GiNaC's reader knows them; ln is added below).
+const std::set<std::string>& function_names() {
+  static const std::set<std::string> names = {"exp",  "log",  "ln",   "sqrt", "pow",   "sin",   "cos",
+                                              "tan",  "sinh", "cosh", "tanh", "asin",  "acos",  "atan",
+                                              "atan2", "asinh", "acosh", "atanh", "abs"};
+  return names;
+}
+
+class ExpressionFunction final : public SmoothFunction {
+ public:
+  ExpressionFunction(std::string text, std::vector<Instr> program) : text_(std::move(text)), program_(std::move(program)) {}
+
+  Taylor3 taylor(double x, double y, int order) const override {
+    Taylor3 t;
+    switch (order <= 0 ? 0 : order) {
+      case 0: t = to_taylor3(run<0>(x, y)); break;
+      case 1: t = to_taylor3(run<1>(x, y)); break;
+      case 2: t = to_taylor3(run<2>(x, y)); break;
+      default: t = to_taylor3(run<3>(x, y)); break;
+    }
+    bool ok = std::isfinite(t.f);
+    for (double v : t.d1) ok = ok && std::isfinite(v);
+    for (double v : t.d2) ok = ok && std::isfinite(v);
+    for (double v : t.d3) ok = ok && std::isfinite(v);
+    if (!ok) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "expression \"" << text_ << "\" or its derivatives up to order " << order << " are not finite at (x, y) = ("
+         << x << ", " << y << ")";
+      throw std::domain_error(os.str());
+    }
+    return t;
+  }
+
+ private:
+  template <int N>
+  Jet<N> run(double x, double y) const {
+    using J = Jet<N>;
+    constexpr std::size_t kStack = 96;
+    std::array<J, kStack> stack_regs;
+    std::vector<J> heap_regs;
+    J* r = stack_regs.data();
+    if (program_.size() > kStack) {
+      heap_regs.resize(program_.size());
+      r = heap_regs.data();
+    }
+    for (std::size_t i = 0; i < program_.size(); ++i) {
+      const Instr& in = program_[i];
+      switch (in.op) {
+        case Op::Const: r[i] = J(in.k); break;
+        case Op::X: r[i] = J::variable_x(x); break;
+        case Op::Y: r[i] = J::variable_y(y); break;
+        case Op::Add: r[i] = r[in.a] + r[in.b]; break;
+        case Op::Sub: r[i] = r[in.a] - r[in.b]; break;
+        case Op::Mul: r[i] = r[in.a] * r[in.b]; break;
+        case Op::Div: r[i] = r[in.a] / r[in.b]; break;
+        case Op::Neg: r[i] = -r[in.a]; break;
+        case Op::AddC: r[i] = r[in.a] + in.k; break;
+        case Op::MulC: r[i] = r[in.a] * in.k; break;
+        case Op::PowI: r[i] = pow(r[in.a], in.n); break;
+        case Op::PowD: r[i] = pow(r[in.a], in.k); break;
+        case Op::PowJ: r[i] = pow(r[in.a], r[in.b]); break;
+        case Op::Exp: r[i] = exp(r[in.a]); break;
+        case Op::Log: r[i] = log(r[in.a]); break;
+        case Op::Sqrt: r[i] = sqrt(r[in.a]); break;
+        case Op::Sin: r[i] = sin(r[in.a]); break;
+        case Op::Cos: r[i] = cos(r[in.a]); break;
+        case Op::Tan: r[i] = tan(r[in.a]); break;
+        case Op::Sinh: r[i] = sinh(r[in.a]); break;
+        case Op::Cosh: r[i] = cosh(r[in.a]); break;
+        case Op::Tanh: r[i] = tanh(r[in.a]); break;
+        case Op::Asin: r[i] = asin(r[in.a]); break;
+        case Op::Acos: r[i] = acos(r[in.a]); break;
+        case Op::Atan: r[i] = atan(r[in.a]); break;
+        case Op::Asinh: r[i] = asinh(r[in.a]); break;
+        case Op::Acosh: r[i] = acosh(r[in.a]); break;
+        case Op::Atanh: r[i] = atanh(r[in.a]); break;
+        case Op::Abs: r[i] = abs(r[in.a]); break;
+        case Op::Atan2: r[i] = atan2(r[in.a], r[in.b]); break;
+      }
+    }
+    return r[program_.size() - 1];
+  }
+
+  std::string text_;
+  std::vector<Instr> program_;
+};
+
+// ---- lexical check --------------------------------------------------------------------
+struct Token {
+  std::string text;
+  std::size_t pos;
+};
+
+bool ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
+bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+bool digit(char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }
+
+// Splits the text into tokens and rejects what GiNaC would report without a position.
+std::vector<Token> lexical_check(const std::string& s) {
+  std::vector<Token> tokens;
+  std::vector<std::size_t> open;
+  std::size_t i = 0;
+  const std::size_t n = s.size();
+  while (i < n) {
+    const char c = s[i];
+    if (std::isspace(static_cast<unsigned char>(c))) {
+      ++i;
+    } else if (ident_start(c)) {
+      const std::size_t start = i;
+      while (i < n && ident_char(s[i])) ++i;
+      std::string name = s.substr(start, i - start);
+      std::size_t j = i;
+      while (j < n && std::isspace(static_cast<unsigned char>(s[j]))) ++j;
+      const bool call = j < n && s[j] == '(';
+      if (call) {
+        if (!function_names().count(name)) {
+          if (name == "x" || name == "y" || name == "pi" || name == "e")
+            throw ExpressionError("\"" + name + "\" is not a function (missing '*' before '('?)", start);
+          throw ExpressionError("unknown function \"" + name + "\"", start);
+        }
+      } else if (name != "x" && name != "y" && name != "pi" && name != "e") {
+        if (function_names().count(name))
+          throw ExpressionError("function \"" + name + "\" needs its argument in parentheses", start);
+        throw ExpressionError("unknown identifier \"" + name + "\" (the variables are x and y, the constants pi and e)",
+                              start);
+      }
+      tokens.push_back({std::move(name), start});
+    } else if (digit(c) || (c == '.' && i + 1 < n && digit(s[i + 1]))) {
+      const std::size_t start = i;
+      while (i < n && digit(s[i])) ++i;
+      if (i < n && s[i] == '.') {
+        ++i;
+        while (i < n && digit(s[i])) ++i;
+      }
+      if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+        std::size_t j = i + 1;
+        if (j < n && (s[j] == '+' || s[j] == '-')) ++j;
+        if (j < n && digit(s[j])) {
+          i = j;
+          while (i < n && digit(s[i])) ++i;
+        }
+      }
+      if (i < n && (s[i] == '.' || digit(s[i])))
+        throw ExpressionError("malformed number \"" + s.substr(start, i + 1 - start) + "\"", start);
+      if (i < n && ident_start(s[i]))
+        throw ExpressionError("missing operator between \"" + s.substr(start, i - start) + "\" and \"" + s[i] +
+                                  "...\" (write a '*')",
+                              i);
+      tokens.push_back({s.substr(start, i - start), start});
+    } else if (c == '(' || c == ')' || c == '+' || c == '-' || c == '*' || c == '/' || c == '^' || c == ',') {
+      if (c == '*' && i + 1 < n && s[i + 1] == '*') throw ExpressionError("\"**\" is not an operator: write ^ for powers", i);
+      if (c == '(') open.push_back(i);
+      if (c == ')') {
+        if (open.empty()) throw ExpressionError("unmatched ')'", i);
+        open.pop_back();
+      }
+      tokens.push_back({std::string(1, c), i});
+      ++i;
+    } else {
+      throw ExpressionError(std::string("unexpected character '") + c + "'", i);
+    }
+  }
+  if (!open.empty()) throw ExpressionError("unmatched '('", open.back());
+  if (tokens.empty()) throw ExpressionError("empty expression", 0);
+  return tokens;
+}
+
+// GiNaC reports no column (always 0), but its lexer has consumed the offending token (plus
+// look-ahead) when it throws: locate that token backwards from the stream position.
+std::size_t locate(const std::vector<Token>& tokens, std::size_t consumed, const std::string& got, std::size_t length) {
+  if (got.empty() || got == "EOF") return length;
+  for (auto it = tokens.rbegin(); it != tokens.rend(); ++it)
+    if (it->pos < consumed && it->text == got) return it->pos;
+  for (auto it = tokens.rbegin(); it != tokens.rend(); ++it)
+    if (it->pos < consumed) return it->pos;
+  return 0;
+}
+
+std::string clean_ginac_message(const std::string& what, std::string* got) {
+  std::string m = what.substr(0, what.find('\n'));
+  const std::string colon = "column 0: ";
+  if (auto p = m.find(colon); p != std::string::npos) m = m.substr(p + colon.size());
+  if (auto p = m.find("got: "); p != std::string::npos) {
+    std::string g = m.substr(p + 5);
+    if (g.size() >= 2 && g.front() == '"' && g.back() == '"') g = g.substr(1, g.size() - 2);
+    *got = g;
+  } else if (auto q = m.find("function \""); q != std::string::npos) {
+    const std::size_t b = q + 10, end = m.find('"', b);
+    if (end != std::string::npos) *got = m.substr(b, end - b);
+  }
+  return m;
+}
+
+GiNaC::ex ln_reader(const GiNaC::exvector& args) { return GiNaC::log(args[0]); }
+
+// ---- GiNaC tree -> program ------------------------------------------------------------
+class Compiler {
+ public:
+  Compiler(const GiNaC::symbol& x, const GiNaC::symbol& y, const std::vector<Token>& tokens)
+      : x_(x), y_(y), tokens_(tokens) {}
+
+  std::vector<Instr> finish(const GiNaC::ex& e) {
+    const int r = compile(e);
+    if (r != static_cast<int>(program_.size()) - 1) {  // shared result: copy to the end
+      Instr in{Op::MulC};
+      in.a = r;
+      in.k = 1.0;
+      program_.push_back(in);
+    }
+    return std::move(program_);
+  }
+
+ private:
+  int emit(Instr in) {
+    program_.push_back(in);
+    return static_cast<int>(program_.size()) - 1;
+  }
+  int constant(double v) {
+    if (!std::isfinite(v)) throw ExpressionError("a constant subexpression is not finite", 0);
+    Instr in{Op::Const};
+    in.k = v;
+    return emit(in);
+  }
+  int unary(Op op, int a) {
+    Instr in{op};
+    in.a = a;
+    return emit(in);
+  }
+  int binary(Op op, int a, int b) {
+    Instr in{op};
+    in.a = a;
+    in.b = b;
+    return emit(in);
+  }
+  std::size_t position_of(const std::string& name) const {
+    for (const Token& t : tokens_)
+      if (t.text == name) return t.pos;
+    return 0;
+  }
+
+  static bool real_numeric(const GiNaC::ex& e, double* v) {
+    if (!GiNaC::is_a<GiNaC::numeric>(e)) return false;
+    const GiNaC::numeric& num = GiNaC::ex_to<GiNaC::numeric>(e);
+    if (!num.is_real()) return false;
+    *v = num.to_double();
+    return true;
+  }
+
+  int compile(const GiNaC::ex& e) {
+    if (auto it = memo_.find(e); it != memo_.end()) return it->second;
+    const int r = compile_node(e);
+    memo_.emplace(e, r);
+    return r;
+  }
+
+  int compile_node(const GiNaC::ex& e) {
+    using namespace GiNaC;
+    if (is_a<symbol>(e)) {
+      if (e.is_equal(x_)) return unary(Op::X, -1);
+      if (e.is_equal(y_)) return unary(Op::Y, -1);
+      throw ExpressionError("unknown symbol", 0);
+    }
+    if (!e.has(x_) && !e.has(y_)) {  // constant subexpression: fold
+      double v;
+      const ex f = evalf(e);
+      if (real_numeric(f, &v)) return constant(v);
+      throw ExpressionError("constant subexpression \"" + to_string(e) + "\" is not a real number", 0);
+    }
+    if (is_a<add>(e)) {
+      int acc = -1;
+      double c = 0;
+      for (std::size_t i = 0; i < e.nops(); ++i) {
+        double v;
+        if (real_numeric(e.op(i), &v)) {
+          c += v;
+          continue;
+        }
+        const int t = compile(e.op(i));
+        acc = acc < 0 ? t : binary(Op::Add, acc, t);
+      }
+      if (c != 0) {
+        Instr in{Op::AddC};
+        in.a = acc;
+        in.k = c;
+        acc = emit(in);
+      }
+      return acc;
+    }
+    if (is_a<mul>(e)) {
+      int num = -1, den = -1;
+      double c = 1;
+      for (std::size_t i = 0; i < e.nops(); ++i) {
+        const ex f = e.op(i);
+        double v;
+        if (real_numeric(f, &v)) {
+          c *= v;
+          continue;
+        }
+        // factors b^(-p) go to a denominator (one reciprocal instead of several)
+        if (is_a<power>(f) && real_numeric(f.op(1), &v) && v < 0 && (f.op(0).has(x_) || f.op(0).has(y_))) {
+          const int t = compile(pow(f.op(0), -f.op(1)));
+          den = den < 0 ? t : binary(Op::Mul, den, t);
+          continue;
+        }
+        const int t = compile(f);
+        num = num < 0 ? t : binary(Op::Mul, num, t);
+      }
+      if (num < 0) num = constant(1.0);
+      if (den >= 0) num = binary(Op::Div, num, den);
+      if (c != 1) {
+        Instr in{Op::MulC};
+        in.a = num;
+        in.k = c;
+        num = emit(in);
+      }
+      return num;
+    }
+    if (is_a<power>(e)) {
+      const ex base = e.op(0), expo = e.op(1);
+      double p;
+      if (real_numeric(expo, &p)) {
+        const int b = compile(base);
+        if (p == std::nearbyint(p) && std::fabs(p) <= 64) {
+          Instr in{Op::PowI};
+          in.a = b;
+          in.n = static_cast<int>(p);
+          return emit(in);
+        }
+        if (p == 0.5) return unary(Op::Sqrt, b);
+        if (p == -0.5) return binary(Op::Div, constant(1.0), unary(Op::Sqrt, b));
+        Instr in{Op::PowD};
+        in.a = b;
+        in.k = p;
+        return emit(in);
+      }
+      if (!base.has(x_) && !base.has(y_)) {  // c^g = exp(g log c)
+        double c;
+        if (!real_numeric(evalf(base), &c) || !(c > 0))
+          throw ExpressionError("power \"" + to_string(e) + "\" has a base that is not a positive constant", 0);
+        Instr in{Op::MulC};
+        in.a = compile(expo);
+        in.k = std::log(c);
+        return unary(Op::Exp, emit(in));
+      }
+      return binary(Op::PowJ, compile(base), compile(expo));
+    }
+    if (is_a<function>(e)) {
+      const std::string name = ex_to<function>(e).get_name();
+      if (name == "atan2" && e.nops() == 2) return binary(Op::Atan2, compile(e.op(0)), compile(e.op(1)));
+      if (auto it = unary_functions().find(name); it != unary_functions().end() && e.nops() == 1)
+        return unary(it->second, compile(e.op(0)));
+      throw ExpressionError("function \"" + name + "\" is not supported", position_of(name));
+    }
+    throw ExpressionError("unsupported subexpression \"" + to_string(e) + "\"", 0);
+  }
+
+  static std::string to_string(const GiNaC::ex& e) {
+    std::ostringstream os;
+    os << e;
+    return os.str();
+  }
+
+  const GiNaC::symbol& x_;
+  const GiNaC::symbol& y_;
+  const std::vector<Token>& tokens_;
+  std::vector<Instr> program_;
+  std::map<GiNaC::ex, int, GiNaC::ex_is_less> memo_;
+};
+
+}  // namespace
+
+std::unique_ptr<SmoothFunction> parse_expression(const std::string& text) {
+  const std::vector<Token> tokens = lexical_check(text);
+  GiNaC::symbol x("x"), y("y");
+  GiNaC::symtab table;
+  table["x"] = x;
+  table["y"] = y;
+  table["pi"] = GiNaC::Pi;
+  table["e"] = GiNaC::exp(GiNaC::ex(1));
+  GiNaC::prototype_table funcs = GiNaC::get_default_reader();
+  funcs[GiNaC::prototype("ln", 1)] = ln_reader;
+  GiNaC::ex e;
+  std::istringstream in(text);
+  try {
+    GiNaC::parser parse(table, true, funcs);
+    e = parse(in);
+  } catch (const GiNaC::pole_error& err) {
+    throw ExpressionError(std::string("the expression is singular (") + err.what() + ")", 0);
+  } catch (const std::exception& err) {
+    in.clear();
+    const std::streamoff consumed = in.tellg();
+    std::string got;
+    const std::string msg = clean_ginac_message(err.what(), &got);
+    const std::size_t c = consumed < 0 ? text.size() : static_cast<std::size_t>(consumed);
+    throw ExpressionError(msg, locate(tokens, c, got, text.size()));
+  }
+  Compiler compiler(x, y, tokens);
+  std::vector<Instr> program;
+  try {
+    program = compiler.finish(e);
+  } catch (const GiNaC::pole_error& err) {
+    throw ExpressionError(std::string("the expression is singular (") + err.what() + ")", 0);
+  }
+  return std::make_unique<ExpressionFunction>(text, std::move(program));
+}
+
+}  // namespace anisometric

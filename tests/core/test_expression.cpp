@@ -1,0 +1,119 @@
+// Parsed expressions: exact derivatives through GiNaC + Jet programs, positioned errors.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "anisometric/expression.hpp"
+#include "anisometric/jet.hpp"
+
+using namespace anisometric;
+
+namespace {
+
+void check_same(const Taylor3& a, const Taylor3& b, double tol = 1e-12) {
+  auto close = [tol](double u, double v) { return std::fabs(u - v) <= tol * std::fmax(1.0, std::fabs(v)); };
+  CHECK(close(a.f, b.f));
+  for (int i = 0; i < 2; ++i) CHECK(close(a.d1[i], b.d1[i]));
+  for (int i = 0; i < 3; ++i) CHECK(close(a.d2[i], b.d2[i]));
+  for (int i = 0; i < 4; ++i) CHECK(close(a.d3[i], b.d3[i]));
+}
+
+template <class F>
+void check_against(const std::string& text, F f, std::initializer_list<std::pair<double, double>> points) {
+  INFO(text);
+  const auto parsed = parse_expression(text);
+  const AnalyticFunction<F> exact(f);
+  for (auto [x, y] : points) check_same(parsed->taylor(x, y, 3), exact.taylor(x, y, 3));
+}
+
+std::size_t error_position(const std::string& text, const std::string& must_contain) {
+  INFO(text);
+  try {
+    parse_expression(text);
+  } catch (const ExpressionError& e) {
+    const std::string what = e.what();
+    INFO(what);
+    CHECK(what.find(must_contain) != std::string::npos);
+    CHECK(what.find("position " + std::to_string(e.position())) == 0);
+    return e.position();
+  }
+  FAIL("no ExpressionError");
+  return 0;
+}
+
+}  // namespace
+
+TEST_CASE("expression: derivatives equal the jet evaluation of the same formula") {
+  const auto pts = {std::pair{0.1, 0.05}, std::pair{-0.4, 0.7}, std::pair{0.93, -0.81}};
+  check_against("tanh((2*x - sin(5*y))/0.1) + x^3 + x*y^2", [](auto x, auto y) {
+    return tanh((2.0 * x - sin(5.0 * y)) / 0.1) + x * x * x + x * y * y;
+  }, pts);
+  check_against("exp(x)*cos(2*y) - 3*x^2*y/(1+y^2)", [](auto x, auto y) {
+    return exp(x) * cos(2.0 * y) - 3.0 * x * x * y / (1.0 + y * y);
+  }, pts);
+  check_against("sqrt(2 + x^2 + y) + log(3 + x*y) + ln(4+x) - 1/sqrt(5+y)", [](auto x, auto y) {
+    return sqrt(2.0 + x * x + y) + log(3.0 + x * y) + log(4.0 + x) - 1.0 / sqrt(5.0 + y);
+  }, pts);
+  check_against("atan2(y + 2, x - 3) + atan(x*y) + asin(x/2) + acos(y/3) + abs(x - y)", [](auto x, auto y) {
+    return atan2(y + 2.0, x - 3.0) + atan(x * y) + asin(x / 2.0) + acos(y / 3.0) + abs(x - y);
+  }, pts);
+  check_against("sinh(x) * cosh(y) + tan(x/2) + asinh(y) + acosh(2 + x^2) + atanh(y/2)", [](auto x, auto y) {
+    return sinh(x) * cosh(y) + tan(x / 2.0) + asinh(y) + acosh(2.0 + x * x) + atanh(y / 2.0);
+  }, pts);
+  check_against("(2 + x)^(1.5) * pow(3 + y, x) + 2^x + e^y * pi + x^(-3)*0 + (1+x^2)^(-2)", [](auto x, auto y) {
+    return pow(2.0 + x, 1.5) * pow(3.0 + y, x) + pow(2.0, x) + exp(y) * M_PI + pow(1.0 + x * x, -2);
+  }, pts);
+  // shared subexpressions and constants
+  check_against("sin(x+y)^2 + cos(x+y)^2 + 0*x", [](auto x, auto) { return 0.0 * x + 1.0; }, pts);
+  const auto c = parse_expression("pi * e + 1e-2 + .5");
+  CHECK(c->value(0.3, 0.4) == doctest::Approx(M_PI * M_E + 0.51).epsilon(1e-15));
+  CHECK(parse_expression("x")->taylor(2, 3, 3).d1[0] == 1.0);
+}
+
+TEST_CASE("expression: malformed input names the position and the problem") {
+  CHECK(error_position("x + foo", "unknown identifier \"foo\"") == 4);
+  CHECK(error_position("x + bar(y)", "unknown function \"bar\"") == 4);
+  CHECK(error_position("x*(y+1", "unmatched '('") == 2);
+  CHECK(error_position("(x + 1)) + 2", "unmatched ')'") == 7);
+  CHECK(error_position("x +* y", "unexpected token") == 3);
+  CHECK(error_position("2x + y", "missing operator") == 1);
+  CHECK(error_position("x y", "expected EOF") == 2);
+  CHECK(error_position("x + 3.4.5", "malformed number") == 4);
+  CHECK(error_position("x + $", "unexpected character '$'") == 4);
+  CHECK(error_position("x**2", "write ^") == 1);
+  CHECK(error_position("sin x", "needs its argument") == 0);
+  CHECK(error_position("y + sin(x, y)", "sin") == 4);
+  CHECK(error_position("x + 1 +", "unexpected token") == 7);
+  CHECK(error_position("   ", "empty") == 0);
+  CHECK(error_position("x + zeta(y)", "zeta") == 4);
+  CHECK_THROWS_AS(parse_expression("log(0) + x"), ExpressionError);
+  CHECK_THROWS_AS(parse_expression("x + I"), ExpressionError);
+}
+
+TEST_CASE("expression: non-finite values raise a domain error, not a NaN") {
+  const auto f = parse_expression("log(x) + y");
+  CHECK(f->taylor(2, 0, 3).d3[0] == doctest::Approx(2.0 / 8));
+  CHECK_THROWS_AS(f->taylor(-1, 0, 2), std::domain_error);
+  CHECK_THROWS_AS(parse_expression("sqrt(x)")->taylor(0, 1, 1), std::domain_error);
+}
+
+TEST_CASE("expression: concurrent evaluation is consistent") {
+  const auto f = parse_expression("tanh((2*x - sin(5*y))/0.1) + x^3 + x*y^2");
+  const Taylor3 ref = f->taylor(0.2, 0.3, 3);
+  std::vector<int> ok(4, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      bool good = true;
+      for (int i = 0; i < 2000; ++i) {
+        const Taylor3 v = f->taylor(0.2, 0.3, 3);
+        good = good && v.d3[3] == ref.d3[3] && v.d2[1] == ref.d2[1];
+      }
+      ok[t] = good;
+    });
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < 4; ++t) CHECK(ok[t] == 1);
+}
