@@ -66,8 +66,10 @@ Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> v) {
       // Diameter constraint (eq. family2) with the floor tied to the largest eigenvalue,
       // so that cond <= alpha^2 and the construction stays homogeneous in pi.
       if (alpha == 0) return shape_lp_p1(pi);
-      const Sym2 h = shape_lp_p1(pi);
-      return shape_lp_p1(pi, eigen(h).l1 / (alpha * alpha));
+      const Eigen2 e = eigen(pi.matrix());  // one decomposition for both steps
+      const double l1 = std::fabs(e.l1), l2 = std::fabs(e.l2);
+      const double floor = std::fmax(l1, l2) / (alpha * alpha);
+      return from_eigen(std::fmax(l1, floor), std::fmax(l2, floor), e.cs, e.sn);
     }
     const Sym2 m = shape_w1p_p1(pi);
     return alpha == 0 ? m : cap_anisotropy(m, alpha);
