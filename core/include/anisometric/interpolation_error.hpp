@@ -17,6 +17,9 @@ struct QuadratureOptions {
   // Composite rule: each triangle is split into subdivisions^2 similar sub-triangles and a
   // degree-`degree`-exact Dunavant rule is applied on each (see interpolation_error.cpp).
   int subdivisions = 4;
+  // Exactness degree of the rule on each sub-triangle (1..8; 6 = Dunavant 12 points, 8 =
+  // Dunavant 16 points; see quadrature.hpp).
+  int degree = 6;
   // p = infinity: the max over the sub-triangle quadrature points and vertices.
 };
 
@@ -39,6 +42,15 @@ struct ErrorResult {
 ErrorResult fe_error(const TriangleMesh& mesh, const EdgeTable& edges, const FeFunction& uh,
                      const SmoothFunction& u, ErrorNorm norm, double p,
                      const QuadratureOptions& quadrature = {});
+
+// Several errors against the same u in one pass (u is evaluated once per quadrature point).
+struct ErrorRequest {
+  const FeFunction* uh = nullptr;
+  ErrorNorm norm = ErrorNorm::Lp;
+};
+std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& edges,
+                                   std::span<const ErrorRequest> requests, const SmoothFunction& u, double p,
+                                   const QuadratureOptions& quadrature = {});
 
 // ||f - I_k f|| for the Lagrange interpolant of degree k.
 ErrorResult interpolation_error(const TriangleMesh& mesh, const EdgeTable& edges, const SmoothFunction& f,

@@ -1,0 +1,294 @@
+// P1/P2 interpolation and FE errors in L^p and W^{1,p} (composite Dunavant quadrature).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "anisometric/interpolation_error.hpp"
+#include "anisometric/quadrature.hpp"
+
+using namespace anisometric;
+
+namespace {
+
+const double kInf = std::numeric_limits<double>::infinity();
+
+// c0 + c1 x + c2 y + c3 x^2 + c4 x y + c5 y^2 + c6 x^3 + c7 x y^2
+class Poly final : public SmoothFunction {
+ public:
+  std::array<double, 8> c{};
+  explicit Poly(std::array<double, 8> coef) : c(coef) {}
+  Taylor3 taylor(double x, double y, int order) const override {
+    Taylor3 t;
+    t.f = c[0] + c[1] * x + c[2] * y + c[3] * x * x + c[4] * x * y + c[5] * y * y + c[6] * x * x * x + c[7] * x * y * y;
+    if (order >= 1)
+      t.d1 = {c[1] + 2 * c[3] * x + c[4] * y + 3 * c[6] * x * x + c[7] * y * y, c[2] + c[4] * x + 2 * c[5] * y + 2 * c[7] * x * y};
+    return t;
+  }
+};
+
+// u = sin(2x + 1) exp(y): smooth, not polynomial.
+class Smooth final : public SmoothFunction {
+ public:
+  Taylor3 taylor(double x, double y, int order) const override {
+    const double s = std::sin(2 * x + 1), e = std::exp(y);
+    Taylor3 t;
+    t.f = s * e;
+    if (order >= 1) t.d1 = {2 * std::cos(2 * x + 1) * e, s * e};
+    return t;
+  }
+};
+
+// NaN in the half plane x > 0.5.
+class Bad final : public SmoothFunction {
+ public:
+  Taylor3 taylor(double x, double, int) const override {
+    Taylor3 t;
+    t.f = x > 0.5 ? std::numeric_limits<double>::quiet_NaN() : x;
+    return t;
+  }
+};
+
+// A structured mesh of [-1,1]^2 with interior vertices moved: triangles of varied shapes.
+TriangleMesh perturbed_mesh(int n) {
+  TriangleMesh m = structured_rectangle(-1, 1, -1, 1, n, n);
+  const double h = 2.0 / n;
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    Vec2& p = m.vertices[v];
+    if (std::fabs(std::fabs(p.x) - 1) < 1e-12 || std::fabs(std::fabs(p.y) - 1) < 1e-12) continue;
+    p.x += 0.25 * h * std::sin(7.0 * v);
+    p.y += 0.25 * h * std::cos(3.0 * v);
+  }
+  m.validate();
+  return m;
+}
+
+double slope(const std::vector<double>& h, const std::vector<double>& e) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(h.size());
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    const double x = std::log(h[i]), y = std::log(e[i]);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+TriangleMesh reference_triangle() {
+  TriangleMesh m;
+  m.vertices = {{0, 0}, {1, 0}, {0, 1}};
+  m.triangles = {{0, 1, 2}};
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("triangle rules and the composite rule are exact to their degree") {
+  auto exact = [](int a, int b) {  // 2 a! b! / (a+b+2)!: mean of xi^a eta^b on the triangle
+    double r = 2;
+    for (int i = 2; i <= a; ++i) r *= i;
+    for (int i = 2; i <= b; ++i) r *= i;
+    for (int i = 2; i <= a + b + 2; ++i) r /= i;
+    return r;
+  };
+  for (int d = 1; d <= 8; ++d) {
+    const int dd = triangle_rule_degree(d);
+    CHECK(dd >= d);
+    for (int s : {1, 3}) {
+      const auto rule = s == 1 ? std::vector<QuadraturePoint>(triangle_rule(d).begin(), triangle_rule(d).end())
+                               : composite_rule(s, d);
+      for (const auto& q : rule) {
+        CHECK(q.w > 0);
+        CHECK(q.xi > 0);
+        CHECK(q.eta > 0);
+        CHECK(q.xi + q.eta < 1);
+      }
+      for (int n = 0; n <= dd; ++n)
+        for (int a = 0; a <= n; ++a) {
+          double sum = 0;
+          for (const auto& q : rule) sum += q.w * std::pow(q.xi, a) * std::pow(q.eta, n - a);
+          CHECK(sum == doctest::Approx(exact(a, n - a)).epsilon(1e-14));
+        }
+      // and not exact one degree above (for the single rules)
+      if (s == 1 && dd < 8) {
+        double worst = 0;
+        for (int a = 0; a <= dd + 1; ++a) {
+          double sum = 0;
+          for (const auto& q : rule) sum += q.w * std::pow(q.xi, a) * std::pow(q.eta, dd + 1 - a);
+          worst = std::fmax(worst, std::fabs(sum - exact(a, dd + 1 - a)));
+        }
+        CHECK(worst > 1e-8);
+      }
+    }
+  }
+  CHECK(triangle_rule(6).size() == 12);
+  CHECK(triangle_rule(8).size() == 16);
+  CHECK(composite_rule(4, 6).size() == 16 * 12);
+  CHECK(composite_nodes(4).size() == 15);
+  CHECK_THROWS_AS(triangle_rule(9), std::invalid_argument);
+  CHECK_THROWS_AS(composite_rule(0, 6), std::invalid_argument);
+}
+
+TEST_CASE("interpolation errors vanish on polynomials of the FE degree") {
+  const TriangleMesh mesh = perturbed_mesh(5);
+  const EdgeTable edges = build_edges(mesh);
+  const Poly linear({0.3, -1.2, 2.5, 0, 0, 0, 0, 0});
+  const Poly quadratic({0.3, -1.2, 2.5, 1.7, -0.8, 3.1, 0, 0});
+  for (double p : {1.0, 2.0, 3.5, kInf})
+    for (ErrorNorm norm : {ErrorNorm::Lp, ErrorNorm::W1p}) {
+      CHECK(interpolation_error(mesh, edges, linear, 1, norm, p).total < 1e-12);
+      CHECK(interpolation_error(mesh, edges, linear, 2, norm, p).total < 1e-12);
+      CHECK(interpolation_error(mesh, edges, quadratic, 2, norm, p).total < 1e-12);
+      // and do not vanish one degree above
+      CHECK(interpolation_error(mesh, edges, quadratic, 1, norm, p).total > 1e-3);
+    }
+  const InterpolationErrors e = interpolation_errors(mesh, quadratic);
+  CHECK(e.L2_P2 < 1e-12);
+  CHECK(e.H1_P2 < 1e-12);
+  CHECK(e.L2_P1 > 1e-3);
+  CHECK(e.H1_P1 > 1e-3);
+}
+
+TEST_CASE("interpolation error of x^2 on the reference triangle, by hand") {
+  // I_1 f = x, e = x - x^2: ||e||_L1 = int x(1-x)^2 = 1/12, ||e||_L2^2 = int x^2(1-x)^3 = 1/60,
+  // ||e||_L3^3 = int x^3 (1-x)^4 = 1/280, max e = 1/4 (at (1/2, 0)); grad e = (1 - 2x, 0):
+  // ||.||_L2^2 = int (1-2x)^2 (1-x) = 1/6, max = 1 (at the vertices).
+  const TriangleMesh mesh = reference_triangle();
+  const EdgeTable edges = build_edges(mesh);
+  const Poly f({0, 0, 0, 1, 0, 0, 0, 0});
+  CHECK(interpolation_error(mesh, edges, f, 1, ErrorNorm::Lp, 1).total == doctest::Approx(1.0 / 12).epsilon(1e-13));
+  CHECK(interpolation_error(mesh, edges, f, 1, ErrorNorm::Lp, 2).total == doctest::Approx(std::sqrt(1.0 / 60)).epsilon(1e-13));
+  CHECK(interpolation_error(mesh, edges, f, 1, ErrorNorm::Lp, 3).total == doctest::Approx(std::cbrt(1.0 / 280)).epsilon(1e-12));
+  CHECK(interpolation_error(mesh, edges, f, 1, ErrorNorm::Lp, kInf).total == doctest::Approx(0.25).epsilon(1e-14));
+  CHECK(interpolation_error(mesh, edges, f, 1, ErrorNorm::W1p, 2).total == doctest::Approx(std::sqrt(1.0 / 6)).epsilon(1e-13));
+  CHECK(interpolation_error(mesh, edges, f, 1, ErrorNorm::W1p, kInf).total == doctest::Approx(1.0).epsilon(1e-14));
+  // P2 of x^3 + x y^2 on the reference triangle equals P2 of the same triangle scaled: error
+  // scales like |T|^(1/2) h^3 in L2 -> check the scaling law exactly (cubic f is homogeneous).
+  TriangleMesh big = mesh;
+  for (auto& v : big.vertices) v = {3 * v.x, 3 * v.y};
+  const Poly cubic({0, 0, 0, 0, 0, 0, 1, 1});
+  const double e1 = interpolation_error(mesh, edges, cubic, 2, ErrorNorm::Lp, 2).total;
+  const double e3 = interpolation_error(big, edges, cubic, 2, ErrorNorm::Lp, 2).total;
+  const double g1 = interpolation_error(mesh, edges, cubic, 2, ErrorNorm::W1p, 2).total;
+  const double g3 = interpolation_error(big, edges, cubic, 2, ErrorNorm::W1p, 2).total;
+  CHECK(e1 > 1e-3);
+  CHECK(e3 / e1 == doctest::Approx(81.0).epsilon(1e-12));  // 3^3 * 3 (from |T|^(1/2))
+  CHECK(g3 / g1 == doctest::Approx(27.0).epsilon(1e-12));  // 3^2 * 3
+}
+
+TEST_CASE("L^inf interpolation error of x^2 on a structured mesh is h^2/4") {
+  const TriangleMesh mesh = structured_rectangle(0, 1, 0, 1, 8, 8);
+  const EdgeTable edges = build_edges(mesh);
+  const Poly f({0, 0, 0, 1, 0, 0, 0, 0});
+  const ErrorResult r = interpolation_error(mesh, edges, f, 1, ErrorNorm::Lp, kInf);
+  CHECK(r.total == doctest::Approx(1.0 / 256).epsilon(1e-13));
+  for (double et : r.per_triangle) CHECK(et == doctest::Approx(1.0 / 256).epsilon(1e-13));
+  // gradient: grad(I f - f) = (h(2i+1) - 2x, 0), max over T = h
+  CHECK(interpolation_error(mesh, edges, f, 1, ErrorNorm::W1p, kInf).total == doctest::Approx(1.0 / 8).epsilon(1e-13));
+}
+
+TEST_CASE("convergence rates on uniform meshes") {
+  const Smooth u;
+  std::vector<double> h, l2p1, h1p1, l2p2, h1p2;
+  for (int n : {4, 8, 16, 32}) {
+    const TriangleMesh mesh = structured_rectangle(-1, 1, -1, 1, n, n);
+    const InterpolationErrors e = interpolation_errors(mesh, u);
+    h.push_back(2.0 / n);
+    l2p1.push_back(e.L2_P1);
+    h1p1.push_back(e.H1_P1);
+    l2p2.push_back(e.L2_P2);
+    h1p2.push_back(e.H1_P2);
+  }
+  CHECK(slope(h, l2p1) == doctest::Approx(2.0).epsilon(0.15 / 2));
+  CHECK(slope(h, h1p1) == doctest::Approx(1.0).epsilon(0.15));
+  CHECK(slope(h, l2p2) == doctest::Approx(3.0).epsilon(0.15 / 3));
+  CHECK(slope(h, h1p2) == doctest::Approx(2.0).epsilon(0.15 / 2));
+  MESSAGE("rates L2P1 " << slope(h, l2p1) << " H1P1 " << slope(h, h1p1) << " L2P2 " << slope(h, l2p2) << " H1P2 "
+                        << slope(h, h1p2));
+}
+
+TEST_CASE("fe_error of an FE function against its own polynomial vanishes; totals and per-triangle agree") {
+  const TriangleMesh mesh = perturbed_mesh(4);
+  const EdgeTable edges = build_edges(mesh);
+  const Poly q({1.0, 0.5, -0.25, 2.0, 1.5, -1.0, 0, 0});
+  // P2 nodal values set by hand: vertices, then edge midpoints in build_edges order
+  FeFunction uh;
+  uh.degree = 2;
+  for (const Vec2& v : mesh.vertices) uh.vertex_values.push_back(q.value(v.x, v.y));
+  for (const auto& e : edges.edges) {
+    const Vec2 a = mesh.vertices[e[0]], b = mesh.vertices[e[1]];
+    uh.edge_values.push_back(q.value(0.5 * (a.x + b.x), 0.5 * (a.y + b.y)));
+  }
+  for (double p : {1.0, 2.0, kInf}) {
+    CHECK(fe_error(mesh, edges, uh, q, ErrorNorm::Lp, p).total < 1e-12);
+    CHECK(fe_error(mesh, edges, uh, q, ErrorNorm::W1p, p).total < 1e-12);
+  }
+  // swapping two edge values breaks it (the edge numbering is used)
+  FeFunction wrong = uh;
+  std::swap(wrong.edge_values[0], wrong.edge_values[5]);
+  CHECK(fe_error(mesh, edges, wrong, q, ErrorNorm::Lp, 2).total > 1e-3);
+  // P1 with arbitrary values against the affine function on one triangle
+  const TriangleMesh one = reference_triangle();
+  const EdgeTable one_edges = build_edges(one);
+  FeFunction lin{1, {0.7, -2.0, 4.0}, {}};
+  const Poly aff({0.7, -2.7, 3.3, 0, 0, 0, 0, 0});  // 0.7 + (-2 - 0.7) x + (4 - 0.7) y
+  CHECK(fe_error(one, one_edges, lin, aff, ErrorNorm::Lp, 2).total < 1e-14);
+  CHECK(fe_error(one, one_edges, lin, aff, ErrorNorm::W1p, kInf).total < 1e-14);
+
+  // total = (sum e_T^p)^(1/p) and = max for p = inf
+  const Smooth u;
+  for (double p : {1.0, 2.0, 3.0}) {
+    const ErrorResult r = fe_error(mesh, edges, uh, u, ErrorNorm::W1p, p);
+    double s = 0;
+    for (double et : r.per_triangle) s += std::pow(et, p);
+    CHECK(r.total == doctest::Approx(std::pow(s, 1 / p)).epsilon(1e-12));
+  }
+  const ErrorResult ri = fe_error(mesh, edges, uh, u, ErrorNorm::Lp, kInf);
+  double mx = 0;
+  for (double et : ri.per_triangle) mx = std::fmax(mx, et);
+  CHECK(ri.total == mx);
+  // L^inf dominates the L^2 mean: ||e||_2 <= |Omega|^(1/2) ||e||_inf
+  CHECK(fe_error(mesh, edges, uh, u, ErrorNorm::Lp, 2).total <= 2 * ri.total);
+  // interpolation_errors agrees with the individual calls
+  const InterpolationErrors all = interpolation_errors(mesh, u, {3});
+  const QuadratureOptions q3{3};
+  CHECK(all.L2_P1 == doctest::Approx(interpolation_error(mesh, edges, u, 1, ErrorNorm::Lp, 2, q3).total).epsilon(1e-14));
+  CHECK(all.H1_P1 == doctest::Approx(interpolation_error(mesh, edges, u, 1, ErrorNorm::W1p, 2, q3).total).epsilon(1e-14));
+  CHECK(all.L2_P2 == doctest::Approx(interpolation_error(mesh, edges, u, 2, ErrorNorm::Lp, 2, q3).total).epsilon(1e-14));
+  CHECK(all.H1_P2 == doctest::Approx(interpolation_error(mesh, edges, u, 2, ErrorNorm::W1p, 2, q3).total).epsilon(1e-14));
+}
+
+TEST_CASE("fe_error: bad input throws") {
+  const TriangleMesh mesh = structured_rectangle(0, 1, 0, 1, 3, 3);
+  const EdgeTable edges = build_edges(mesh);
+  const Smooth u;
+  const FeFunction p1 = interpolate(mesh, edges, u, 1);
+  const FeFunction p2 = interpolate(mesh, edges, u, 2);
+  CHECK(p2.edge_values.size() == edges.edges.size());
+  CHECK_NOTHROW(fe_error(mesh, edges, p2, u, ErrorNorm::Lp, 2));
+  CHECK_THROWS_AS(fe_error(mesh, edges, p1, Bad{}, ErrorNorm::Lp, 2), std::invalid_argument);
+  CHECK_THROWS_AS(interpolate(mesh, edges, Bad{}, 1), std::invalid_argument);
+  CHECK_THROWS_AS(interpolate(mesh, edges, u, 3), std::invalid_argument);
+  FeFunction short_p1 = p1;
+  short_p1.vertex_values.pop_back();
+  CHECK_THROWS_AS(fe_error(mesh, edges, short_p1, u, ErrorNorm::Lp, 2), std::invalid_argument);
+  FeFunction short_p2 = p2;
+  short_p2.edge_values.pop_back();
+  CHECK_THROWS_AS(fe_error(mesh, edges, short_p2, u, ErrorNorm::W1p, 2), std::invalid_argument);
+  FeFunction nan_p1 = p1;
+  nan_p1.vertex_values[2] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(fe_error(mesh, edges, nan_p1, u, ErrorNorm::Lp, 2), std::invalid_argument);
+  FeFunction deg3 = p1;
+  deg3.degree = 3;
+  CHECK_THROWS_AS(fe_error(mesh, edges, deg3, u, ErrorNorm::Lp, 2), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, p1, u, ErrorNorm::Lp, 0.5), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, p1, u, ErrorNorm::Lp, std::nan("")), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, p1, u, ErrorNorm::Lp, 2, {0}), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, p1, u, ErrorNorm::Lp, 2, {4, 9}), std::invalid_argument);
+  const EdgeTable other = build_edges(structured_rectangle(0, 1, 0, 1, 2, 2));
+  CHECK_THROWS_AS(fe_error(mesh, other, p2, u, ErrorNorm::Lp, 2), std::invalid_argument);
+}
