@@ -6,6 +6,7 @@
 
 #include "anisometric/fem/cases.hpp"
 #include "anisometric/fem/solve.hpp"
+#include "anisometric/fem/structured_meshes.hpp"
 #include "fem_test_util.hpp"
 
 using namespace anisometric;
@@ -131,5 +132,22 @@ TEST_CASE("layer cases converge on uniform meshes") {
         prev = e;
       }
     }
+  }
+}
+
+TEST_CASE("core fe_error agrees with the local error routine on FE solutions (layout of FeFunction)") {
+  const fem::PdeCase c = fem::interior_layer_case();
+  const TriangleMesh mesh = fem::perturb_interior(c.uniform_mesh(3200), 0.2, 11);
+  const EdgeTable edges = build_edges(mesh);
+  for (int degree = 1; degree <= 2; ++degree) {
+    const auto r = fem::solve(mesh, edges, c.problem, degree);
+    const fem_test::Errors local = fem_test::errors(mesh, edges, r.u, *c.exact, 14);
+    QuadratureOptions q;
+    q.subdivisions = 4;
+    q.degree = 8;
+    const double l2 = fe_error(mesh, edges, r.u, *c.exact, ErrorNorm::Lp, 2, q).total;
+    const double h1 = fe_error(mesh, edges, r.u, *c.exact, ErrorNorm::W1p, 2, q).total;
+    CHECK(l2 == doctest::Approx(local.l2).epsilon(1e-3));
+    CHECK(h1 == doctest::Approx(local.h1).epsilon(1e-3));
   }
 }
