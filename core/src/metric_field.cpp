@@ -131,6 +131,67 @@ Eigen2 unscaled_metric(const Sym2& shape, double e) {
   return {factor, factor * ratio, eig.cs, eig.sn};
 }
 
+struct ScaleSolution {
+  double scale = 1, count = 0;
+};
+
+// Solve count(C) = target for count(C) = 4/sqrt3 sum_v w_v sqrt(clamp(C l1) clamp(C l2)),
+// w_v the integral of the vertex's hat function. Without clamps count is linear in C; with
+// them it is continuous and non-decreasing: bracket in log C, then a safeguarded secant in
+// (log C, log count). Unreachable targets saturate at the clamps.
+ScaleSolution solve_scale(const TriangleMesh& mesh, const std::vector<Eigen2>& g, double target, double hmin,
+                          double hmax) {
+  const std::size_t n = g.size();
+  std::vector<double> weight(n, 0.0);
+  for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
+    const double a = mesh.area(t) / 3;
+    for (int k : mesh.triangles[t]) weight[k] += a;
+  }
+  const double lmin = 1 / (hmax * hmax), lmax = 1 / (hmin * hmin);
+  auto clampl = [&](double l) { return std::clamp(l, lmin, lmax); };
+  auto count = [&](double scale) {
+    double sum = 0;
+    for (std::size_t v = 0; v < n; ++v) sum += weight[v] * std::sqrt(clampl(scale * g[v].l1) * clampl(scale * g[v].l2));
+    return 4 / std::sqrt(3.0) * sum;
+  };
+  double unclamped = 0;
+  for (std::size_t v = 0; v < n; ++v) unclamped += weight[v] * std::sqrt(g[v].l1 * g[v].l2);
+  unclamped *= 4 / std::sqrt(3.0);
+  double scale = unclamped > 0 ? target / unclamped : 1.0;
+  if (!std::isfinite(scale) || scale <= 0) scale = 1.0;
+  const double cmin = count(0.0), cmax = count(1e300);
+  if (target <= cmin) return {0.0, cmin};
+  if (target >= cmax) return {1e300, cmax};
+  double lo = scale, hi = scale;
+  double clo = count(lo), chi = clo;
+  while (clo > target) lo /= 2, clo = count(lo);
+  while (chi < target) hi *= 2, chi = count(hi);
+  for (int it = 0; it < 200; ++it) {
+    double mid;
+    if (chi > clo) {
+      const double s = (std::log(target) - std::log(clo)) / (std::log(chi) - std::log(clo));
+      mid = std::exp(std::log(lo) + std::clamp(s, 0.05, 0.95) * (std::log(hi) - std::log(lo)));
+    } else {
+      mid = std::sqrt(lo * hi);
+    }
+    const double cm = count(mid);
+    if (std::fabs(cm - target) <= 1e-9 * target) return {mid, cm};
+    if (cm < target) lo = mid, clo = cm;
+    else hi = mid, chi = cm;
+    if (hi / lo - 1 < 1e-14) break;
+  }
+  return std::fabs(clo - target) < std::fabs(chi - target) ? ScaleSolution{lo, clo} : ScaleSolution{hi, chi};
+}
+
+std::vector<Sym2> apply_scale(const std::vector<Eigen2>& g, double scale, double hmin, double hmax) {
+  const double lmin = 1 / (hmax * hmax), lmax = 1 / (hmin * hmin);
+  std::vector<Sym2> metric(g.size());
+  for (std::size_t v = 0; v < g.size(); ++v)
+    metric[v] = from_eigen(std::clamp(scale * g[v].l1, lmin, lmax), std::clamp(scale * g[v].l2, lmin, lmax), g[v].cs,
+                           g[v].sn);
+  return metric;
+}
+
 }  // namespace
 
 MetricFieldResult build_metric_field(const TriangleMesh& mesh, const DerivativeField& derivatives,
@@ -156,74 +217,23 @@ MetricFieldResult build_metric_field(const TriangleMesh& mesh, const DerivativeF
       throw std::invalid_argument(fmt::format("vertex {}: {}", v, err.what()));
     }
   }
-  const double lmin = 1 / (options.hmax * options.hmax), lmax = 1 / (options.hmin * options.hmin);
-
-  // sqrt(det h) per vertex and the predicted count for a given scale C.
-  std::vector<double> root(n);
-  std::vector<double> vertex_weight(n, 0.0);  // integral of the P1 hat function
-  for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
-    const double a = mesh.area(t) / 3;
-    for (int k : mesh.triangles[t]) vertex_weight[k] += a;
-  }
-  auto clampl = [&](double l) { return std::clamp(l, lmin, lmax); };
-  auto count = [&](double scale) {
-    double sum = 0;
-    for (std::size_t v = 0; v < n; ++v) sum += vertex_weight[v] * std::sqrt(clampl(scale * g[v].l1) * clampl(scale * g[v].l2));
-    return 4 / std::sqrt(3.0) * sum;
-  };
-
-  // Solve count(C) = target. Without clamps count is linear in C; with them it is
-  // continuous and non-decreasing: bracket in log C, then safeguarded secant in log-log.
-  const double target = options.target_triangles;
-  double unclamped = 0;
-  for (std::size_t v = 0; v < n; ++v) unclamped += vertex_weight[v] * std::sqrt(g[v].l1 * g[v].l2);
-  unclamped *= 4 / std::sqrt(3.0);
-  double scale = unclamped > 0 ? target / unclamped : 1.0;
-  if (!std::isfinite(scale) || scale <= 0) scale = 1.0;
-  const double cmin = count(0.0);  // everything at hmax: lower bound
-  const double cmax = count(1e300);
-  double achieved;
-  if (target <= cmin) {
-    scale = 0;
-    achieved = cmin;
-  } else if (target >= cmax) {
-    scale = 1e300;
-    achieved = cmax;
-  } else {
-    double lo = scale, hi = scale;
-    double clo = count(lo), chi = clo;
-    while (clo > target) lo /= 2, clo = count(lo);
-    while (chi < target) hi *= 2, chi = count(hi);
-    for (int it = 0; it < 200; ++it) {
-      // secant in (log C, log count), kept inside the bracket, bisection as fallback
-      double mid;
-      if (chi > clo) {
-        const double s = (std::log(target) - std::log(clo)) / (std::log(chi) - std::log(clo));
-        mid = std::exp(std::log(lo) + std::clamp(s, 0.05, 0.95) * (std::log(hi) - std::log(lo)));
-      } else {
-        mid = std::sqrt(lo * hi);
-      }
-      const double cm = count(mid);
-      if (std::fabs(cm - target) <= 1e-9 * target) {
-        lo = hi = mid;
-        clo = chi = cm;
-        break;
-      }
-      if (cm < target) lo = mid, clo = cm;
-      else hi = mid, chi = cm;
-      if (hi / lo - 1 < 1e-14) break;
-    }
-    scale = std::fabs(clo - target) < std::fabs(chi - target) ? lo : hi;
-    achieved = count(scale);
-  }
-
+  const ScaleSolution sol = solve_scale(mesh, g, options.target_triangles, options.hmin, options.hmax);
   MetricFieldResult result;
-  result.metric.resize(n);
-  for (std::size_t v = 0; v < n; ++v)
-    result.metric[v] = from_eigen(clampl(scale * g[v].l1), clampl(scale * g[v].l2), g[v].cs, g[v].sn);
-  result.scale = scale;
-  result.predicted_triangles = achieved;
+  result.metric = apply_scale(g, sol.scale, options.hmin, options.hmax);
+  result.scale = sol.scale;
+  result.predicted_triangles = sol.count;
   return result;
+}
+
+double rescale_to_target(const TriangleMesh& mesh, std::vector<Sym2>& metric, double target, double hmin,
+                         double hmax) {
+  if (metric.size() != mesh.num_vertices()) throw std::invalid_argument("metric size differs from vertex count");
+  if (!(target > 0) || !(hmin > 0) || !(hmax > hmin)) throw std::invalid_argument("rescale_to_target: bad target or bounds");
+  std::vector<Eigen2> g(metric.size());
+  for (std::size_t v = 0; v < metric.size(); ++v) g[v] = eigen(metric[v]);
+  const ScaleSolution sol = solve_scale(mesh, g, target, hmin, hmax);
+  metric = apply_scale(g, sol.scale, hmin, hmax);
+  return sol.scale;
 }
 
 }  // namespace anisometric

@@ -51,7 +51,13 @@ struct MetricOptions {
 struct MetricFieldResult {
   std::vector<Sym2> metric;     // per vertex
   double scale = 1;             // the global constant C
-  double predicted_triangles = 0;  // (4/sqrt 3) * integral of sqrt(det h) after clamps
+  double predicted_triangles = 0;  // Multiply a metric field by the constant that brings its predicted triangle count to
+// `target`, with eigenvalues clamped to [1/hmax^2, 1/hmin^2] (the same solver as
+// build_metric_field). Returns the factor applied.
+double rescale_to_target(const TriangleMesh& mesh, std::vector<Sym2>& metric, double target, double hmin,
+                         double hmax);
+
+// (4/sqrt 3) * integral of sqrt(det h) after clamps
 };
 
 // Metric at every vertex of `mesh`, scaled so that the predicted triangle count
@@ -60,6 +66,12 @@ struct MetricFieldResult {
 // eigenvalues in [1/hmax^2, 1/hmin^2].
 MetricFieldResult build_metric_field(const TriangleMesh& mesh, const DerivativeField& derivatives,
                                      const MetricOptions& options);
+
+// Multiply a metric field by the constant that brings its predicted triangle count to
+// `target`, with eigenvalues clamped to [1/hmax^2, 1/hmin^2] (the same solver as
+// build_metric_field). Returns the factor applied.
+double rescale_to_target(const TriangleMesh& mesh, std::vector<Sym2>& metric, double target, double hmin,
+                         double hmax);
 
 // (4/sqrt 3) * integral of sqrt(det h) over the mesh, with sqrt(det h) interpolated linearly
 // between the vertices (the mean of the three vertex values times |T|).

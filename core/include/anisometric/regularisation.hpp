@@ -1,0 +1,54 @@
+#pragma once
+// Metrics that meshers can realise (thesis Part III, chapter "Are riemannian metrics
+// equivalent to simplicial meshes?"): graded metrics, log-Lipschitz in their own distance
+// (eq. eqLipMult: d_x(H(z), H(z')) <= d_H(z, z')), and quasi-acute metrics, which in addition
+// have a Lipschitz size tensor (eq. eqLipAdd: ||H(z)^(-1/2) - H(z')^(-1/2)|| <= |z - z'|).
+// The discrete operators below enforce these bounds on the edges of a mesh carrying the
+// metric at its vertices, with a strength parameter (remark remHomog: lambda^2 H in H_g iff
+// d_x <= lambda d_H), and only ever refine: the output is >= the input in the Loewner order.
+#include <span>
+#include <vector>
+
+#include "anisometric/mesh.hpp"
+#include "anisometric/sym2.hpp"
+
+namespace anisometric {
+
+struct RegularisationReport {
+  int sweeps = 0;             // passes over the work list until the fixed point
+  std::size_t updates = 0;    // vertex metrics that were refined
+  bool converged = true;
+};
+
+// Grading: for every edge ij, d_x(H_i, H_j) <= grading * max(l_i, l_j), with l_i the edge's
+// length in H_i. Enforced by H_j <- H_j cap exp(-2 grading l_i) H_i (the constraint
+// exp(-2t) H_i <= H_j is half of d_x <= t), propagated with a work list to the fixed point.
+RegularisationReport grade_metric(const TriangleMesh& mesh, const EdgeTable& edges, std::vector<Sym2>& metric,
+                                  double grading, int max_sweeps = 200);
+
+// Quasi-acute size bound: for every edge ij, ||H_i^(-1/2) - H_j^(-1/2)|| <= lipschitz |z_i - z_j|.
+// Enforced by H_j <- H_j cap (H_i^(-1/2) + lipschitz |e| Id)^(-2), to the fixed point.
+RegularisationReport bound_size_variation(const TriangleMesh& mesh, const EdgeTable& edges,
+                                          std::vector<Sym2>& metric, double lipschitz, int max_sweeps = 200);
+
+// The largest violation ratio of each bound over the edges (<= 1 + tol when satisfied):
+// max_ij d_x(H_i, H_j) / (grading max(l_i, l_j)) and max_ij d_+(H_i, H_j) / (lipschitz |e|).
+double grading_violation(const TriangleMesh& mesh, const EdgeTable& edges, std::span<const Sym2> metric,
+                         double grading);
+double size_variation_violation(const TriangleMesh& mesh, const EdgeTable& edges, std::span<const Sym2> metric,
+                                double lipschitz);
+
+struct RegularisationOptions {
+  double grading = 0;    // 0: off; else the grading strength (lambda of remark remHomog)
+  double lipschitz = 0;  // 0: off; else the Lipschitz constant of H^(-1/2)
+  double target_triangles = 0;  // > 0: rescale to this count after regularising
+  double hmin = 1e-6, hmax = 1;
+  int rounds = 8;        // regularise-then-rescale rounds until the scale factor settles
+};
+
+// Regularise then rescale, repeated until the rescaling factor is within 1e-3 of 1 (or
+// `rounds`): the result meets the target count and the bounds (up to that last factor).
+RegularisationReport regularise_metric(const TriangleMesh& mesh, std::vector<Sym2>& metric,
+                                       const RegularisationOptions& options);
+
+}  // namespace anisometric
