@@ -1,0 +1,220 @@
+// Derivative recovery and expression evaluation: convergence orders, accuracy, throughput.
+//   bench_recovery [max_cells_per_side=256]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "../../tests/core/recovery_meshes.hpp"
+#include "anisometric/expression.hpp"
+#include "anisometric/jet.hpp"
+#include "anisometric/recovery.hpp"
+
+using namespace anisometric;
+
+namespace {
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+auto smooth = [](auto x, auto y) {
+  using std::cos;
+  using std::exp;
+  using std::sin;
+  return exp(0.7 * x - 0.4 * y) * sin(1.3 * x + 2.0 * y + 0.5) + cos(1.5 * x * y);
+};
+auto reference = [](auto x, auto y) {
+  using std::sin;
+  using std::tanh;
+  return tanh((2.0 * x - sin(5.0 * y)) / 0.1) + x * x * x + x * y * y;
+};
+
+struct Errors {
+  double interior = 0, boundary = 0;
+};
+
+// max |recovered - exact| / max |exact| (component-wise), interior and boundary vertices.
+Errors compare(const DerivativeField& rec, const DerivativeField& ex, const EdgeTable& edges) {
+  double scale = 0;
+  for (double v : ex.values) scale = std::fmax(scale, std::fabs(v));
+  Errors e;
+  for (std::size_t v = 0; v < ex.size(); ++v)
+    for (int i = 0; i <= ex.order; ++i) {
+      const double d = std::fabs(rec.at(v)[i] - ex.at(v)[i]) / scale;
+      (edges.vertex_on_boundary[v] ? e.boundary : e.interior) = std::fmax(edges.vertex_on_boundary[v] ? e.boundary : e.interior, d);
+    }
+  return e;
+}
+
+struct Case {
+  const char* name;
+  bool p2;
+  int order;
+  int extra;
+};
+
+template <class F>
+void convergence(const char* fname, F f, int max_n) {
+  const AnalyticFunction<F> fun(f);
+  const Case cases[] = {{"P1 Hessian, quadratic fit (q=2)", false, 2, 0}, {"P1 Hessian, cubic fit (q=3, default)", false, 2, 1},
+                        {"P2 Hessian, cubic fit (q=3, default)", true, 2, 1}, {"P2 d3f, cubic fit (q=3)", true, 3, 0},
+                        {"P2 d3f, quartic fit (q=4, default)", true, 3, 1}, {"P1 d3f, quartic fit (q=4, default)", false, 3, 1}};
+  std::printf("\n== convergence on [-1,1]^2, perturbed unstructured meshes (amplitude 0.25 h, random diagonals), f = %s\n", fname);
+  std::printf("   error = max |rec - exact| / max |exact| over components; order = log2(e(h)/e(h/2))\n");
+  for (const Case& c : cases) {
+    std::printf("-- %s\n   %6s %10s %11s %6s %11s %6s\n", c.name, "n", "vertices", "interior", "order", "boundary", "order");
+    Errors prev;
+    for (int n = 8; n <= max_n; n *= 2) {
+      const TriangleMesh mesh = testing::perturbed_rectangle(-1, 1, -1, 1, n, n, 0.25, 1234u + n);
+      const EdgeTable edges = build_edges(mesh);
+      std::vector<double> vv(mesh.num_vertices()), ev(edges.edges.size());
+      for (std::size_t v = 0; v < vv.size(); ++v) vv[v] = fun.value(mesh.vertices[v].x, mesh.vertices[v].y);
+      for (std::size_t e = 0; e < ev.size(); ++e) {
+        const Vec2 a = mesh.vertices[edges.edges[e][0]], b = mesh.vertices[edges.edges[e][1]];
+        ev[e] = fun.value(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
+      }
+      RecoveryOptions opt;
+      opt.extra_degree = c.extra;
+      const DerivativeField rec = c.p2 ? recover_derivatives_p2(mesh, edges, vv, ev, c.order, opt)
+                                       : recover_derivatives_p1(mesh, vv, c.order, opt);
+      const Errors e = compare(rec, sample_derivatives(mesh, fun, c.order), edges);
+      if (n == 8)
+        std::printf("   %6d %10zu %11.3e %6s %11.3e %6s\n", n, mesh.num_vertices(), e.interior, "", e.boundary, "");
+      else
+        std::printf("   %6d %10zu %11.3e %6.2f %11.3e %6.2f\n", n, mesh.num_vertices(), e.interior,
+                    std::log2(prev.interior / e.interior), e.boundary, std::log2(prev.boundary / e.boundary));
+      prev = e;
+    }
+  }
+}
+
+void throughput(int n) {
+  const AnalyticFunction fun(reference);
+  const TriangleMesh mesh = testing::perturbed_rectangle(-1, 1, -1, 1, n, n, 0.25, 77u);
+  const EdgeTable edges = build_edges(mesh);
+  std::vector<double> vv(mesh.num_vertices()), ev(edges.edges.size());
+  for (std::size_t v = 0; v < vv.size(); ++v) vv[v] = fun.value(mesh.vertices[v].x, mesh.vertices[v].y);
+  for (std::size_t e = 0; e < ev.size(); ++e) {
+    const Vec2 a = mesh.vertices[edges.edges[e][0]], b = mesh.vertices[edges.edges[e][1]];
+    ev[e] = fun.value(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
+  }
+  std::printf("\n== throughput, single thread, %zu vertices (%dx%d perturbed mesh)\n", mesh.num_vertices(), n, n);
+  auto run = [&](const char* name, auto&& job) {
+    job();  // warm-up
+    int reps = 0;
+    const double t0 = now();
+    double t1 = t0;
+    do {
+      job();
+      ++reps;
+      t1 = now();
+    } while (t1 - t0 < 1.0);
+    std::printf("   %-44s %12.0f vertices/s\n", name, reps * double(mesh.num_vertices()) / (t1 - t0));
+  };
+  RecoveryOptions q2;
+  q2.extra_degree = 0;
+  RecoveryReport rep;
+  run("P1 Hessian, q=3 (default)", [&] { return recover_derivatives_p1(mesh, vv, 2, {}, &rep); });
+  run("P1 Hessian, q=2", [&] { return recover_derivatives_p1(mesh, vv, 2, q2); });
+  run("P1 d3f, q=4 (default)", [&] { return recover_derivatives_p1(mesh, vv, 3); });
+  run("P2 Hessian, q=3 (default)", [&] { return recover_derivatives_p2(mesh, edges, vv, ev, 2); });
+  run("P2 d3f, q=4 (default)", [&] { return recover_derivatives_p2(mesh, edges, vv, ev, 3); });
+  run("P2 d3f, q=3", [&] { return recover_derivatives_p2(mesh, edges, vv, ev, 3, q2); });
+  run("sample_derivatives, AnalyticFunction, order 3", [&] { return sample_derivatives(mesh, fun, 3); });
+  const auto parsed = parse_expression("tanh((2*x - sin(5*y))/0.1) + x^3 + x*y^2");
+  run("sample_derivatives, parsed expression, ord 3", [&] { return sample_derivatives(mesh, *parsed, 3); });
+  std::printf("   P1 Hessian patches by ring:");
+  for (std::size_t k = 1; k < rep.rings.size(); ++k)
+    if (rep.rings[k]) std::printf(" %zu-ring %zu", k, rep.rings[k]);
+  std::printf("; degenerate %zu\n", rep.degenerate);
+}
+
+void expression_speed() {
+  const auto parsed = parse_expression("tanh((2*x - sin(5*y))/0.1) + x^3 + x*y^2");
+  const AnalyticFunction native(reference);
+  std::printf("\n== evaluations/s of the reference function tanh((2x - sin 5y)/0.1) + x^3 + x y^2\n");
+  for (int order : {0, 2, 3}) {
+    for (int which = 0; which < 2; ++which) {
+      const SmoothFunction& f = which ? static_cast<const SmoothFunction&>(native) : *parsed;
+      const int n = 2000000;
+      double sink = 0;
+      const double t0 = now();
+      for (int i = 0; i < n; ++i) {
+        const double x = -1 + 2.0 * (i % 1000) / 999, y = -1 + 2.0 * (i / 1000 % 1000) / 999;
+        const Taylor3 t = f.taylor(x, y, order);
+        sink += t.f + t.d2[0] + t.d3[3];
+      }
+      const double dt = now() - t0;
+      std::printf("   %-28s order %d: %10.3e evaluations/s (checksum %.3g)\n", which ? "C++ AnalyticFunction" : "parsed expression",
+                  order, n / dt, sink);
+    }
+  }
+}
+
+// Accuracy of the parsed expression's derivatives against closed forms in long double.
+void expression_accuracy() {
+  std::printf("\n== parsed-expression derivatives vs closed form (long double), 201x201 grid on [-1,1]^2\n");
+  std::printf("   error = max over grid |d - exact| / max over grid |exact|, per derivative order\n");
+  {
+    const auto f = parse_expression("exp(x)*sin(y)");
+    double err[4] = {0, 0, 0, 0}, sc[4] = {0, 0, 0, 0};
+    for (int i = 0; i <= 200; ++i)
+      for (int j = 0; j <= 200; ++j) {
+        const long double x = -1 + i / 100.0L, y = -1 + j / 100.0L;
+        const Taylor3 t = f->taylor(double(x), double(y), 3);
+        const long double X = double(x), Y = double(y);
+        const long double e = expl(X), s = sinl(Y), c = cosl(Y);
+        const long double ex[4][4] = {{e * s}, {e * s, e * c}, {e * s, e * c, -e * s}, {e * s, e * c, -e * s, -e * c}};
+        const double got[4][4] = {{t.f}, {t.d1[0], t.d1[1]}, {t.d2[0], t.d2[1], t.d2[2]}, {t.d3[0], t.d3[1], t.d3[2], t.d3[3]}};
+        for (int m = 0; m <= 3; ++m)
+          for (int k = 0; k <= m; ++k) {
+            err[m] = std::fmax(err[m], double(fabsl(got[m][k] - ex[m][k])));
+            sc[m] = std::fmax(sc[m], double(fabsl(ex[m][k])));
+          }
+      }
+    std::printf("   smooth exp(x) sin(y):    order0 %.2e  order1 %.2e  order2 %.2e  order3 %.2e\n", err[0] / sc[0],
+                err[1] / sc[1], err[2] / sc[2], err[3] / sc[3]);
+  }
+  {
+    const auto f = parse_expression("tanh((2*x - sin(5*y))/0.1) + x^3 + x*y^2");
+    double err[4] = {0, 0, 0, 0}, sc[4] = {0, 0, 0, 0};
+    for (int i = 0; i <= 200; ++i)
+      for (int j = 0; j <= 200; ++j) {
+        const double xd = -1 + i / 100.0, yd = -1 + j / 100.0;
+        const Taylor3 t = f->taylor(xd, yd, 3);
+        const long double x = xd, y = yd;
+        const long double u = (2 * x - sinl(5 * y)) / 0.1L, T = tanhl(u), T1 = 1 - T * T, T2 = -2 * T * T1,
+                          T3 = (6 * T * T - 2) * T1;
+        const long double ux = 20, uy = -50 * cosl(5 * y), uyy = 250 * sinl(5 * y), uyyy = 1250 * cosl(5 * y);
+        const long double ex[4][4] = {{T + x * x * x + x * y * y},
+                                      {T1 * ux + 3 * x * x + y * y, T1 * uy + 2 * x * y},
+                                      {T2 * ux * ux + 6 * x, T2 * ux * uy + 2 * y, T2 * uy * uy + T1 * uyy + 2 * x},
+                                      {T3 * ux * ux * ux + 6, T3 * ux * ux * uy, T3 * ux * uy * uy + T2 * ux * uyy + 2,
+                                       T3 * uy * uy * uy + 3 * T2 * uy * uyy + T1 * uyyy}};
+        const double got[4][4] = {{t.f}, {t.d1[0], t.d1[1]}, {t.d2[0], t.d2[1], t.d2[2]}, {t.d3[0], t.d3[1], t.d3[2], t.d3[3]}};
+        for (int m = 0; m <= 3; ++m)
+          for (int k = 0; k <= m; ++k) {
+            err[m] = std::fmax(err[m], double(fabsl(got[m][k] - ex[m][k])));
+            sc[m] = std::fmax(sc[m], double(fabsl(ex[m][k])));
+          }
+      }
+    std::printf("   steep reference:         order0 %.2e  order1 %.2e  order2 %.2e  order3 %.2e\n", err[0] / sc[0],
+                err[1] / sc[1], err[2] / sc[2], err[3] / sc[3]);
+    std::printf("   (the closed form's own long-double rounding of sin(5y) near the layer, |u| ~ 20/h, limits order 3 at ~1e-15)\n");
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int max_n = argc > 1 ? std::atoi(argv[1]) : 256;
+  expression_accuracy();
+  expression_speed();
+  throughput(max_n);
+  convergence("exp(0.7x - 0.4y) sin(1.3x + 2y + 0.5) + cos(1.5xy)", smooth, max_n);
+  convergence("tanh((2x - sin 5y)/0.1) + x^3 + x y^2 (steep reference)", reference, max_n);
+  return 0;
+}

@@ -1,0 +1,72 @@
+#pragma once
+// Derivatives d^m f at the vertices of a mesh, whatever the source (issue 3):
+//  - sample_derivatives: a SmoothFunction known in closed form (AnalyticFunction, parsed
+//    expression): exact to rounding;
+//  - recover_derivatives_p1 / _p2: discrete data of a P1 or P2 field on an unstructured
+//    triangle mesh (what a PDE solver gives).
+// All return a DerivativeField, the only thing metric code sees (item 4).
+//
+// Recovery method (local weighted least-squares polynomial fits on vertex patches):
+//  1. The patch of a vertex v is its k-ring of vertices (k = 1, 2, ...), plus, for P2 data,
+//     the midpoint nodes of every edge with both ends in the ring.
+//  2. The offsets d_i = z_i - v are whitened, zeta_i = A d_i with A = C^(-1/2) and
+//     C = mean(d_i d_i^T): the fit is then invariant under affine maps (a patch of long
+//     thin triangles is as well conditioned as an isotropic one) and scale-free.
+//  3. A polynomial of degree q = order + extra_degree (default: one degree above the
+//     derivative order, so the m-th derivatives converge like h^2 instead of h) is fitted
+//     by column-pivoted Householder QR to the values, with weights 1/(1 + |zeta|^2/2)
+//     that favour the nearest nodes.
+//  4. The patch grows (next ring) until it holds at least points_ratio * dim(P_q) nodes
+//     (boundary_points_ratio, larger, at boundary vertices whose patches are one-sided) and
+//     the QR passes a rank test |R_jj| >= rank_tolerance |R_00|. If no patch up to
+//     max_rings passes, the fit degree drops to q = order; if that fails too (collinear
+//     or too few nodes) the basic least-squares solution of the rank-deficient system is
+//     used, which sets undetermined derivatives to 0: finite, never NaN.
+//  5. The m-th derivatives of the fitted polynomial at v are pulled back by A
+//     (d^m f = d^m g o A, a tensor congruence).
+// Polynomials of degree <= q are reproduced exactly (up to rounding) on any patch that
+// passes the rank test, interior or boundary.
+#include <array>
+#include <cstddef>
+#include <span>
+
+#include "anisometric/derivative_field.hpp"
+#include "anisometric/mesh.hpp"
+#include "anisometric/smooth_function.hpp"
+
+namespace anisometric {
+
+struct RecoveryOptions {
+  int extra_degree = 1;              // fit degree = order + extra_degree (0 or 1)
+  int max_rings = 5;                 // largest patch tried
+  double points_ratio = 1.5;         // interior: nodes >= ratio * number of coefficients
+  double boundary_points_ratio = 2;  // boundary vertices: larger patches
+  double rank_tolerance = 1e-6;      // relative pivot threshold of the whitened QR
+  bool weighted = true;              // weights 1/(1 + |zeta|^2/2), else uniform
+};
+
+// Diagnostics of one recovery (optional output).
+struct RecoveryReport {
+  std::size_t vertices = 0;
+  std::size_t boundary_vertices = 0;
+  std::array<std::size_t, 9> rings{};  // rings[k]: patches that used the k-ring
+  std::size_t reduced_degree = 0;      // fits that fell back to degree = order
+  std::size_t degenerate = 0;          // rank-deficient patches (some derivatives set to 0)
+};
+
+// d^m f at the vertices (m = order, 2 or 3) from a closed-form function. Throws
+// std::domain_error naming the vertex if a value is not finite.
+DerivativeField sample_derivatives(const TriangleMesh& mesh, const SmoothFunction& f, int order);
+
+// From nodal values of a P1 field. order 2 (Hessian) or 3 (third derivatives, by a fit of
+// degree 3 or 4 on larger patches).
+DerivativeField recover_derivatives_p1(const TriangleMesh& mesh, std::span<const double> vertex_values, int order = 2,
+                                       const RecoveryOptions& options = {}, RecoveryReport* report = nullptr);
+
+// From the nodes of a P2 field: vertex values and values at the midpoints of edges.edges.
+DerivativeField recover_derivatives_p2(const TriangleMesh& mesh, const EdgeTable& edges,
+                                       std::span<const double> vertex_values, std::span<const double> edge_values,
+                                       int order, const RecoveryOptions& options = {},
+                                       RecoveryReport* report = nullptr);
+
+}  // namespace anisometric
