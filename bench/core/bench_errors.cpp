@@ -1,13 +1,15 @@
 // Timing and quadrature accuracy of the interpolation-error measures.
 //   bench_errors              timings of interpolation_errors() (4 errors, p = 2, s = 4) at
-//                             ~2k / 20k / 200k triangles, for a sharp-layer function and a
-//                             cheap polynomial (the latter measures the library's own cost)
+//                             ~2k / 20k / 200k triangles, for the sharp-layer function coded
+//                             by hand, a cheap polynomial (the library's own cost) and the
+//                             same layer function from parse_expression
 //   bench_errors --accuracy   relative change of the four errors with the subdivision s
-#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 #include <cstring>
 
+#include "anisometric/expression.hpp"
 #include "anisometric/interpolation_error.hpp"
 
 using namespace anisometric;
@@ -39,9 +41,7 @@ class Cubic final : public SmoothFunction {
   }
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+double cpu_since(std::clock_t c0) { return static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC; }
 
 }  // namespace
 
@@ -68,23 +68,44 @@ int main(int argc, char** argv) {
     return 0;
   }
   const Cubic cubic;
-  std::printf("interpolation_errors (L2/H1 x P1/P2, p = 2, s = 4, degree 6: 192 points per triangle)\n");
-  std::printf("%10s %12s %12s %16s\n", "triangles", "layer [s]", "cubic [s]", "layer ns/point");
+  std::printf("interpolation_errors (L2/H1 x P1/P2, p = 2, s = 4, degree 6: 192 points per triangle)\n"
+              "CPU seconds (std::clock, min over repetitions); 'edges' = build_edges, 'interp' = P2 interpolant,\n"
+              "'errors' = fe_errors for the 4 errors, 'total' = interpolation_errors() (all of it)\n");
+  const auto parsed = parse_expression("tanh((2*x - sin(5*y))/0.1) + x^3 + x*y^2");
+  std::printf("%10s %9s %9s %9s %9s %14s %12s %13s\n", "triangles", "edges", "interp", "errors", "total", "errors ns/pt",
+              "cubic total", "parsed total");
   for (int n : {32, 100, 316}) {
     const TriangleMesh mesh = structured_rectangle(-1, 1, -1, 1, n, n);
-    double tl = 1e300, tc = 1e300;
-    const int reps = n < 300 ? 5 : 2;
+    double te = 1e300, ti = 1e300, tf = 1e300, tl = 1e300, tc = 1e300, tp = 1e300;
+    const int reps = n < 300 ? 5 : 3;
     for (int r = 0; r < reps; ++r) {
-      auto t0 = std::chrono::steady_clock::now();
+      std::clock_t c0 = std::clock();
+      const EdgeTable edges = build_edges(mesh);
+      te = std::fmin(te, cpu_since(c0));
+      c0 = std::clock();
+      const FeFunction p2 = interpolate(mesh, edges, layer, 2);
+      ti = std::fmin(ti, cpu_since(c0));
+      const FeFunction p1{1, p2.vertex_values, {}};
+      const ErrorRequest req[4] = {{&p1, ErrorNorm::Lp}, {&p1, ErrorNorm::W1p}, {&p2, ErrorNorm::Lp}, {&p2, ErrorNorm::W1p}};
+      c0 = std::clock();
+      const auto errs = fe_errors(mesh, edges, req, layer, 2.0);
+      tf = std::fmin(tf, cpu_since(c0));
+      c0 = std::clock();
       const InterpolationErrors e = interpolation_errors(mesh, layer);
-      tl = std::fmin(tl, seconds_since(t0));
-      t0 = std::chrono::steady_clock::now();
+      tl = std::fmin(tl, cpu_since(c0));
+      c0 = std::clock();
       const InterpolationErrors c = interpolation_errors(mesh, cubic);
-      tc = std::fmin(tc, seconds_since(t0));
-      if (!(e.L2_P1 > 0) || !(c.L2_P1 > 0)) return 1;  // keep the results alive
+      tc = std::fmin(tc, cpu_since(c0));
+      if (r < 2) {
+        c0 = std::clock();
+        const InterpolationErrors pe = interpolation_errors(mesh, *parsed);
+        tp = std::fmin(tp, cpu_since(c0));
+        if (std::fabs(pe.H1_P2 / e.H1_P2 - 1) > 1e-10) return 1;
+      }
+      if (!(e.L2_P1 > 0) || !(c.L2_P1 > 0) || errs[0].total != e.L2_P1) return 1;  // keep the results alive
     }
-    std::printf("%10zu %12.4f %12.4f %16.1f\n", mesh.num_triangles(), tl, tc,
-                1e9 * tl / (192.0 * mesh.num_triangles()));
+    std::printf("%10zu %9.4f %9.4f %9.4f %9.4f %14.1f %12.4f %13.4f\n", mesh.num_triangles(), te, ti, tf, tl,
+                1e9 * tf / (192.0 * mesh.num_triangles()), tc, tp);
   }
   return 0;
 }

@@ -34,38 +34,133 @@
 namespace anisometric {
 namespace {
 
-// Reference-element tables at the composite points: P2 basis (vertex k, then the edge
-// opposite vertex k) and its reference gradients; P1 is (l0, l1, l2) = (1 - xi - eta, xi, eta).
+// Reference-element tables at the composite points, structure-of-arrays: weights, the P2
+// basis (vertex k, then the edge opposite vertex k) and its reference gradients; P1 is
+// (l0, l1, l2) = (1 - xi - eta, xi, eta).
 struct RefTables {
-  std::vector<QuadraturePoint> pts;
-  std::vector<std::array<double, 6>> phi, dxi, deta;
+  std::size_t n = 0;
+  std::vector<double> xi, eta, w;
+  std::array<std::vector<double>, 6> phi, dxi, deta;
 };
 
 RefTables make_tables(const QuadratureOptions& q, bool with_nodes) {
-  RefTables r;
-  r.pts = composite_rule(q.subdivisions, q.degree);
+  std::vector<QuadraturePoint> pts = composite_rule(q.subdivisions, q.degree);
   if (with_nodes) {
     const auto nodes = composite_nodes(q.subdivisions);
-    r.pts.insert(r.pts.end(), nodes.begin(), nodes.end());
+    pts.insert(pts.end(), nodes.begin(), nodes.end());
   }
-  const std::size_t n = r.pts.size();
-  r.phi.resize(n);
-  r.dxi.resize(n);
-  r.deta.resize(n);
+  RefTables r;
+  r.n = pts.size();
+  r.xi.resize(r.n);
+  r.eta.resize(r.n);
+  r.w.resize(r.n);
+  for (int k = 0; k < 6; ++k) {
+    r.phi[k].resize(r.n);
+    r.dxi[k].resize(r.n);
+    r.deta[k].resize(r.n);
+  }
   static constexpr double gl[3][2] = {{-1, -1}, {1, 0}, {0, 1}};  // grad of l_k in (xi, eta)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double l[3] = {1 - r.pts[i].xi - r.pts[i].eta, r.pts[i].xi, r.pts[i].eta};
+  for (std::size_t i = 0; i < r.n; ++i) {
+    r.xi[i] = pts[i].xi;
+    r.eta[i] = pts[i].eta;
+    r.w[i] = pts[i].w;
+    const double l[3] = {1 - pts[i].xi - pts[i].eta, pts[i].xi, pts[i].eta};
     for (int k = 0; k < 3; ++k) {
       const int a = (k + 1) % 3, b = (k + 2) % 3;
-      r.phi[i][k] = l[k] * (2 * l[k] - 1);
-      r.dxi[i][k] = (4 * l[k] - 1) * gl[k][0];
-      r.deta[i][k] = (4 * l[k] - 1) * gl[k][1];
-      r.phi[i][3 + k] = 4 * l[a] * l[b];
-      r.dxi[i][3 + k] = 4 * (l[b] * gl[a][0] + l[a] * gl[b][0]);
-      r.deta[i][3 + k] = 4 * (l[b] * gl[a][1] + l[a] * gl[b][1]);
+      r.phi[k][i] = l[k] * (2 * l[k] - 1);
+      r.dxi[k][i] = (4 * l[k] - 1) * gl[k][0];
+      r.deta[k][i] = (4 * l[k] - 1) * gl[k][1];
+      r.phi[3 + k][i] = 4 * l[a] * l[b];
+      r.dxi[3 + k][i] = 4 * (l[b] * gl[a][0] + l[a] * gl[b][0]);
+      r.deta[3 + k][i] = 4 * (l[b] * gl[a][1] + l[a] * gl[b][1]);
     }
   }
   return r;
+}
+
+// Values of the exact function at the points of one triangle.
+struct PointValues {
+  std::vector<double> f, fx, fy;
+};
+
+// Geometry of one triangle: x = p0 + J (xi, eta); grad_x = J^{-T} grad_(xi,eta).
+struct Jacobian {
+  double j00, j01, j10, j11, inv;
+};
+
+// Exponent modes: 1 (p = 1), 2 (p = 2), 0 (other finite p), 3 (p = infinity).
+template <int Mode>
+inline double pow_abs(double a, double p) {
+  if constexpr (Mode == 2) return a * a;
+  else if constexpr (Mode == 0) return std::pow(a, p);
+  else return a;
+}
+template <int Mode>
+inline double pow_sq(double s, double p) {
+  if constexpr (Mode == 2) return s;
+  else if constexpr (Mode == 0) return std::pow(s, 0.5 * p);
+  else return std::sqrt(s);
+}
+
+// sum_q w_q |e(x_q)|^p (or max_q |e(x_q)| for Mode 3) on one triangle, e = u - u_h or
+// grad(u - u_h); c = the local FE coefficients (3 for P1, 6 for P2).
+template <int Degree, bool Grad, int Mode>
+double triangle_sum(const RefTables& ref, const PointValues& u, const double* c, const Jacobian& J, double p) {
+  double acc = 0;
+  const std::size_t n = ref.n;
+  if constexpr (!Grad) {
+    for (std::size_t i = 0; i < n; ++i) {
+      double v;
+      if constexpr (Degree == 2)
+        v = c[0] * ref.phi[0][i] + c[1] * ref.phi[1][i] + c[2] * ref.phi[2][i] + c[3] * ref.phi[3][i] +
+            c[4] * ref.phi[4][i] + c[5] * ref.phi[5][i];
+      else
+        v = c[0] + (c[1] - c[0]) * ref.xi[i] + (c[2] - c[0]) * ref.eta[i];
+      const double g = pow_abs<Mode>(std::fabs(u.f[i] - v), p);
+      if constexpr (Mode == 3) acc = std::max(acc, g);
+      else acc += ref.w[i] * g;
+    }
+  } else {
+    // P1: constant gradient
+    double gx0 = 0, gy0 = 0;
+    if constexpr (Degree == 1) {
+      const double gxi = c[1] - c[0], geta = c[2] - c[0];
+      gx0 = (J.j11 * gxi - J.j10 * geta) * J.inv;
+      gy0 = (J.j00 * geta - J.j01 * gxi) * J.inv;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      double gx = gx0, gy = gy0;
+      if constexpr (Degree == 2) {
+        const double gxi = c[0] * ref.dxi[0][i] + c[1] * ref.dxi[1][i] + c[2] * ref.dxi[2][i] +
+                           c[3] * ref.dxi[3][i] + c[4] * ref.dxi[4][i] + c[5] * ref.dxi[5][i];
+        const double geta = c[0] * ref.deta[0][i] + c[1] * ref.deta[1][i] + c[2] * ref.deta[2][i] +
+                            c[3] * ref.deta[3][i] + c[4] * ref.deta[4][i] + c[5] * ref.deta[5][i];
+        gx = (J.j11 * gxi - J.j10 * geta) * J.inv;
+        gy = (J.j00 * geta - J.j01 * gxi) * J.inv;
+      }
+      const double ex = u.fx[i] - gx, ey = u.fy[i] - gy;
+      const double g = pow_sq<Mode>(ex * ex + ey * ey, p);
+      if constexpr (Mode == 3) acc = std::max(acc, g);
+      else acc += ref.w[i] * g;
+    }
+  }
+  return acc;
+}
+
+using TriangleSum = double (*)(const RefTables&, const PointValues&, const double*, const Jacobian&, double);
+
+template <int Mode>
+TriangleSum pick(int degree, bool grad) {
+  if (degree == 1) return grad ? &triangle_sum<1, true, Mode> : &triangle_sum<1, false, Mode>;
+  return grad ? &triangle_sum<2, true, Mode> : &triangle_sum<2, false, Mode>;
+}
+TriangleSum pick(int mode, int degree, bool grad) {
+  switch (mode) {
+    case 1: return pick<1>(degree, grad);
+    case 2: return pick<2>(degree, grad);
+    case 3: return pick<3>(degree, grad);
+    default: return pick<0>(degree, grad);
+  }
 }
 
 void check_p(double p) {
@@ -154,81 +249,51 @@ std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& ed
   if (nr == 0) return out;
 
   const bool inf = std::isinf(p);
-  // |.|^p from the absolute value a (kind 0) or from the squared norm s (kind 1), without pow
-  // in the common cases p = 1, 2.
   const int mode = inf ? 3 : p == 2 ? 2 : p == 1 ? 1 : 0;
-  const auto pow_abs = [mode, p](double a) { return mode == 2 ? a * a : mode == 0 ? std::pow(a, p) : a; };
-  const auto pow_sq = [mode, p](double s) {
-    return mode == 2 ? s : mode == 0 ? std::pow(s, 0.5 * p) : std::sqrt(s);
-  };
-
   const RefTables ref = make_tables(quadrature, inf);
-  const std::size_t npts = ref.pts.size();
+  const std::size_t npts = ref.n;
   const int order = any_grad ? 1 : 0;
-  std::vector<double> sums(nr), totals(nr, 0.0);
+  std::vector<TriangleSum> kernel(nr);
+  for (std::size_t r = 0; r < nr; ++r)
+    kernel[r] = pick(mode, requests[r].uh->degree, requests[r].norm == ErrorNorm::W1p);
+  std::vector<double> totals(nr, 0.0);
   std::vector<std::array<double, 6>> coef(nr);
+  PointValues val;
+  val.f.resize(npts);
+  val.fx.resize(npts);
+  val.fy.resize(npts);
 
   for (std::size_t t = 0; t < nt; ++t) {
     const auto& tri = mesh.triangles[t];
     const Vec2 p0 = mesh.vertices[tri[0]], p1 = mesh.vertices[tri[1]], p2 = mesh.vertices[tri[2]];
-    // x = p0 + J (xi, eta); gradients: grad_x = J^{-T} grad_(xi,eta)
-    const double j00 = p1.x - p0.x, j01 = p2.x - p0.x, j10 = p1.y - p0.y, j11 = p2.y - p0.y;
-    const double det = j00 * j11 - j01 * j10, inv = 1 / det, area = 0.5 * std::fabs(det);
-    for (std::size_t r = 0; r < nr; ++r) {
-      const FeFunction& uh = *requests[r].uh;
-      for (int k = 0; k < 3; ++k) coef[r][k] = uh.vertex_values[tri[k]];
-      for (int k = 0; k < 3; ++k) coef[r][3 + k] = uh.degree == 2 ? uh.edge_values[edges.triangle_edges[t][k]] : 0.0;
-      sums[r] = 0;
-    }
+    Jacobian J{p1.x - p0.x, p2.x - p0.x, p1.y - p0.y, p2.y - p0.y, 0};
+    const double det = J.j00 * J.j11 - J.j01 * J.j10, area = 0.5 * std::fabs(det);
+    J.inv = 1 / det;
+    // the exact function, once per point for all requests
     bool finite = true;
     for (std::size_t i = 0; i < npts; ++i) {
-      const QuadraturePoint& q = ref.pts[i];
-      const Taylor3 ft = u.taylor(p0.x + j00 * q.xi + j01 * q.eta, p0.y + j10 * q.xi + j11 * q.eta, order);
-      finite = finite && std::isfinite(ft.f) && std::isfinite(ft.d1[0]) && std::isfinite(ft.d1[1]);
-      const double l0 = 1 - q.xi - q.eta;
-      for (std::size_t r = 0; r < nr; ++r) {
-        const bool p2fe = requests[r].uh->degree == 2;
-        const auto& c = coef[r];
-        double g;
-        if (requests[r].norm == ErrorNorm::Lp) {
-          double v;
-          if (p2fe) {
-            const auto& ph = ref.phi[i];
-            v = c[0] * ph[0] + c[1] * ph[1] + c[2] * ph[2] + c[3] * ph[3] + c[4] * ph[4] + c[5] * ph[5];
-          } else {
-            v = c[0] * l0 + c[1] * q.xi + c[2] * q.eta;
-          }
-          g = pow_abs(std::fabs(ft.f - v));
-        } else {
-          double gxi, geta;  // reference gradient of u_h
-          if (p2fe) {
-            const auto& dx = ref.dxi[i];
-            const auto& dy = ref.deta[i];
-            gxi = c[0] * dx[0] + c[1] * dx[1] + c[2] * dx[2] + c[3] * dx[3] + c[4] * dx[4] + c[5] * dx[5];
-            geta = c[0] * dy[0] + c[1] * dy[1] + c[2] * dy[2] + c[3] * dy[3] + c[4] * dy[4] + c[5] * dy[5];
-          } else {
-            gxi = c[1] - c[0];
-            geta = c[2] - c[0];
-          }
-          const double ex = ft.d1[0] - (j11 * gxi - j10 * geta) * inv;
-          const double ey = ft.d1[1] - (j00 * geta - j01 * gxi) * inv;
-          g = pow_sq(ex * ex + ey * ey);
-        }
-        if (inf)
-          sums[r] = std::max(sums[r], g);
-        else
-          sums[r] += q.w * g;
-      }
+      const Taylor3 ft =
+          u.taylor(p0.x + J.j00 * ref.xi[i] + J.j01 * ref.eta[i], p0.y + J.j10 * ref.xi[i] + J.j11 * ref.eta[i], order);
+      val.f[i] = ft.f;
+      val.fx[i] = ft.d1[0];
+      val.fy[i] = ft.d1[1];
+      finite &= std::isfinite(ft.f) & std::isfinite(ft.d1[0]) & std::isfinite(ft.d1[1]);
     }
     if (!finite)
       throw std::invalid_argument("fe_error: the exact function is not finite (value or gradient) in triangle " +
                                   std::to_string(t));
     for (std::size_t r = 0; r < nr; ++r) {
+      const FeFunction& uh = *requests[r].uh;
+      auto& c = coef[r];
+      for (int k = 0; k < 3; ++k) c[k] = uh.vertex_values[tri[k]];
+      if (uh.degree == 2)
+        for (int k = 0; k < 3; ++k) c[3 + k] = uh.edge_values[edges.triangle_edges[t][k]];
+      const double sum = kernel[r](ref, val, c.data(), J, p);
       if (inf) {
-        out[r].per_triangle[t] = sums[r];
-        totals[r] = std::max(totals[r], sums[r]);
+        out[r].per_triangle[t] = sum;
+        totals[r] = std::max(totals[r], sum);
       } else {
-        const double integral = area * sums[r];
+        const double integral = area * sum;
         out[r].per_triangle[t] = mode == 2 ? std::sqrt(integral) : mode == 1 ? integral : std::pow(integral, 1 / p);
         totals[r] += integral;
       }

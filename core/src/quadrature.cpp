@@ -66,12 +66,12 @@ void check_degree(int degree) {
 
 }  // namespace
 
-int triangle_rule_degree(int degree) {
+int dunavant_rule_degree(int degree) {
   check_degree(degree);
   return kTabulated[degree];
 }
 
-std::span<const QuadraturePoint> triangle_rule(int degree) {
+std::span<const QuadraturePoint> dunavant_rule(int degree) {
   check_degree(degree);
   static const std::array<std::vector<QuadraturePoint>, 9> rules = [] {
     std::array<std::vector<QuadraturePoint>, 9> all;
@@ -83,7 +83,7 @@ std::span<const QuadraturePoint> triangle_rule(int degree) {
 
 std::vector<QuadraturePoint> composite_rule(int s, int degree) {
   if (s < 1) throw std::invalid_argument("composite quadrature: subdivisions must be >= 1, got " + std::to_string(s));
-  const auto base = triangle_rule(degree);
+  const auto base = dunavant_rule(degree);
   std::vector<QuadraturePoint> out;
   out.reserve(static_cast<std::size_t>(s) * s * base.size());
   const double h = 1.0 / s, ws = 1.0 / (static_cast<double>(s) * s);

@@ -96,10 +96,10 @@ TEST_CASE("triangle rules and the composite rule are exact to their degree") {
     return r;
   };
   for (int d = 1; d <= 8; ++d) {
-    const int dd = triangle_rule_degree(d);
+    const int dd = dunavant_rule_degree(d);
     CHECK(dd >= d);
     for (int s : {1, 3}) {
-      const auto rule = s == 1 ? std::vector<QuadraturePoint>(triangle_rule(d).begin(), triangle_rule(d).end())
+      const auto rule = s == 1 ? std::vector<QuadraturePoint>(dunavant_rule(d).begin(), dunavant_rule(d).end())
                                : composite_rule(s, d);
       for (const auto& q : rule) {
         CHECK(q.w > 0);
@@ -125,11 +125,11 @@ TEST_CASE("triangle rules and the composite rule are exact to their degree") {
       }
     }
   }
-  CHECK(triangle_rule(6).size() == 12);
-  CHECK(triangle_rule(8).size() == 16);
+  CHECK(dunavant_rule(6).size() == 12);
+  CHECK(dunavant_rule(8).size() == 16);
   CHECK(composite_rule(4, 6).size() == 16 * 12);
   CHECK(composite_nodes(4).size() == 15);
-  CHECK_THROWS_AS(triangle_rule(9), std::invalid_argument);
+  CHECK_THROWS_AS(dunavant_rule(9), std::invalid_argument);
   CHECK_THROWS_AS(composite_rule(0, 6), std::invalid_argument);
 }
 

@@ -18,12 +18,12 @@ struct QuadraturePoint {
 // (1 <= degree <= 8; tabulated: 1 (1 point), 2 (3), 5 (7, Radon), 6 (12, Dunavant),
 // 8 (16, Dunavant); all weights positive, all points interior).
 // Throws std::invalid_argument outside 1..8.
-std::span<const QuadraturePoint> triangle_rule(int degree);
-// The exactness degree of the rule triangle_rule(degree) actually returns.
-int triangle_rule_degree(int degree);
+std::span<const QuadraturePoint> dunavant_rule(int degree);
+// The exactness degree of the rule dunavant_rule(degree) actually returns.
+int dunavant_rule_degree(int degree);
 
 // Composite rule: the reference triangle cut into s^2 similar sub-triangles (s segments per
-// edge), triangle_rule(degree) on each. Weights still sum to 1.
+// edge), dunavant_rule(degree) on each. Weights still sum to 1.
 std::vector<QuadraturePoint> composite_rule(int subdivisions, int degree);
 // The (s+1)(s+2)/2 vertices of that subdivision (weights 0): the triangle's vertices, points
 // on its edges and interior nodes. Used with the quadrature points for the max (p = inf).
