@@ -27,11 +27,7 @@
 
 #include "anisometric/mesh.hpp"
 #include "anisometric/metric_field.hpp"
-#if __has_include("anisometric/recovery.hpp")
 #include "anisometric/recovery.hpp"
-#else
-#include "recovery_fallback.hpp"  // until the core's recovery lands
-#endif
 
 using namespace Fem2D;
 
