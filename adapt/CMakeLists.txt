@@ -20,6 +20,9 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/command_study.cpp)
   set(ANISOMETRIC_HAVE_STUDY_COMMAND 1)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/pde_cases.cpp)
+  set(ANISOMETRIC_HAVE_PDE_CASES 1)
+endif()
 
 # Static, so that the interposed gmsh symbol (gmsh_metric_fix.cpp) lands in each executable;
 # every executable linking it must export its symbols (anisometric_enable_gmsh_fix below).
@@ -35,7 +38,8 @@ endif()
 target_compile_definitions(anisometric_adapt PRIVATE
   ANISOMETRIC_VERSION="${PROJECT_VERSION}"
   $<$<BOOL:${ANISOMETRIC_HAVE_METRIC_COMMAND}>:ANISOMETRIC_HAVE_METRIC_COMMAND=1>
-  $<$<BOOL:${ANISOMETRIC_HAVE_STUDY_COMMAND}>:ANISOMETRIC_HAVE_STUDY_COMMAND=1>)
+  $<$<BOOL:${ANISOMETRIC_HAVE_STUDY_COMMAND}>:ANISOMETRIC_HAVE_STUDY_COMMAND=1>
+  $<$<BOOL:${ANISOMETRIC_HAVE_PDE_CASES}>:ANISOMETRIC_HAVE_PDE_CASES=1>)
 find_program(FFBAMG_EXECUTABLE ffbamg)
 if(FFBAMG_EXECUTABLE)
   target_compile_definitions(anisometric_adapt PRIVATE ANISOMETRIC_FFBAMG="${FFBAMG_EXECUTABLE}")

@@ -1,0 +1,95 @@
+#pragma once
+// The adaptation loop (issue 4, item 3): derivatives (sampled from the exact function, or
+// recovered from discrete nodal data) -> metric (core build_metric_field) -> remesh, for a
+// number of passes or until the mesh stops changing. The requested triangle count is met
+// to a tolerance by correcting the metric's scaling constant with the ratio of predicted to
+// realised counts of the previous remeshing (remeshing the last pass again if needed).
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "anisometric/adapt/domain.hpp"
+#include "anisometric/adapt/remesher.hpp"
+#include "anisometric/derivative_field.hpp"
+#include "anisometric/interpolation_error.hpp"
+#include "anisometric/mesh.hpp"
+#include "anisometric/metric_field.hpp"
+#include "anisometric/quality.hpp"
+#include "anisometric/smooth_function.hpp"
+
+namespace anisometric {
+
+enum class DerivativeSource { Exact, Recovered };
+
+struct AdaptOptions {
+  MetricOptions metric;              // spec (norm, p, degree, alpha), target, hmin, hmax
+  int iterations = 3;                // maximum number of passes
+  double target_tolerance = 0.03;    // |N / target - 1| allowed on the final mesh
+  int max_count_retries = 4;         // extra remeshings of the last pass to meet it
+  double stop_change = 0.01;         // stop when the triangle count and own error change less
+  DerivativeSource source = DerivativeSource::Exact;
+  int initial_resolution = 0;        // squares per side of the first background grid (0: auto)
+  bool compute_errors = true;        // the four interpolation errors (needs the exact function)
+  QuadratureOptions quadrature;      // for the errors
+};
+
+// What the loop adapts to.
+struct AdaptProblem {
+  Domain domain;
+  std::shared_ptr<const SmoothFunction> exact;  // may be null (then no errors)
+  // Discrete solution on a mesh (PDE cases); when set, derivatives are recovered from it.
+  std::function<FeFunction(const TriangleMesh&, int degree)> solve;
+  // A user's mesh and nodal (P1) field: one pass, derivatives recovered from the field.
+  std::optional<TriangleMesh> input_mesh;
+  std::vector<double> input_field;
+};
+
+struct StageSeconds {
+  double derivatives = 0, metric = 0, remesh = 0, errors = 0, output = 0;
+  double total() const { return derivatives + metric + remesh + errors + output; }
+};
+
+// One pass: the mesh it produced and everything measured on it.
+struct PassResult {
+  int index = 0;                     // 1-based
+  TriangleMesh mesh;
+  std::size_t triangles = 0, vertices = 0;
+  double requested = 0;              // target handed to build_metric_field (after correction)
+  double predicted_on_background = 0;
+  int remeshings = 1;                // 1 + retries to meet the count
+  // on `mesh`:
+  std::vector<double> field;         // the function's values at the vertices (if known)
+  DerivativeField derivatives;       // sampled or recovered on `mesh`
+  std::vector<Sym2> metric;          // the metric (same scaling) at the vertices of `mesh`
+  bool has_errors = false;
+  InterpolationErrors errors;
+  std::vector<double> local_error;   // per triangle, in the metric's own norm and degree
+  TriangleQuality triangle_quality;
+  MeshQuality quality;
+  StageSeconds seconds;
+  RemeshTimings remesh_timings;      // last remeshing of the pass
+};
+
+// Called after each pass (writing outputs there is timed as the pass's "output" stage by the
+// caller, which may add it to pass.seconds.output).
+using PassObserver = std::function<void(PassResult& pass)>;
+
+struct AdaptResult {
+  std::vector<PassResult> passes;    // each pass keeps its mesh (memory: fine up to ~1e6 triangles)
+  bool converged = false;            // stopped before `iterations` because the mesh settled
+};
+
+// Throws std::invalid_argument on bad options, GmshError/std::runtime_error on remeshing
+// failures (after earlier passes were reported to the observer).
+AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& options, Remesher& remesher,
+                           const PassObserver& observer = {});
+
+// The uniform grid the first pass starts from (bounding box of the domain).
+TriangleMesh initial_background(const Domain& domain, double target, int resolution = 0);
+
+// Per-vertex P1 values of f (throws std::domain_error naming the point where not finite).
+std::vector<double> sample_values(const TriangleMesh& mesh, const SmoothFunction& f);
+
+}  // namespace anisometric

@@ -1,0 +1,26 @@
+#pragma once
+// summary.json: the run's parameters and, per pass, counts, the four interpolation errors,
+// the quality measures and the per-stage timings (issue 4, item 5). Written atomically.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "anisometric/adapt/adaptation_loop.hpp"
+
+namespace anisometric {
+
+struct RunInfo {
+  std::string norm = "L2";  // L2, Lp, H1, W1p
+  double p = 2;
+  int degree = 1;
+  double target = 2000;
+  double alpha = 0, hmin = 0, hmax = 0;
+  std::string function, domain, derivatives, remesher;
+  bool gmsh_fix = false;
+  bool converged = false;
+};
+
+std::string summary_json(const RunInfo& info, const std::vector<PassResult>& passes);
+void write_summary(const std::filesystem::path& path, const RunInfo& info, const std::vector<PassResult>& passes);
+
+}  // namespace anisometric

@@ -1,0 +1,310 @@
+// The adaptation loop; see adaptation_loop.hpp.
+#include "anisometric/adapt/adaptation_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "anisometric/recovery.hpp"
+
+namespace anisometric {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Linear interpolation of vertex data from a mesh at arbitrary points (bucket grid search).
+class PointLocator {
+ public:
+  explicit PointLocator(const TriangleMesh& m) : mesh_(m) {
+    x0_ = y0_ = INFINITY;
+    double x1 = -INFINITY, y1 = -INFINITY;
+    for (Vec2 p : m.vertices) x0_ = std::min(x0_, p.x), y0_ = std::min(y0_, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    n_ = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(m.num_triangles()) / 2)));
+    dx_ = std::max(x1 - x0_, 1e-300) / n_, dy_ = std::max(y1 - y0_, 1e-300) / n_;
+    cells_.resize(static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_));
+    for (std::size_t t = 0; t < m.num_triangles(); ++t) {
+      double a = INFINITY, b = -INFINITY, c = INFINITY, d = -INFINITY;
+      for (int v : m.triangles[t]) {
+        const Vec2 p = m.vertices[static_cast<std::size_t>(v)];
+        a = std::min(a, p.x), b = std::max(b, p.x), c = std::min(c, p.y), d = std::max(d, p.y);
+      }
+      for (int i = cx(a); i <= cx(b); ++i)
+        for (int j = cy(c); j <= cy(d); ++j) cells_[cell(i, j)].push_back(static_cast<int>(t));
+    }
+  }
+  // Triangle and barycentric coordinates of the closest match (inside, or least outside).
+  std::pair<int, std::array<double, 3>> locate(Vec2 p) const {
+    int best = -1;
+    double best_out = INFINITY;
+    std::array<double, 3> best_l{};
+    for (int ring = 0; ring <= n_ && best_out > 0; ++ring) {
+      for (int i = cx(p.x) - ring; i <= cx(p.x) + ring; ++i)
+        for (int j = cy(p.y) - ring; j <= cy(p.y) + ring; ++j) {
+          if (i < 0 || j < 0 || i >= n_ || j >= n_) continue;
+          if (std::max(std::abs(i - cx(p.x)), std::abs(j - cy(p.y))) != ring) continue;
+          for (int t : cells_[cell(i, j)]) {
+            const auto l = barycentric(static_cast<std::size_t>(t), p);
+            const double out = -std::min({l[0], l[1], l[2], 0.0});
+            if (out < best_out) best_out = out, best = t, best_l = l;
+          }
+        }
+      if (best >= 0 && ring >= 1) break;  // a near-miss at the boundary: good enough
+    }
+    for (double& l : best_l) l = std::max(l, 0.0);
+    const double s = best_l[0] + best_l[1] + best_l[2];
+    for (double& l : best_l) l /= s;
+    return {best, best_l};
+  }
+
+ private:
+  int cx(double x) const { return std::clamp(static_cast<int>((x - x0_) / dx_), 0, n_ - 1); }
+  int cy(double y) const { return std::clamp(static_cast<int>((y - y0_) / dy_), 0, n_ - 1); }
+  std::size_t cell(int i, int j) const { return static_cast<std::size_t>(i) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j); }
+  std::array<double, 3> barycentric(std::size_t t, Vec2 p) const {
+    const auto& tri = mesh_.triangles[t];
+    const Vec2 a = mesh_.vertices[static_cast<std::size_t>(tri[0])], b = mesh_.vertices[static_cast<std::size_t>(tri[1])],
+               c = mesh_.vertices[static_cast<std::size_t>(tri[2])];
+    const double det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+    const double l1 = ((p.x - a.x) * (c.y - a.y) - (c.x - a.x) * (p.y - a.y)) / det;
+    const double l2 = ((b.x - a.x) * (p.y - a.y) - (p.x - a.x) * (b.y - a.y)) / det;
+    return {1 - l1 - l2, l1, l2};
+  }
+  const TriangleMesh& mesh_;
+  double x0_, y0_, dx_, dy_;
+  int n_;
+  std::vector<std::vector<int>> cells_;
+};
+
+// Interpolate per-vertex data with `width` values per vertex from `from` to the vertices of `to`.
+std::vector<double> transfer(const TriangleMesh& from, const std::vector<double>& data, int width, const TriangleMesh& to) {
+  PointLocator loc(from);
+  std::vector<double> out(to.num_vertices() * static_cast<std::size_t>(width));
+  for (std::size_t v = 0; v < to.num_vertices(); ++v) {
+    const auto [t, l] = loc.locate(to.vertices[v]);
+    if (t < 0) throw std::runtime_error("transfer: a new vertex lies outside the old mesh");
+    const auto& tri = from.triangles[static_cast<std::size_t>(t)];
+    for (int k = 0; k < width; ++k) {
+      double s = 0;
+      for (int i = 0; i < 3; ++i) s += l[static_cast<std::size_t>(i)] * data[static_cast<std::size_t>(tri[static_cast<std::size_t>(i)]) * static_cast<std::size_t>(width) + static_cast<std::size_t>(k)];
+      out[v * static_cast<std::size_t>(width) + static_cast<std::size_t>(k)] = s;
+    }
+  }
+  return out;
+}
+
+double own_error(const InterpolationErrors& e, const MetricSpec& s) {
+  if (s.norm == Norm::Lp) return s.degree == 1 ? e.L2_P1 : e.L2_P2;
+  return s.degree == 1 ? e.H1_P1 : e.H1_P2;
+}
+
+}  // namespace
+
+std::vector<double> sample_values(const TriangleMesh& mesh, const SmoothFunction& f) {
+  std::vector<double> v(mesh.num_vertices());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    v[i] = f.value(mesh.vertices[i].x, mesh.vertices[i].y);
+    if (!std::isfinite(v[i]))
+      throw std::domain_error(fmt::format("the function is not finite at ({}, {})", mesh.vertices[i].x, mesh.vertices[i].y));
+  }
+  return v;
+}
+
+TriangleMesh initial_background(const Domain& domain, double target, int resolution) {
+  const BoundingBox& b = domain.bounds();
+  int n = resolution > 0 ? resolution : std::clamp(static_cast<int>(std::lround(2.5 * std::sqrt(target))), 60, 400);
+  const double w = b.width(), h = b.height();
+  const int nx = w >= h ? n : std::max(4, static_cast<int>(std::lround(n * w / h)));
+  const int ny = h >= w ? n : std::max(4, static_cast<int>(std::lround(n * h / w)));
+  // a hair larger than the box, so that every domain point is strictly inside
+  const double ex = 1e-9 * w, ey = 1e-9 * h;
+  return structured_rectangle(b.x0 - ex, b.x1 + ex, b.y0 - ey, b.y1 + ey, nx, ny);
+}
+
+namespace {
+
+struct Sampled {
+  std::vector<double> values;  // P1 nodal values (empty if unknown)
+  DerivativeField derivatives;
+};
+
+Sampled derivatives_on(const TriangleMesh& mesh, const AdaptProblem& problem, const AdaptOptions& options) {
+  const int order = options.metric.spec.order(), degree = options.metric.spec.degree;
+  Sampled s;
+  if (problem.solve) {
+    const FeFunction u = problem.solve(mesh, degree);
+    s.values = u.vertex_values;
+    if (u.degree == 2) {
+      const EdgeTable edges = build_edges(mesh);
+      s.derivatives = recover_derivatives_p2(mesh, edges, u.vertex_values, u.edge_values, order);
+    } else {
+      s.derivatives = recover_derivatives_p1(mesh, u.vertex_values, order);
+    }
+    return s;
+  }
+  if (!problem.exact) throw std::invalid_argument("adaptation: no function, solver or field to adapt to");
+  s.values = sample_values(mesh, *problem.exact);
+  if (options.source == DerivativeSource::Exact) {
+    s.derivatives = sample_derivatives(mesh, *problem.exact, order);
+  } else if (degree == 2) {
+    const EdgeTable edges = build_edges(mesh);
+    const FeFunction u = interpolate(mesh, edges, *problem.exact, 2);
+    s.derivatives = recover_derivatives_p2(mesh, edges, u.vertex_values, u.edge_values, order);
+  } else {
+    s.derivatives = recover_derivatives_p1(mesh, s.values, order);
+  }
+  return s;
+}
+
+}  // namespace
+
+AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& options, Remesher& remesher,
+                           const PassObserver& observer) {
+  options.metric.validate();
+  if (options.iterations < 1) throw std::invalid_argument("iterations must be >= 1");
+  if (!(options.metric.target_triangles >= 2)) throw std::invalid_argument("target must be at least 2 triangles");
+  if (!(options.target_tolerance > 0)) throw std::invalid_argument("target tolerance must be positive");
+  const bool from_field = problem.input_mesh.has_value();
+  const int iterations = from_field ? 1 : options.iterations;
+  const double target = options.metric.target_triangles;
+  const MetricSpec& spec = options.metric.spec;
+
+  AdaptResult result;
+  TriangleMesh current;
+  Sampled data;
+  StageSeconds carried;  // work on the starting mesh, charged to pass 1
+  {
+    auto t0 = Clock::now();
+    if (from_field) {
+      current = *problem.input_mesh;
+      if (problem.input_field.size() != current.num_vertices())
+        throw std::invalid_argument(fmt::format("the field has {} values for {} vertices", problem.input_field.size(),
+                                                current.num_vertices()));
+      for (double v : problem.input_field)
+        if (!std::isfinite(v)) throw std::invalid_argument("the field has non-finite values");
+      data.values = problem.input_field;
+      data.derivatives = recover_derivatives_p1(current, data.values, spec.order());
+    } else {
+      current = initial_background(problem.domain, target, options.initial_resolution);
+      data = derivatives_on(current, problem, options);
+    }
+    carried.derivatives = since(t0);
+  }
+  double correction = 1;  // realised / requested triangles, measured on the previous remeshing
+  double previous_own = NAN;
+  std::size_t previous_count = 0;
+  bool force_last = false;
+  std::optional<MetricFieldResult> cached;
+
+  for (int k = 1; k <= iterations; ++k) {
+    PassResult pass;
+    pass.index = k;
+    pass.seconds = carried;
+    carried = {};
+    const bool last = k == iterations || force_last;
+    MetricOptions mo = options.metric;
+    TriangleMesh mesh;
+    for (int attempt = 0;; ++attempt) {
+      auto t0 = Clock::now();
+      mo.target_triangles = target / correction;
+      // the metric on `current` was already built at the end of the previous pass
+      const MetricFieldResult field = attempt == 0 && cached ? std::move(*cached) : build_metric_field(current, data.derivatives, mo);
+      cached.reset();
+      pass.seconds.metric += since(t0);
+      pass.requested = mo.target_triangles;
+      pass.predicted_on_background = field.predicted_triangles;
+      t0 = Clock::now();
+      mesh = remesher.remesh(problem.domain, current, field.metric);
+      pass.seconds.remesh += since(t0);
+      pass.remesh_timings = remesher.last_timings();
+      pass.remeshings = attempt + 1;
+      const double n = static_cast<double>(mesh.num_triangles());
+      // BAMG realises a count proportional to the metric's prediction; learn the ratio.
+      if (field.predicted_triangles > 0) correction = std::clamp(n / field.predicted_triangles, 0.2, 5.0);
+      const bool within = std::fabs(n / target - 1) <= options.target_tolerance;
+      if (!last || within || attempt >= options.max_count_retries) break;
+    }
+    pass.triangles = mesh.num_triangles();
+    pass.vertices = mesh.num_vertices();
+
+    // derivatives and metric on the new mesh: for the measures, the output and the next pass
+    auto t0 = Clock::now();
+    if (from_field) {
+      const std::size_t w = static_cast<std::size_t>(spec.order() + 1);
+      pass.field = transfer(current, data.values, 1, mesh);
+      pass.derivatives.order = spec.order();
+      pass.derivatives.values = transfer(current, data.derivatives.values, static_cast<int>(w), mesh);
+    } else {
+      Sampled next = derivatives_on(mesh, problem, options);
+      pass.field = std::move(next.values);
+      pass.derivatives = std::move(next.derivatives);
+    }
+    pass.seconds.derivatives += since(t0);
+    t0 = Clock::now();
+    mo.target_triangles = target / correction;
+    cached = build_metric_field(mesh, pass.derivatives, mo);
+    pass.metric = cached->metric;
+    pass.seconds.metric += since(t0);
+
+    t0 = Clock::now();
+    pass.triangle_quality = triangle_quality(mesh, pass.metric);
+    pass.quality = summarize(pass.triangle_quality);
+    if (options.compute_errors && problem.exact) {
+      const EdgeTable edges = build_edges(mesh);
+      const SmoothFunction& f = *problem.exact;
+      ErrorResult own;
+      const ErrorResult l2p1 = interpolation_error(mesh, edges, f, 1, ErrorNorm::Lp, 2, options.quadrature);
+      const ErrorResult h1p1 = interpolation_error(mesh, edges, f, 1, ErrorNorm::W1p, 2, options.quadrature);
+      const ErrorResult l2p2 = interpolation_error(mesh, edges, f, 2, ErrorNorm::Lp, 2, options.quadrature);
+      const ErrorResult h1p2 = interpolation_error(mesh, edges, f, 2, ErrorNorm::W1p, 2, options.quadrature);
+      pass.errors = {l2p1.total, h1p1.total, l2p2.total, h1p2.total};
+      pass.has_errors = true;
+      if (spec.p == 2) {
+        const ErrorResult* pick = spec.norm == Norm::Lp ? (spec.degree == 1 ? &l2p1 : &l2p2) : (spec.degree == 1 ? &h1p1 : &h1p2);
+        pass.local_error = pick->per_triangle;
+      } else {
+        pass.local_error = interpolation_error(mesh, edges, f, spec.degree,
+                                               spec.norm == Norm::Lp ? ErrorNorm::Lp : ErrorNorm::W1p, spec.p,
+                                               options.quadrature)
+                               .per_triangle;
+      }
+    }
+    pass.seconds.errors += since(t0);
+    pass.mesh = mesh;
+
+    // the mesh has settled: count and own error both changed less than stop_change
+    bool settled = false;
+    if (k > 1 && previous_count > 0) {
+      const double dn = std::fabs(static_cast<double>(pass.triangles) - static_cast<double>(previous_count)) /
+                        static_cast<double>(pass.triangles);
+      settled = dn < options.stop_change;
+      if (pass.has_errors && std::isfinite(previous_own))
+        settled = settled && std::fabs(own_error(pass.errors, spec) / previous_own - 1) < options.stop_change;
+    }
+    previous_count = pass.triangles;
+    previous_own = pass.has_errors ? own_error(pass.errors, spec) : NAN;
+
+    if (observer) observer(pass);
+    const bool count_ok = std::fabs(static_cast<double>(pass.triangles) / target - 1) <= options.target_tolerance;
+    current = std::move(mesh);
+    data.values = pass.field;
+    data.derivatives = pass.derivatives;
+    result.passes.push_back(std::move(pass));
+    if (last) break;
+    if (settled) {
+      if (count_ok) {
+        result.converged = true;
+        break;
+      }
+      force_last = true;  // one more pass that meets the count, then stop
+      result.converged = true;
+    }
+  }
+  return result;
+}
+
+}  // namespace anisometric

@@ -1,0 +1,366 @@
+// `anisometric adapt`: the standalone adaptation program (issue 4).
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <regex>
+
+#include <fmt/format.h>
+
+#include "anisometric/adapt/adaptation_loop.hpp"
+#include "anisometric/adapt/commands.hpp"
+#include "anisometric/adapt/domain.hpp"
+#include "anisometric/adapt/gmsh_metric_fix.hpp"
+#include "anisometric/adapt/gmsh_session.hpp"
+#include "anisometric/adapt/mesh_io.hpp"
+#include "anisometric/adapt/mesh_picture.hpp"
+#include "anisometric/adapt/remesher.hpp"
+#include "anisometric/adapt/summary_json.hpp"
+#include "anisometric/adapt/test_case.hpp"
+#include "anisometric/adapt/vtk_output.hpp"
+#include "anisometric/expression.hpp"
+#include "anisometric/metric_field.hpp"
+
+namespace anisometric::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct BadInput : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Settings {
+  std::string function, case_name, mesh_file, field_name, domain_text;
+  std::string norm = "L2";
+  double p = std::numeric_limits<double>::quiet_NaN();
+  int degree = 1;
+  double alpha = 0;
+  double target = 2000;
+  int iterations = 3;
+  double hmin = 1e-6, hmax = 0;
+  std::string out = "adapt_out";
+  bool recover = false;
+  double tolerance = 0.03;
+  int retries = 4;
+  double gradation = -1;
+  int smoothing = -1;
+  int initial_resolution = 0;
+  bool no_errors = false;
+  bool quiet = false;
+  int gmsh_verbosity = 0;
+  std::string colour_by = "auto";
+  std::string remesher = "gmsh";
+  int quadrature_subdivisions = 0;
+};
+
+std::vector<DataArray> point_arrays(const PassResult& p, int order) {
+  std::vector<DataArray> a;
+  if (!p.field.empty()) a.push_back({"field", 1, p.field, {}});
+  DataArray m{"metric", 9, {}, {"h11", "h12", "h13", "h21", "h22", "h23", "h31", "h32", "h33"}};
+  m.values.reserve(9 * p.metric.size());
+  for (const Sym2& h : p.metric) m.values.insert(m.values.end(), {h.a, h.b, 0, h.b, h.c, 0, 0, 0, 0});
+  a.push_back(std::move(m));
+  DataArray d{order == 2 ? "d2f" : "d3f", order + 1, p.derivatives.values, {}};
+  d.component_names = order == 2 ? std::vector<std::string>{"f_xx", "f_xy", "f_yy"}
+                                 : std::vector<std::string>{"f_xxx", "f_xxy", "f_xyy", "f_yyy"};
+  if (d.values.size() == p.mesh.num_vertices() * static_cast<std::size_t>(order + 1)) a.push_back(std::move(d));
+  return a;
+}
+
+std::vector<DataArray> cell_arrays(const PassResult& p) {
+  std::vector<DataArray> a;
+  if (!p.local_error.empty()) a.push_back({"local_error", 1, p.local_error, {}});
+  a.push_back({"S", 1, p.triangle_quality.sliverness, {}});
+  a.push_back({"rho", 1, p.triangle_quality.rho, {}});
+  a.push_back({"log_size", 1, p.triangle_quality.log_size, {}});
+  return a;
+}
+
+std::string format_pass(const PassResult& p, double target, bool has_exact) {
+  std::string s = fmt::format("pass {}: {} triangles ({:+.1f}% of {}), {} vertices", p.index, p.triangles,
+                              100.0 * (static_cast<double>(p.triangles) / target - 1), target, p.vertices);
+  if (p.remeshings > 1) s += fmt::format(" [{} remeshings]", p.remeshings);
+  if (has_exact && p.has_errors)
+    s += fmt::format("\n  errors  L2-P1 {:.4g}  H1-P1 {:.4g}  L2-P2 {:.4g}  H1-P2 {:.4g}", p.errors.L2_P1, p.errors.H1_P1,
+                     p.errors.L2_P2, p.errors.H1_P2);
+  s += fmt::format("\n  quality S {:.3f}  rho {:.3f}  sigma {:.3f}", p.quality.S, p.quality.rho, p.quality.sigma);
+  s += fmt::format("\n  time    {:.2f} s: derivatives {:.3f}, metric {:.3f}, remesh {:.3f}, errors {:.3f}, output {:.3f}",
+                   p.seconds.total(), p.seconds.derivatives, p.seconds.metric, p.seconds.remesh, p.seconds.errors,
+                   p.seconds.output);
+  return s;
+}
+
+std::string caret_message(const std::string& text, const ExpressionError& e) {
+  return fmt::format("malformed --function: {}\n  {}\n  {}^", e.what(), text, std::string(std::min(e.position(), text.size()), ' '));
+}
+
+int run(const Settings& s, std::ostream& log) {
+  // ---- everything is validated before the output folder is touched -----------------
+  AdaptProblem problem;
+  std::string function_label;
+  const int chosen = !s.function.empty() + !s.case_name.empty() + !s.mesh_file.empty();
+  if (chosen != 1) throw BadInput("give exactly one of --function EXPR, --case NAME or --mesh FILE --field NAME");
+  if (!s.mesh_file.empty() && s.field_name.empty()) throw BadInput("--mesh needs --field NAME (a nodal field of the mesh)");
+  if (s.mesh_file.empty() && !s.field_name.empty()) throw BadInput("--field only goes with --mesh");
+  if (!s.function.empty()) {
+    try {
+      problem.exact = parse_expression(s.function);
+    } catch (const ExpressionError& e) {
+      throw BadInput(caret_message(s.function, e));
+    }
+    function_label = s.function;
+    problem.domain = Domain::parse(s.domain_text.empty() ? "square" : s.domain_text);
+  } else if (!s.case_name.empty()) {
+    const TestCase* c = test_cases().find(s.case_name);
+    if (!c) {
+      std::string names;
+      for (const TestCase& t : test_cases().all()) names += (names.empty() ? "" : ", ") + t.name;
+      throw BadInput(fmt::format("unknown case '{}' (known: {}; --case list describes them)", s.case_name, names));
+    }
+    problem.exact = c->exact;
+    problem.solve = c->solve;
+    problem.domain = s.domain_text.empty() ? c->domain() : Domain::parse(s.domain_text);
+    function_label = "case " + c->name + ": " + c->description;
+  } else {
+    MeshData data;
+    try {
+      data = read_mesh(s.mesh_file);
+    } catch (const std::exception& e) {
+      throw BadInput(e.what());
+    }
+    auto it = data.point_fields.find(s.field_name);
+    if (it == data.point_fields.end()) {
+      std::string names;
+      for (const auto& [n, v] : data.point_fields) names += (names.empty() ? "" : ", ") + n;
+      throw BadInput(fmt::format("mesh '{}' has no scalar nodal field '{}' (fields: {})", s.mesh_file, s.field_name,
+                                 names.empty() ? "none" : names));
+    }
+    for (double v : it->second)
+      if (!std::isfinite(v)) throw BadInput(fmt::format("field '{}' of '{}' has missing or non-finite values", s.field_name, s.mesh_file));
+    problem.domain = s.domain_text.empty() ? Domain::mesh_boundary(data.mesh) : Domain::parse(s.domain_text);
+    problem.input_field = it->second;
+    problem.input_mesh = std::move(data.mesh);
+    function_label = fmt::format("field '{}' of {}", s.field_name, s.mesh_file);
+  }
+
+  AdaptOptions options;
+  double fixed_p = NAN;
+  options.metric.spec.norm = parse_norm(s.norm, &fixed_p);
+  if (!std::isnan(fixed_p) && !std::isnan(s.p) && s.p != fixed_p)
+    throw BadInput(fmt::format("--norm {} means p = 2; use --norm {} with --p {}", s.norm,
+                               options.metric.spec.norm == Norm::Lp ? "Lp" : "W1p", s.p));
+  options.metric.spec.p = !std::isnan(fixed_p) ? fixed_p : (std::isnan(s.p) ? 2.0 : s.p);
+  options.metric.spec.degree = s.degree;
+  options.metric.spec.alpha = s.alpha;
+  options.metric.target_triangles = s.target;
+  options.metric.hmin = s.hmin;
+  const BoundingBox& box = problem.domain.bounds();
+  options.metric.hmax = s.hmax > 0 ? s.hmax : std::max(box.width(), box.height());
+  if (!(options.metric.hmin > 0) || !(options.metric.hmin < options.metric.hmax))
+    throw BadInput(fmt::format("need 0 < --hmin < --hmax (got {} and {})", options.metric.hmin, options.metric.hmax));
+  if (!(s.target >= 10) || !(s.target <= 5e7)) throw BadInput(fmt::format("--target must be in [10, 5e7], got {}", s.target));
+  if (s.iterations < 1 || s.iterations > 100) throw BadInput("--iterations must be in 1..100");
+  options.metric.validate();
+  options.iterations = s.iterations;
+  options.target_tolerance = s.tolerance;
+  options.max_count_retries = s.retries;
+  options.source = s.recover ? DerivativeSource::Recovered : DerivativeSource::Exact;
+  options.initial_resolution = s.initial_resolution;
+  options.compute_errors = !s.no_errors;
+  if (s.quadrature_subdivisions > 0) options.quadrature.subdivisions = s.quadrature_subdivisions;
+  else if (s.target > 50000) options.quadrature.subdivisions = 2;  // small triangles: a lighter rule is exact enough
+  if (!problem.input_mesh && !problem.solve && problem.exact) {
+    // the function must be finite on the first background (catches log(x) on x < 0, ...)
+    const TriangleMesh bg = initial_background(problem.domain, s.target, s.initial_resolution);
+    try {
+      (void)sample_values(bg, *problem.exact);
+    } catch (const std::exception& e) {
+      throw BadInput(fmt::format("--function cannot be evaluated on the domain: {}", e.what()));
+    }
+  }
+  RemeshOptions ro;
+  ro.gradation = s.gradation;
+  ro.smoothing = s.smoothing;
+  ro.verbosity = s.gmsh_verbosity;
+  std::unique_ptr<Remesher> remesher;
+  if (s.remesher == "gmsh") remesher = make_gmsh_bamg_remesher(ro);
+  else if (s.remesher == "ffbamg") remesher = make_ffbamg_remesher(ro);
+  else throw BadInput(fmt::format("unknown --remesher '{}' (gmsh or ffbamg)", s.remesher));
+
+  const fs::path out = s.out;
+  if (fs::exists(out) && !fs::is_directory(out)) throw BadInput(fmt::format("--out '{}' exists and is not a folder", s.out));
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw BadInput(fmt::format("cannot create --out folder '{}': {}", s.out, ec.message()));
+
+  RunInfo info;
+  info.norm = norm_name(options.metric.spec.norm, options.metric.spec.p);
+  info.p = options.metric.spec.p;
+  info.degree = s.degree;
+  info.target = s.target;
+  info.alpha = s.alpha;
+  info.hmin = options.metric.hmin;
+  info.hmax = options.metric.hmax;
+  info.function = function_label;
+  info.domain = problem.domain.describe();
+  info.derivatives = problem.input_mesh || problem.solve || s.recover ? "recovered" : "exact";
+  info.remesher = remesher->name();
+  info.gmsh_fix = gmsh_fix::active();
+
+  if (!s.quiet) {
+    log << fmt::format("anisometric adapt: {} | {} | metric {} P{}{} | target {} triangles | {} pass(es)\n", function_label,
+                       info.domain, info.norm == "Lp" || info.norm == "W1p" ? fmt::format("{} p={}", info.norm, info.p) : info.norm,
+                       s.degree, s.alpha > 0 ? fmt::format(" alpha={}", s.alpha) : "", s.target,
+                       problem.input_mesh ? 1 : s.iterations);
+    log << fmt::format("  derivatives {}, remesher {}{}\n", info.derivatives, remesher->name(),
+                       gmsh_fix::compiled_in() ? (info.gmsh_fix ? " (rotated-metric fix for gmsh < 4.9 active)"
+                                                                : " (WARNING: gmsh < 4.9 fix NOT active: link with -rdynamic)")
+                                               : "");
+    log.flush();
+  }
+
+  std::vector<PassResult> done;  // without meshes, for the summary
+  std::vector<PvdEntry> series;
+  const int order = options.metric.spec.order();
+  auto observer = [&](PassResult& p) {
+    const auto t0 = Clock::now();
+    const std::string name = fmt::format("iter_{:03d}.vtu", p.index);
+    write_vtu(out / name, p.mesh, point_arrays(p, order), cell_arrays(p));
+    series.push_back({static_cast<double>(p.index), name});
+    write_pvd(out / "adapt.pvd", series);
+    PassResult light;
+    light.index = p.index, light.triangles = p.triangles, light.vertices = p.vertices, light.requested = p.requested;
+    light.remeshings = p.remeshings, light.has_errors = p.has_errors, light.errors = p.errors, light.quality = p.quality;
+    light.remesh_timings = p.remesh_timings;
+    light.seconds = p.seconds;
+    light.seconds.output += std::chrono::duration<double>(Clock::now() - t0).count();
+    done.push_back(light);
+    write_summary(out / "summary.json", info, done);
+    p.seconds.output += std::chrono::duration<double>(Clock::now() - t0).count();
+    done.back().seconds.output = p.seconds.output;
+    if (!s.quiet) log << format_pass(p, s.target, static_cast<bool>(problem.exact)) << "\n" << std::flush;
+  };
+  AdaptResult result = run_adaptation(problem, options, *remesher, observer);
+  info.converged = result.converged;
+
+  // final outputs
+  const auto t0 = Clock::now();
+  PassResult& last = result.passes.back();
+  std::map<std::string, std::vector<double>> fields;
+  if (!last.field.empty()) fields[problem.input_mesh ? s.field_name : "field"] = last.field;
+  write_msh(out / "final.msh", last.mesh, fields);
+  std::vector<double> colour;
+  PictureOptions po;
+  std::string by = s.colour_by;
+  if (by == "auto") by = last.field.empty() ? "sliverness" : "field";
+  if (by == "field" && !last.field.empty()) {
+    colour.resize(last.mesh.num_triangles());
+    for (std::size_t t = 0; t < colour.size(); ++t) {
+      const auto& tri = last.mesh.triangles[t];
+      colour[t] = (last.field[static_cast<std::size_t>(tri[0])] + last.field[static_cast<std::size_t>(tri[1])] +
+                   last.field[static_cast<std::size_t>(tri[2])]) / 3;
+    }
+    po.value_label = "field (mean of the vertex values)";
+  } else if (by == "error" && !last.local_error.empty()) {
+    colour = last.local_error;
+    po.log_scale = true;
+    po.value_label = "local error in the metric's norm";
+  } else {
+    colour = last.triangle_quality.sliverness;
+    po.log_scale = true;
+    po.value_label = "sliverness S(T)";
+  }
+  po.title = fmt::format("{} P{} metric, {} triangles (pass {})", info.norm, s.degree, last.triangles, last.index);
+  write_mesh_png(out / "final.png", last.mesh, colour, po);
+  // stale passes of an earlier, longer run in the same folder
+  for (int k = static_cast<int>(result.passes.size()) + 1; k < 1000; ++k) {
+    const fs::path stale = out / fmt::format("iter_{:03d}.vtu", k);
+    if (!fs::exists(stale)) break;
+    fs::remove(stale, ec);
+  }
+  done.back().seconds.output += std::chrono::duration<double>(Clock::now() - t0).count();
+  write_summary(out / "summary.json", info, done);
+  if (!s.quiet)
+    log << fmt::format("wrote {}/: iter_001..{:03d}.vtu, adapt.pvd, final.msh, final.png, summary.json{}\n", s.out,
+                       result.passes.size(), result.converged ? " (stopped: the mesh settled)" : "");
+  return 0;
+}
+
+}  // namespace
+
+int run_adapt_command(int argc, char** argv) {
+  CLI::App app{"anisometric adapt: adapt a triangle mesh to a function with an optimal anisotropic metric\n"
+               "(J.-M. Mirebeau's thesis). Each pass: derivatives -> metric -> remesh (gmsh BAMG)."};
+  app.name("anisometric adapt");
+  Settings s;
+  auto* source = app.add_option_group("source", "what to adapt to (exactly one)");
+  source->add_option("--function,-f", s.function, "expression in x, y, e.g. 'tanh((2*x - sin(5*y))/0.1) + x^3 + x*y^2'");
+  source->add_option("--case,-c", s.case_name, "a named test case ('list' to print them)");
+  source->add_option("--mesh", s.mesh_file, "a user's mesh (.msh or .vtu) with a nodal field (see --field)");
+  app.add_option("--field", s.field_name, "name of the nodal field in --mesh to adapt to");
+  app.add_option("--domain,-d", s.domain_text,
+                 "rect:x0,x1,y0,y1 | square | lshape | polygon:x,y;x,y;...[|hole] | file.geo "
+                 "(default: [-1,1]^2, the case's domain, or the mesh's boundary)");
+  app.add_option("--norm,-n", s.norm, "error norm the metric is optimal for: L2, Lp, H1, W1p")->capture_default_str();
+  app.add_option("--p,--exponent", s.p, "exponent p of Lp / W1p (1..inf)");
+  app.add_option("--degree,-k", s.degree, "finite element degree 1 or 2")->capture_default_str()->check(CLI::IsMember({1, 2}));
+  app.add_option("--alpha", s.alpha, "anisotropy limit: cond(h) <= alpha^2 (0: none)")->capture_default_str();
+  app.add_option("--target,-N", s.target, "number of triangles of the final mesh (met within --tolerance)")->capture_default_str();
+  app.add_option("--iterations,-i", s.iterations, "maximum number of passes (stops early when the mesh settles)")->capture_default_str();
+  app.add_option("--hmin", s.hmin, "smallest edge length")->capture_default_str();
+  app.add_option("--hmax", s.hmax, "largest edge length (default: the domain's size)");
+  app.add_option("--out,-o", s.out, "output folder")->capture_default_str();
+  app.add_flag("--recover", s.recover, "recover derivatives from the interpolant even when the function is known");
+  app.add_option("--tolerance", s.tolerance, "relative tolerance on the final triangle count")->capture_default_str();
+  app.add_option("--retries", s.retries, "extra remeshings of the last pass to meet the count")->capture_default_str();
+  app.add_option("--gradation", s.gradation, "BAMG gradation (gmsh Mesh.SmoothRatio; < 1.1 disables; default 1.8)");
+  app.add_option("--smoothing", s.smoothing, "gmsh Mesh.Smoothing passes (default 1)");
+  app.add_option("--initial-resolution", s.initial_resolution, "squares per side of the first background grid (0: auto)");
+  app.add_option("--quadrature", s.quadrature_subdivisions, "error quadrature: sub-triangles per side (default 4; 2 above 50k)");
+  app.add_flag("--no-errors", s.no_errors, "skip the interpolation errors");
+  app.add_option("--colour-by", s.colour_by, "picture colouring: auto, field, error, sliverness")
+      ->check(CLI::IsMember({"auto", "field", "error", "sliverness"}));
+  app.add_option("--remesher", s.remesher, "gmsh (BAMG in gmsh) or ffbamg (FreeFem's BAMG, cross-check)")->capture_default_str();
+  app.add_option("--gmsh-verbosity", s.gmsh_verbosity, "gmsh's own messages (0..5)");
+  app.add_flag("--quiet,-q", s.quiet, "no progress output");
+  app.footer(
+      "Examples:\n"
+      "  anisometric adapt --case reference --norm H1 --alpha 100 --target 2000 --out out\n"
+      "  anisometric adapt --function 'tanh(50*(x^2+y^2-0.5))' --domain lshape --norm L2 --degree 2\n"
+      "  anisometric adapt --mesh solution.msh --field u --norm H1 --target 5000 --out adapted\n"
+      "Outputs in --out: iter_NNN.vtu per pass, adapt.pvd, final.msh, final.png, summary.json.");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (s.case_name == "list") {
+    for (const TestCase& c : test_cases().all())
+      std::cout << fmt::format("  {:18s} {}{}\n", c.name, c.description, c.solve ? " [PDE]" : "");
+    return 0;
+  }
+  try {
+    return run(s, std::cout);
+  } catch (const BadInput& e) {
+    std::cerr << "anisometric adapt: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "anisometric adapt: " << e.what() << "\n";
+    return 2;
+  } catch (const GmshError& e) {
+    std::cerr << "anisometric adapt: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "anisometric adapt: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace anisometric::cli

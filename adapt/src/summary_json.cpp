@@ -1,0 +1,62 @@
+#include "anisometric/adapt/summary_json.hpp"
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "anisometric/adapt/atomic_file.hpp"
+
+namespace anisometric {
+
+namespace {
+nlohmann::json number(double x) {
+  if (std::isfinite(x)) return x;
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  return nullptr;
+}
+}  // namespace
+
+std::string summary_json(const RunInfo& info, const std::vector<PassResult>& passes) {
+  nlohmann::json j;
+  j["norm"] = info.norm;
+  j["p"] = number(info.p);
+  j["degree"] = info.degree;
+  j["target"] = info.target;
+  j["alpha"] = info.alpha;
+  j["hmin"] = info.hmin;
+  j["hmax"] = info.hmax;
+  j["function"] = info.function;
+  j["domain"] = info.domain;
+  j["derivatives"] = info.derivatives;
+  j["remesher"] = info.remesher;
+  j["gmsh_rotated_metric_fix"] = info.gmsh_fix;
+  j["converged"] = info.converged;
+  nlohmann::json arr = nlohmann::json::array();
+  for (const PassResult& p : passes) {
+    nlohmann::json q;
+    q["pass"] = p.index;
+    q["triangles"] = p.triangles;
+    q["vertices"] = p.vertices;
+    q["requested"] = number(p.requested);
+    q["remeshings"] = p.remeshings;
+    if (p.has_errors)
+      q["errors"] = {{"L2_P1", number(p.errors.L2_P1)}, {"H1_P1", number(p.errors.H1_P1)},
+                     {"L2_P2", number(p.errors.L2_P2)}, {"H1_P2", number(p.errors.H1_P2)}};
+    else
+      q["errors"] = nullptr;
+    q["quality"] = {{"S", number(p.quality.S)}, {"rho", number(p.quality.rho)}, {"sigma", number(p.quality.sigma)}};
+    q["seconds"] = {{"derivatives", p.seconds.derivatives}, {"metric", p.seconds.metric}, {"remesh", p.seconds.remesh},
+                    {"errors", p.seconds.errors}, {"output", p.seconds.output}};
+    q["gmsh_seconds"] = {{"background", p.remesh_timings.background}, {"generate", p.remesh_timings.generate},
+                         {"extract", p.remesh_timings.extract}};
+    arr.push_back(std::move(q));
+  }
+  j["passes"] = std::move(arr);
+  return j.dump(2) + "\n";
+}
+
+void write_summary(const std::filesystem::path& path, const RunInfo& info, const std::vector<PassResult>& passes) {
+  write_text_atomically(path, summary_json(info, passes));
+}
+
+}  // namespace anisometric
