@@ -33,19 +33,32 @@ auto reference = [](auto x, auto y) {
 };
 
 struct Errors {
-  double interior = 0, boundary = 0;
+  double interior = 0, boundary = 0;          // max
+  double rms_interior = 0, rms_boundary = 0;  // root mean square
 };
 
-// max |recovered - exact| / max |exact| (component-wise), interior and boundary vertices.
+// |recovered - exact| / max |exact| (max over the components at a vertex); max and rms over
+// the interior and the boundary vertices.
 Errors compare(const DerivativeField& rec, const DerivativeField& ex, const EdgeTable& edges) {
   double scale = 0;
   for (double v : ex.values) scale = std::fmax(scale, std::fabs(v));
   Errors e;
-  for (std::size_t v = 0; v < ex.size(); ++v)
-    for (int i = 0; i <= ex.order; ++i) {
-      const double d = std::fabs(rec.at(v)[i] - ex.at(v)[i]) / scale;
-      (edges.vertex_on_boundary[v] ? e.boundary : e.interior) = std::fmax(edges.vertex_on_boundary[v] ? e.boundary : e.interior, d);
+  std::size_t ni = 0, nb = 0;
+  for (std::size_t v = 0; v < ex.size(); ++v) {
+    double d = 0;
+    for (int i = 0; i <= ex.order; ++i) d = std::fmax(d, std::fabs(rec.at(v)[i] - ex.at(v)[i]) / scale);
+    if (edges.vertex_on_boundary[v]) {
+      e.boundary = std::fmax(e.boundary, d);
+      e.rms_boundary += d * d;
+      ++nb;
+    } else {
+      e.interior = std::fmax(e.interior, d);
+      e.rms_interior += d * d;
+      ++ni;
     }
+  }
+  e.rms_interior = std::sqrt(e.rms_interior / double(std::max<std::size_t>(ni, 1)));
+  e.rms_boundary = std::sqrt(e.rms_boundary / double(std::max<std::size_t>(nb, 1)));
   return e;
 }
 
@@ -63,9 +76,11 @@ void convergence(const char* fname, F f, int max_n) {
                         {"P2 Hessian, cubic fit (q=3, default)", true, 2, 1}, {"P2 d3f, cubic fit (q=3)", true, 3, 0},
                         {"P2 d3f, quartic fit (q=4, default)", true, 3, 1}, {"P1 d3f, quartic fit (q=4, default)", false, 3, 1}};
   std::printf("\n== convergence on [-1,1]^2, perturbed unstructured meshes (amplitude 0.25 h, random diagonals), f = %s\n", fname);
-  std::printf("   error = max |rec - exact| / max |exact| over components; order = log2(e(h)/e(h/2))\n");
+  std::printf("   error at a vertex = max over components |rec - exact| / max over the mesh |exact|;\n"
+              "   max and rms over interior (int) and boundary (bdy) vertices; ord = log2(e(h)/e(h/2)), h = 2/n\n");
   for (const Case& c : cases) {
-    std::printf("-- %s\n   %6s %10s %11s %6s %11s %6s\n", c.name, "n", "vertices", "interior", "order", "boundary", "order");
+    std::printf("-- %s\n   %5s %8s | %9s %5s %9s %5s | %9s %5s %9s %5s\n", c.name, "n", "vertices", "int max", "ord",
+                "int rms", "ord", "bdy max", "ord", "bdy rms", "ord");
     Errors prev;
     for (int n = 8; n <= max_n; n *= 2) {
       const TriangleMesh mesh = testing::perturbed_rectangle(-1, 1, -1, 1, n, n, 0.25, 1234u + n);
@@ -81,11 +96,10 @@ void convergence(const char* fname, F f, int max_n) {
       const DerivativeField rec = c.p2 ? recover_derivatives_p2(mesh, edges, vv, ev, c.order, opt)
                                        : recover_derivatives_p1(mesh, vv, c.order, opt);
       const Errors e = compare(rec, sample_derivatives(mesh, fun, c.order), edges);
-      if (n == 8)
-        std::printf("   %6d %10zu %11.3e %6s %11.3e %6s\n", n, mesh.num_vertices(), e.interior, "", e.boundary, "");
-      else
-        std::printf("   %6d %10zu %11.3e %6.2f %11.3e %6.2f\n", n, mesh.num_vertices(), e.interior,
-                    std::log2(prev.interior / e.interior), e.boundary, std::log2(prev.boundary / e.boundary));
+      auto rate = [n](double a, double b) { return n == 8 ? 0.0 : std::log2(a / b); };
+      std::printf("   %5d %8zu | %9.2e %5.2f %9.2e %5.2f | %9.2e %5.2f %9.2e %5.2f\n", n, mesh.num_vertices(), e.interior,
+                  rate(prev.interior, e.interior), e.rms_interior, rate(prev.rms_interior, e.rms_interior), e.boundary,
+                  rate(prev.boundary, e.boundary), e.rms_boundary, rate(prev.rms_boundary, e.rms_boundary));
       prev = e;
     }
   }

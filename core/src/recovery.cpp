@@ -304,8 +304,10 @@ DerivativeField recover(const Data& data, int order, const RecoveryOptions& opt,
         if (!grew && k > 1) break;  // the patch is the whole component
         last_ring = k;
         const std::vector<Node>& nodes = patch.gather(k);
-        const bool final_try = k == opt.max_rings || !patch.grow_to(k + 1);
-        if (nodes.size() < need && !(final_try && static_cast<int>(nodes.size()) >= p)) continue;
+        if (nodes.size() < need) {  // too few nodes: grow, unless this is the largest patch there is
+          if (static_cast<int>(nodes.size()) < p) continue;
+          if (k < opt.max_rings && patch.grow_to(k + 1)) continue;
+        }
         if (fitter.fit(nodes, q, order, opt, false, out)) {
           done = true;
           rep.rings[std::min<std::size_t>(k, rep.rings.size() - 1)]++;

@@ -39,7 +39,7 @@ namespace anisometric {
 struct RecoveryOptions {
   int extra_degree = 1;              // fit degree = order + extra_degree (0 or 1)
   int max_rings = 5;                 // largest patch tried
-  double points_ratio = 1.5;         // interior: nodes >= ratio * number of coefficients
+  double points_ratio = 1.25;        // interior: nodes >= ratio * number of coefficients
   double boundary_points_ratio = 2;  // boundary vertices: larger patches
   double rank_tolerance = 1e-6;      // relative pivot threshold of the whitened QR
   bool weighted = true;              // weights 1/(1 + |zeta|^2/2), else uniform
