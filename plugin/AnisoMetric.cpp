@@ -35,6 +35,8 @@ namespace {
 
 namespace am = anisometric;
 
+constexpr double kDefaultAlphaLpP2 = 1000;
+
 std::string num(double v) {
   std::ostringstream o;
   o << v;
@@ -135,7 +137,12 @@ AnyType AnisoMetric::compute(Stack stack) const {
     options.spec.p = std::isfinite(p_fixed) ? p_fixed : 2.0;
   }
   options.spec.degree = static_cast<int>(degree);
-  options.spec.alpha = arg(kAlpha, stack, 0.0);
+  // The raw L^p-P2 shape (Proposition propEllipseMax) has no bounded optimum when disc(pi) = 0
+  // (x^3, x^2 y: every cubic polynomial f with a double root); the default is then the
+  // well-posed diameter-constrained family h_{pi,alpha} (Proposition family3) with a limit
+  // far beyond what meshes realise. alpha=0 asks for the raw form explicitly.
+  const double default_alpha = (degree == 2 && options.spec.norm == am::Norm::Lp) ? kDefaultAlphaLpP2 : 0.0;
+  options.spec.alpha = arg(kAlpha, stack, default_alpha);
   if (!(options.spec.alpha == 0 || options.spec.alpha >= 1))
     ExecError("anisoMetric: alpha must be 0 (no anisotropy limit) or >= 1, got " +
               num(options.spec.alpha));
