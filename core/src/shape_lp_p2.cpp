@@ -1,0 +1,338 @@
+// L^p shape matrices for P2 elements (m = 3): Proposition propEllipseMax (parts 2, 3),
+// Lemma lemmaChgVar and the diameter-constrained family of Proposition family3 (proof in the
+// chapter appendix). Everything is algebraic (equations of degree <= 4), no optimisation loop.
+//
+// Pipeline, shared by all entry points:
+//  1. scale pi by max |coefficient| (homogeneity: h_{t pi, t^(2/3) alpha} = t^(2/3) h_{pi, alpha});
+//  2. find z_pi, the direction where |pi| is maximal on the unit circle: the critical directions
+//     are the roots of the cubic form x pi_y - y pi_x (closed-form cubic + one Newton step);
+//  3. rotate so that z_pi = e_x and divide by pi(z_pi): the canonical form
+//        p = x^3 + 3 C x y^2 + D y^3,   max_{|z|=1} |p| = p(1, 0) = 1,  i.e. mu_p = 1,
+//     whose dehomogenisation t^3 + 3C t + D is a depressed cubic (roots by the trigonometric
+//     form or Cardano, with root differences computed without cancellation);
+//  4. solve in the canonical frame, rotate back and rescale (all steps are exact symmetries).
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "anisometric/detail/cubic_roots.hpp"
+#include "anisometric/detail/cubic_shape.hpp"
+#include "anisometric/shape_matrix.hpp"
+
+namespace anisometric {
+namespace {
+
+constexpr double kCbrt2 = 1.2599210498948731648;  // 2^(1/3)
+constexpr double kSqrt3 = 1.7320508075688772935;
+
+struct CanonicalFrame {
+  bool zero = false;
+  double C = 0, D = 0;  // canonical p = x^3 + 3 C x y^2 + D y^3
+  double cs = 1, sn = 0;  // z_pi (unit); R = [[cs, -sn], [sn, cs]] and pi o R = sigma amp p
+  double amp = 0;         // max_{|z|=1} |pi(z)| (original units), > 0
+  double sigma = 1;       // sign of pi(z_pi)
+  Mat2 rotation() const { return {cs, -sn, sn, cs}; }
+};
+
+void check_finite(const Cubic& pi, const char* who) {
+  if (!(std::isfinite(pi.a) && std::isfinite(pi.b) && std::isfinite(pi.c) && std::isfinite(pi.d)))
+    throw std::invalid_argument(std::string(who) + ": non-finite coefficient in the cubic pi");
+}
+
+CanonicalFrame canonical_frame(const Cubic& pi_in) {
+  CanonicalFrame f;
+  const double s = std::fmax(std::fmax(std::fabs(pi_in.a), std::fabs(pi_in.b)),
+                             std::fmax(std::fabs(pi_in.c), std::fabs(pi_in.d)));
+  if (s == 0) {
+    f.zero = true;
+    return f;
+  }
+  const Cubic pi{pi_in.a / s, pi_in.b / s, pi_in.c / s, pi_in.d / s};
+  // g = (x pi_y - y pi_x) / 3 = b x^3 + (2c - a) x^2 y + (d - 2b) x y^2 - c y^3: its real root
+  // lines are the critical directions of pi on the unit circle. The map pi -> g is injective
+  // on cubics (no nonzero rotation-invariant cubic), so g != 0.
+  const Cubic g{pi.b, (2 * pi.c - pi.a) / 3, (pi.d - 2 * pi.b) / 3, -pi.c};
+  // Dehomogenise along a direction w where |g| is large (max over 4 directions, a norm on
+  // cubics): then g o R_w (t, 1) has a leading coefficient comparable to the others.
+  constexpr double h = 0.70710678118654752440;
+  const double ws[4][2] = {{1, 0}, {0, 1}, {h, h}, {h, -h}};
+  int best = 0;
+  double gbest = -1;
+  for (int i = 0; i < 4; ++i) {
+    const double v = std::fabs(g(ws[i][0], ws[i][1]));
+    if (v > gbest) gbest = v, best = i;
+  }
+  const double wx = ws[best][0], wy = ws[best][1];
+  const Cubic gw = g.compose(Mat2{wx, -wy, wy, wx});
+  // gw(t, 1) = A t^3 + 3B t^2 + 3C t + D, A = g(w) != 0; t = x - B/A depresses it.
+  const double b1 = gw.b / gw.a, c1 = gw.c / gw.a, d1 = gw.d / gw.a;
+  const double p = 3 * c1 - 3 * b1 * b1;
+  const double q = 2 * b1 * b1 * b1 - 3 * b1 * c1 + d1;
+  const detail::DepressedCubicRoots roots = detail::solve_depressed_cubic(p, q);
+  double best_val = -1, zx = 1, zy = 0;
+  for (int k = 0; k < roots.n; ++k) {
+    const double t = roots.r[k] - b1;
+    // direction R_w (t, 1), normalised
+    double x = wx * t - wy, y = wy * t + wx;
+    const double nrm = std::hypot(x, y);
+    x /= nrm, y /= nrm;
+    // one Newton step on the angle for g(z(theta)) = 0: d/dtheta g(z) = x g_y - y g_x
+    const double gx = 3 * (g.a * x * x + 2 * g.b * x * y + g.c * y * y);
+    const double gy = 3 * (g.b * x * x + 2 * g.c * x * y + g.d * y * y);
+    const double dg = x * gy - y * gx;
+    if (dg != 0) {
+      const double dt = std::clamp(-g(x, y) / dg, -1e-3, 1e-3);
+      const double nx = x - dt * y, ny = y + dt * x, nn = std::hypot(nx, ny);
+      x = nx / nn, y = ny / nn;
+    }
+    const double v = std::fabs(pi(x, y));
+    if (v > best_val) best_val = v, zx = x, zy = y;
+  }
+  f.cs = zx, f.sn = zy;
+  const Cubic pr = pi.compose(f.rotation());  // pr.b = 0 up to rounding (z_pi is critical)
+  const double A = pr.a;
+  f.sigma = (A >= 0) ? 1.0 : -1.0;
+  f.amp = s * std::fabs(A);
+  f.C = pr.c / A;
+  f.D = pr.d / A;
+  return f;
+}
+
+// The family of ellipses of Lemma lemmaChgVar / appendix of Proposition family3 in the canonical
+// frame: rows psi1, psi2 of Psi = phi_p^(-1) (so that p o Psi^(-1) is the reference cubic and
+// the reference ellipse diag(l1, l2) pulls back to l1 psi1 psi1^T + l2 psi2 psi2^T).
+struct Family {
+  // +1: disc > 0, three orderings of the roots = the three rotations V by 0/120/240 degrees;
+  // -1: disc < 0; 0: double root (p o Psi^(-1) = x^2 y); 2: triple root (p = x^3).
+  int kind = 2;
+  int count = 1;
+  Vec2 psi1[3], psi2[3];
+  double g = 0;  // (det Psi)^2, the same for every ordering
+  double disc_abs = 0;  // |disc p| (plain-coefficient discriminant, = |Cubic::disc|)
+};
+
+Family make_family(double C, double D) {
+  Family fam;
+  const detail::DepressedCubicRoots r = detail::solve_depressed_cubic(3 * C, D);
+  if (r.n == 3) {
+    const double d01 = r.diff(0, 1), d02 = r.diff(0, 2), d12 = r.diff(1, 2);
+    if (d01 != 0 && d02 != 0 && d12 != 0) {
+      fam.kind = 1;
+      fam.count = 3;
+      const double disc = (d01 * d02 * d12) * (d01 * d02 * d12);
+      fam.disc_abs = disc;
+      const double s13 = std::cbrt(2 * disc);
+      fam.g = s13 * s13 * s13 * s13 / (12 * disc);
+      // thesis ordering (r1, r2, r3) -> cyclic permutations of the roots
+      const int ord[3][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}};
+      auto dif = [&](int i, int j) { return r.diff(i, j); };
+      for (int o = 0; o < 3; ++o) {
+        const int i = ord[o][0], j = ord[o][1], k = ord[o][2];
+        const double dij = dif(i, j), dik = dif(i, k), djk = dif(j, k);
+        const double f1 = s13 / (2 * dij * dik);
+        fam.psi1[o] = {-f1, f1 * r.r[i]};
+        const double f2 = s13 / (2 * kSqrt3 * djk * dij * dik);
+        fam.psi2[o] = {f2 * (dik + dij), -f2 * (dik * r.r[j] + dij * r.r[k])};
+      }
+      return fam;
+    }
+    // a vanishing difference: double root, handled below
+    int i = 0, j = 1, k = 2;
+    if (d02 == 0) i = 0, j = 2, k = 1;
+    if (d12 == 0) i = 1, j = 2, k = 0;
+    const double u = 0.5 * (r.r[i] + r.r[j]), r1 = r.r[k];
+    if (u == r1) return fam;  // triple
+    fam.kind = 0;
+    fam.psi1[0] = {1, -u};
+    fam.psi2[0] = {1, -r1};
+    fam.g = (u - r1) * (u - r1);
+    return fam;
+  }
+  const double r1 = r.r[0], u = r.u, v = r.v;
+  if (v == 0) {
+    if (u == r1) return fam;  // triple root: p = x^3
+    fam.kind = 0;
+    fam.psi1[0] = {1, -u};
+    fam.psi2[0] = {1, -r1};
+    fam.g = (u - r1) * (u - r1);
+    return fam;
+  }
+  fam.kind = -1;
+  const double e = r1 - u, N = e * e + v * v;
+  const double disc = 4 * v * v * N * N;
+  fam.disc_abs = disc;
+  const double s13 = std::cbrt(2 * disc);
+  fam.g = s13 * s13 * s13 * s13 / (12 * disc);
+  // (2 disc)^(-1/3) < 0 here: the overall sign -1 makes p o Psi^(-1) = +x(x^2 + 3y^2)
+  const double f1 = -s13 / (2 * N);
+  fam.psi1[0] = {-f1, f1 * r1};
+  const double f2 = -s13 / (2 * kSqrt3 * v * N);
+  fam.psi2[0] = {-f2 * e, f2 * (u * e - v * v)};
+  return fam;
+}
+
+Sym2 outer(Vec2 w, double s) { return {s * w.x * w.x, s * w.x * w.y, s * w.y * w.y}; }
+
+Sym2 family_member(const Family& fam, int o, double l1, double l2) {
+  return outer(fam.psi1[o], l1) + outer(fam.psi2[o], l2);
+}
+
+// Unconstrained h_p in the canonical frame (Proposition propEllipseMax).
+// kind +1: closed form of the remark after the proposition (a = 1, b = 0, c = C, d = D):
+//   h = 2^(-1/3) |4C^3 + D^2|^(-1/3) [[-2C, -D], [-D, 2C^2]];
+// kind -1: h = 2^(1/3) Psi^T Psi.
+Sym2 canonical_unconstrained(double C, double D, const Family& fam) {
+  if (fam.kind == 1) {
+    const double s = 1.0 / (kCbrt2 * std::cbrt(std::fabs(4 * C * C * C + D * D)));
+    return {-2 * C * s, -D * s, 2 * C * C * s};
+  }
+  return family_member(fam, 0, kCbrt2, kCbrt2);
+}
+
+// Is H2 = diag(1, alpha) (the ellipse through +-z_p containing the unit disc D_p) inside
+// Lambda_p? (x^2 + alpha y^2)^3 - p(x, y)^2 = y^2 Phi(x, y) with the quartic form
+//   Phi = (3a - 6C) x^4 - 2D x^3 y + (3a^2 - 9C^2) x^2 y^2 - 6CD x y^3 + (a^3 - D^2) y^4,
+// so H2 is admissible iff Phi >= 0: check its two end coefficients and its minimum along the
+// critical points (roots of a cubic), dehomogenised on the side of the larger end coefficient.
+bool h2_admissible(double C, double D, double al) {
+  const double q4 = 3 * al - 6 * C, q0 = al * al * al - D * D;
+  if (q4 < 0 || q0 < 0) return false;
+  double c[5] = {q0, -6 * C * D, 3 * al * al - 9 * C * C, -2 * D, q4};  // Phi(s, 1)
+  if (q0 > q4) std::reverse(c, c + 5);                                  // Phi(1, u)
+  if (c[4] == 0) return c[3] == 0 && c[2] >= 0 && c[1] == 0;  // (only for al = 0 degenerate)
+  const double dc[4] = {c[1], 2 * c[2], 3 * c[3], 4 * c[4]};
+  double bound = 0;
+  for (int i = 0; i < 3; ++i) bound = std::fmax(bound, std::fabs(dc[i] / dc[3]));
+  bound = 1 + bound;
+  double crit[3];
+  const int n = detail::poly_roots_in(dc, 3, -bound, bound, crit);
+  for (int i = 0; i < n; ++i) {
+    const double v = detail::poly_eval(c, 4, crit[i]);
+    if (v < -1e-13 * detail::poly_scale(c, 4, crit[i])) return false;
+  }
+  return true;
+}
+
+detail::P2Result canonical_constrained(double C, double D, double al) {
+  // Regime 1 (Proposition family3, part 1): alpha >= mu_p = 1 -> alpha Id. Exact.
+  if (al >= 1) return {Sym2::identity(al), 1};
+  const Family fam = make_family(C, D);
+  // Regime 4 (part 4): alpha <= beta_p = lambda_min(h_p) -> h_p. Closed form / Lemma lemmaChgVar.
+  if (fam.kind == 1 || fam.kind == -1) {
+    const Sym2 h = canonical_unconstrained(C, D, fam);
+    if (eigen(h).l2 >= al) return {h, 4};
+  }
+  // Regime 2 (part 2): alpha_p <= alpha -> diag(mu_p, alpha) = diag(1, alpha) in this frame.
+  // Exact algebraic admissibility test (quartic form, minimum via a cubic).
+  const Sym2 h2{1, 0, al};
+  if (fam.kind == 2 || h2_admissible(C, D, al)) return {h2, 2};
+  // Regime 3 (part 3): quadri-tangent family, lambda from det(H_lambda - alpha Id) = 0, a quartic
+  // (a cubic for x^2 y) solved by recursive root isolation + safeguarded Newton. The reference
+  // ellipses (Proposition propEllipseMax's proof: k(h) is the x-coefficient, h the y-one) are
+  // diag((4 -+ l^3) / (3 l^2), l) for x(x^2 -+ 3y^2) and diag(l, 4 / (27 l^2)) for x^2 y. Every root
+  // where H_lambda - alpha Id is PSD is an admissible ellipse; the optimum is the one of least
+  // det H_lambda = g l1 l2. With n_i = |psi_i|^2: det(l1 A1 + l2 A2 - al Id)
+  //   = g l1 l2 - al (l1 n1 + l2 n2) + al^2.
+  double best_det = HUGE_VAL;
+  Sym2 best{};
+  const double g = fam.g;
+  for (int o = 0; o < fam.count; ++o) {
+    const double n1 = fam.psi1[o].x * fam.psi1[o].x + fam.psi1[o].y * fam.psi1[o].y;
+    const double n2 = fam.psi2[o].x * fam.psi2[o].x + fam.psi2[o].y * fam.psi2[o].y;
+    double c[5];
+    int deg = 4;
+    double lo = 0, hi;
+    if (fam.kind == 1) {  // x(x^2 - 3y^2): diag((4 - l^3) / (3 l^2), l), 0 < l <= 1
+      c[0] = -4 * al * n1, c[1] = 4 * g, c[2] = 3 * al * al, c[3] = al * (n1 - 3 * n2), c[4] = -g;
+      hi = 1;
+    } else if (fam.kind == -1) {  // x(x^2 + 3y^2): diag((4 + l^3) / (3 l^2), l), 0 < l <= 2
+      c[0] = -4 * al * n1, c[1] = 4 * g, c[2] = 3 * al * al, c[3] = -al * (3 * n2 + n1), c[4] = g;
+      hi = 2;
+    } else {  // x^2 y: l2 = 4 / (27 l^2), l > 0; lambda_min(H) <= 4 g / (27 l^2 n1)
+      c[0] = -4 * al * n2, c[1] = 4 * g, c[2] = 27 * al * al, c[3] = -27 * al * n1;
+      deg = 3;
+      hi = 2 * std::sqrt(4 * g / (27 * al * n1));
+    }
+    double roots[4];
+    const int nr = detail::poly_roots_in(c, deg, lo, hi, roots);
+    for (int i = 0; i < nr; ++i) {
+      const double l = roots[i];
+      if (!(l > 0)) continue;
+      // (x-coefficient, y-coefficient) of the reference ellipse
+      const double k = (fam.kind == 1) ? (4 - l * l * l) / (3 * l * l) : (4 + l * l * l) / (3 * l * l);
+      const double e1 = (fam.kind == 0) ? l : k, e2 = (fam.kind == 0) ? 4 / (27 * l * l) : l;
+      const Sym2 H = family_member(fam, o, e1, e2);
+      if (H.trace() - 2 * al < -1e-9 * H.trace()) continue;  // the other eigenvalue is < alpha
+      const double det = g * e1 * e2;
+      if (det < best_det) best_det = det, best = H;
+    }
+  }
+  if (best_det < HUGE_VAL) return {best, 3};
+  // No admissible root found: only possible at rounding level next to alpha = alpha_p, where
+  // the family meets regime 2; return that limit.
+  return {h2, 2};
+}
+
+Sym2 to_original(const Sym2& h, const CanonicalFrame& f) {
+  const double ca = std::cbrt(f.amp), scale = ca * ca;
+  const Mat2 Rt = f.rotation().transpose();
+  return scale * congruence(h, Rt);  // h_pi = R h_p R^T, rescaled
+}
+
+}  // namespace
+
+namespace detail {
+
+P2Result shape_lp_p2_detail(const Cubic& pi, double alpha) {
+  check_finite(pi, "shape_lp_p2");
+  if (!(alpha > 0) || !std::isfinite(alpha))
+    throw std::invalid_argument("shape_lp_p2: alpha must be a positive finite number, got " + std::to_string(alpha));
+  const CanonicalFrame f = canonical_frame(pi);
+  if (f.zero) return {Sym2::identity(alpha), 1};  // pi = 0: Lambda_pi = R^2, only the disc binds
+  const double ca = std::cbrt(f.amp), mu = ca * ca;
+  P2Result r = canonical_constrained(f.C, f.D, alpha / mu);
+  r.h = to_original(r.h, f);
+  if (r.regime == 1) r.h = Sym2::identity(alpha);  // exact
+  return r;
+}
+
+}  // namespace detail
+
+Sym2 shape_lp_p2(const Cubic& pi, double alpha) { return detail::shape_lp_p2_detail(pi, alpha).h; }
+
+// Unconstrained h_pi. disc != 0: Proposition propEllipseMax (closed form for disc > 0,
+// 2^(1/3) (phi^-1)^T phi^-1 for disc < 0). disc = 0 (detected exactly, after normalisation):
+//  - pi = lambda (ux + vy)^3: the limit of h_{pi,alpha} as alpha -> 0, mu_pi z z^T (z the unit
+//    direction of the maximum of |pi|), degenerate but bounded;
+//  - a double root (x^2 y type): no bounded limit (minimising sequences diag(1/e, e^2)), throws
+//    std::domain_error. Near disc = 0 the result is that of a polynomial within rounding of pi
+//    and has a huge eigenvalue, as the mathematics says.
+//  - pi = 0: Lambda_pi = R^2, returns the zero matrix.
+Sym2 shape_lp_p2(const Cubic& pi) {
+  check_finite(pi, "shape_lp_p2");
+  const CanonicalFrame f = canonical_frame(pi);
+  if (f.zero) return {};
+  const Family fam = make_family(f.C, f.D);
+  if (fam.kind == 2) return to_original(Sym2{1, 0, 0}, f);
+  if (fam.kind == 0)
+    throw std::domain_error("shape_lp_p2: pi has a double root (disc = 0, x^2 y type): no bounded optimal ellipse, use shape_lp_p2(pi, alpha)");
+  return to_original(canonical_unconstrained(f.C, f.D, fam), f);
+}
+
+// Lemma lemmaChgVar: phi = R Psi^(-1) kappa with kappa = (sigma amp)^(-1/3), so that
+// pi o phi = x(x^2 - 3y^2) (disc > 0) or x(x^2 + 3y^2) (disc < 0).
+Mat2 change_of_variables(const Cubic& pi) {
+  check_finite(pi, "change_of_variables");
+  const CanonicalFrame f = canonical_frame(pi);
+  if (f.zero) throw std::domain_error("change_of_variables: pi = 0 has no change of variables to a reference cubic");
+  const Family fam = make_family(f.C, f.D);
+  if (fam.kind != 1 && fam.kind != -1)
+    throw std::domain_error("change_of_variables: disc(pi) = 0, pi is not equivalent to x(x^2 -+ 3y^2)");
+  const Mat2 Psi{fam.psi1[0].x, fam.psi1[0].y, fam.psi2[0].x, fam.psi2[0].y};
+  const double kappa = std::cbrt(f.sigma * f.amp);
+  const Mat2 phi = f.rotation() * Psi.inverse();
+  return {phi.m00 / kappa, phi.m01 / kappa, phi.m10 / kappa, phi.m11 / kappa};
+}
+
+}  // namespace anisometric
