@@ -78,9 +78,9 @@ RefTables make_tables(const QuadratureOptions& q, bool with_nodes) {
   return r;
 }
 
-// Values of the exact function at the points of one triangle.
+// Values of the exact function at the points of one triangle, and a scratch buffer.
 struct PointValues {
-  std::vector<double> f, fx, fy;
+  std::vector<double> f, fx, fy, scratch;
 };
 
 // Geometry of one triangle: x = p0 + J (xi, eta); grad_x = J^{-T} grad_(xi,eta).
@@ -88,79 +88,103 @@ struct Jacobian {
   double j00, j01, j10, j11, inv;
 };
 
-// Exponent modes: 1 (p = 1), 2 (p = 2), 0 (other finite p), 3 (p = infinity).
-template <int Mode>
-inline double pow_abs(double a, double p) {
-  if constexpr (Mode == 2) return a * a;
-  else if constexpr (Mode == 0) return std::pow(a, p);
-  else return a;
-}
-template <int Mode>
-inline double pow_sq(double s, double p) {
-  if constexpr (Mode == 2) return s;
-  else if constexpr (Mode == 0) return std::pow(s, 0.5 * p);
-  else return std::sqrt(s);
-}
-
-// sum_q w_q |e(x_q)|^p (or max_q |e(x_q)| for Mode 3) on one triangle, e = u - u_h or
-// grad(u - u_h); c = the local FE coefficients (3 for P1, 6 for P2).
+// Exponent modes: 1 (p = 1), 2 (p = 2), 0 (other finite p, computed with scaling by the max
+// so that |e|^p cannot overflow), 3 (p = infinity).
+//
+// Returns the mean norm (sum_q w_q |e(x_q)|^p)^(1/p) on one triangle (max_q |e(x_q)| for
+// Mode 3), e = u - u_h or grad(u - u_h); c = the local FE coefficients (3 for P1, 6 for P2).
+// Then ||e||_{L^p(T)} = |T|^(1/p) times this.
 template <int Degree, bool Grad, int Mode>
-double triangle_sum(const RefTables& ref, const PointValues& u, const double* c, const Jacobian& J, double p) {
-  double acc = 0;
+double triangle_mean_norm(const RefTables& ref, PointValues& u, const double* c, const Jacobian& J, double p) {
   const std::size_t n = ref.n;
-  if constexpr (!Grad) {
-    for (std::size_t i = 0; i < n; ++i) {
+  double acc = 0;
+  // e at point i: (ex, ey) for the gradient, (d, 0) for the value
+  const auto error = [&](std::size_t i) -> std::array<double, 2> {
+    if constexpr (!Grad) {
       double v;
       if constexpr (Degree == 2)
         v = c[0] * ref.phi[0][i] + c[1] * ref.phi[1][i] + c[2] * ref.phi[2][i] + c[3] * ref.phi[3][i] +
             c[4] * ref.phi[4][i] + c[5] * ref.phi[5][i];
       else
         v = c[0] + (c[1] - c[0]) * ref.xi[i] + (c[2] - c[0]) * ref.eta[i];
-      const double g = pow_abs<Mode>(std::fabs(u.f[i] - v), p);
-      if constexpr (Mode == 3) acc = std::max(acc, g);
-      else acc += ref.w[i] * g;
-    }
-  } else {
-    // P1: constant gradient
-    double gx0 = 0, gy0 = 0;
-    if constexpr (Degree == 1) {
-      const double gxi = c[1] - c[0], geta = c[2] - c[0];
-      gx0 = (J.j11 * gxi - J.j10 * geta) * J.inv;
-      gy0 = (J.j00 * geta - J.j01 * gxi) * J.inv;
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      double gx = gx0, gy = gy0;
+      return {u.f[i] - v, 0.0};
+    } else {
+      double gxi, geta;  // reference gradient of u_h (constant for P1)
       if constexpr (Degree == 2) {
-        const double gxi = c[0] * ref.dxi[0][i] + c[1] * ref.dxi[1][i] + c[2] * ref.dxi[2][i] +
-                           c[3] * ref.dxi[3][i] + c[4] * ref.dxi[4][i] + c[5] * ref.dxi[5][i];
-        const double geta = c[0] * ref.deta[0][i] + c[1] * ref.deta[1][i] + c[2] * ref.deta[2][i] +
-                            c[3] * ref.deta[3][i] + c[4] * ref.deta[4][i] + c[5] * ref.deta[5][i];
-        gx = (J.j11 * gxi - J.j10 * geta) * J.inv;
-        gy = (J.j00 * geta - J.j01 * gxi) * J.inv;
+        gxi = c[0] * ref.dxi[0][i] + c[1] * ref.dxi[1][i] + c[2] * ref.dxi[2][i] + c[3] * ref.dxi[3][i] +
+              c[4] * ref.dxi[4][i] + c[5] * ref.dxi[5][i];
+        geta = c[0] * ref.deta[0][i] + c[1] * ref.deta[1][i] + c[2] * ref.deta[2][i] + c[3] * ref.deta[3][i] +
+               c[4] * ref.deta[4][i] + c[5] * ref.deta[5][i];
+      } else {
+        gxi = c[1] - c[0];
+        geta = c[2] - c[0];
       }
-      const double ex = u.fx[i] - gx, ey = u.fy[i] - gy;
-      const double g = pow_sq<Mode>(ex * ex + ey * ey, p);
-      if constexpr (Mode == 3) acc = std::max(acc, g);
-      else acc += ref.w[i] * g;
+      return {u.fx[i] - (J.j11 * gxi - J.j10 * geta) * J.inv, u.fy[i] - (J.j00 * geta - J.j01 * gxi) * J.inv};
     }
+  };
+  const auto square_error = [&](std::size_t i) {
+    const auto e = error(i);
+    if constexpr (Grad) return e[0] * e[0] + e[1] * e[1];
+    else return e[0] * e[0];
+  };
+  const auto abs_error = [&](std::size_t i) {  // without squaring: no overflow
+    const auto e = error(i);
+    if constexpr (Grad) return std::hypot(e[0], e[1]);
+    else return std::fabs(e[0]);
+  };
+  if constexpr (Mode == 2) {
+    for (std::size_t i = 0; i < n; ++i) acc += ref.w[i] * square_error(i);
+    return std::sqrt(acc);
+  } else if constexpr (Mode == 1) {
+    for (std::size_t i = 0; i < n; ++i) acc += ref.w[i] * abs_error(i);
+    return acc;
+  } else if constexpr (Mode == 3) {
+    for (std::size_t i = 0; i < n; ++i) acc = std::max(acc, abs_error(i));
+    return acc;
+  } else {
+    double m = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      u.scratch[i] = abs_error(i);
+      m = std::max(m, u.scratch[i]);
+    }
+    if (m == 0) return 0.0;
+    for (std::size_t i = 0; i < n; ++i) acc += ref.w[i] * std::pow(u.scratch[i] / m, p);
+    return m * std::pow(acc, 1 / p);
   }
-  return acc;
 }
 
-using TriangleSum = double (*)(const RefTables&, const PointValues&, const double*, const Jacobian&, double);
+using TriangleMeanNorm = double (*)(const RefTables&, PointValues&, const double*, const Jacobian&, double);
 
 template <int Mode>
-TriangleSum pick(int degree, bool grad) {
-  if (degree == 1) return grad ? &triangle_sum<1, true, Mode> : &triangle_sum<1, false, Mode>;
-  return grad ? &triangle_sum<2, true, Mode> : &triangle_sum<2, false, Mode>;
+TriangleMeanNorm pick(int degree, bool grad) {
+  if (degree == 1) return grad ? &triangle_mean_norm<1, true, Mode> : &triangle_mean_norm<1, false, Mode>;
+  return grad ? &triangle_mean_norm<2, true, Mode> : &triangle_mean_norm<2, false, Mode>;
 }
-TriangleSum pick(int mode, int degree, bool grad) {
+TriangleMeanNorm pick(int mode, int degree, bool grad) {
   switch (mode) {
     case 1: return pick<1>(degree, grad);
     case 2: return pick<2>(degree, grad);
     case 3: return pick<3>(degree, grad);
     default: return pick<0>(degree, grad);
   }
+}
+
+// (sum_T e_T^p)^(1/p), scaled by the max so that it cannot overflow.
+double combine(const std::vector<double>& e, int mode, double p) {
+  double m = 0;
+  for (double x : e) m = std::max(m, x);
+  if (mode == 3 || m == 0) return m;
+  double s = 0;
+  if (mode == 1) {
+    for (double x : e) s += x;
+    return s;
+  }
+  if (mode == 2) {
+    for (double x : e) s += (x / m) * (x / m);
+    return m * std::sqrt(s);
+  }
+  for (double x : e) s += std::pow(x / m, p);
+  return m * std::pow(s, 1 / p);
 }
 
 void check_p(double p) {
@@ -253,15 +277,18 @@ std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& ed
   const RefTables ref = make_tables(quadrature, inf);
   const std::size_t npts = ref.n;
   const int order = any_grad ? 1 : 0;
-  std::vector<TriangleSum> kernel(nr);
-  for (std::size_t r = 0; r < nr; ++r)
-    kernel[r] = pick(mode, requests[r].uh->degree, requests[r].norm == ErrorNorm::W1p);
-  std::vector<double> totals(nr, 0.0);
+  std::vector<TriangleMeanNorm> kernel(nr), fallback(nr);
+  for (std::size_t r = 0; r < nr; ++r) {
+    const bool grad = requests[r].norm == ErrorNorm::W1p;
+    kernel[r] = pick(mode, requests[r].uh->degree, grad);
+    fallback[r] = pick(0, requests[r].uh->degree, grad);  // scaled, for |e|^2 overflowing
+  }
   std::vector<std::array<double, 6>> coef(nr);
   PointValues val;
   val.f.resize(npts);
   val.fx.resize(npts);
   val.fy.resize(npts);
+  val.scratch.resize(npts);
 
   for (std::size_t t = 0; t < nt; ++t) {
     const auto& tri = mesh.triangles[t];
@@ -269,6 +296,7 @@ std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& ed
     Jacobian J{p1.x - p0.x, p2.x - p0.x, p1.y - p0.y, p2.y - p0.y, 0};
     const double det = J.j00 * J.j11 - J.j01 * J.j10, area = 0.5 * std::fabs(det);
     J.inv = 1 / det;
+    const double area_factor = inf ? 1.0 : mode == 2 ? std::sqrt(area) : mode == 1 ? area : std::pow(area, 1 / p);
     // the exact function, once per point for all requests
     bool finite = true;
     for (std::size_t i = 0; i < npts; ++i) {
@@ -288,19 +316,19 @@ std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& ed
       for (int k = 0; k < 3; ++k) c[k] = uh.vertex_values[tri[k]];
       if (uh.degree == 2)
         for (int k = 0; k < 3; ++k) c[3 + k] = uh.edge_values[edges.triangle_edges[t][k]];
-      const double sum = kernel[r](ref, val, c.data(), J, p);
-      if (inf) {
-        out[r].per_triangle[t] = sum;
-        totals[r] = std::max(totals[r], sum);
-      } else {
-        const double integral = area * sum;
-        out[r].per_triangle[t] = mode == 2 ? std::sqrt(integral) : mode == 1 ? integral : std::pow(integral, 1 / p);
-        totals[r] += integral;
-      }
+      double m = kernel[r](ref, val, c.data(), J, p);
+      if (std::isinf(m) && mode == 2) m = fallback[r](ref, val, c.data(), J, p);  // |e|^2 overflowed
+      out[r].per_triangle[t] = m * area_factor;
+      if (!std::isfinite(out[r].per_triangle[t]))  // inputs are finite: only an overflow gets here
+        throw std::overflow_error("fe_error: the error on triangle " + std::to_string(t) +
+                                  " overflows the double range");
     }
   }
-  for (std::size_t r = 0; r < nr; ++r)
-    out[r].total = inf ? totals[r] : mode == 2 ? std::sqrt(totals[r]) : mode == 1 ? totals[r] : std::pow(totals[r], 1 / p);
+  for (std::size_t r = 0; r < nr; ++r) {
+    out[r].total = combine(out[r].per_triangle, mode, p);
+    if (!std::isfinite(out[r].total))
+      throw std::overflow_error("fe_error: the error norm overflows the double range");
+  }
   return out;
 }
 

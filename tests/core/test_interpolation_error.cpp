@@ -180,6 +180,32 @@ TEST_CASE("interpolation error of x^2 on the reference triangle, by hand") {
   CHECK(g3 / g1 == doctest::Approx(27.0).epsilon(1e-12));  // 3^2 * 3
 }
 
+TEST_CASE("large p and huge values do not overflow") {
+  // e = c (x - x^2) for f = c x^2: every norm is homogeneous of degree 1 in c; |e|^60 for
+  // c = 1e10 is ~1e563 and |e|^2 for c = 1e200 is ~1e399, both beyond the double range.
+  const TriangleMesh mesh = reference_triangle();
+  const EdgeTable edges = build_edges(mesh);
+  const Poly f1({0, 0, 0, 1, 0, 0, 0, 0});
+  for (auto [c, p] : {std::pair{1e10, 60.0}, std::pair{1e200, 2.0}, std::pair{1e200, 7.0}}) {
+    const Poly fc({0, 0, 0, c, 0, 0, 0, 0});
+    for (ErrorNorm norm : {ErrorNorm::Lp, ErrorNorm::W1p}) {
+      const double e1 = interpolation_error(mesh, edges, f1, 1, norm, p).total;
+      const double ec = interpolation_error(mesh, edges, fc, 1, norm, p).total;
+      CHECK(std::isfinite(ec));
+      CHECK(ec / c == doctest::Approx(e1).epsilon(1e-12));
+    }
+  }
+  // L^p -> L^inf: ||e||_p <= |T|^(1/p) ||e||_inf, and ||e||_p / |T|^(1/p) increases with p
+  double prev = 0;
+  for (double p : {1.0, 2.0, 4.0, 16.0, 64.0}) {
+    const double ep = interpolation_error(mesh, edges, f1, 1, ErrorNorm::Lp, p).total / std::pow(0.5, 1 / p);
+    CHECK(ep > prev);
+    CHECK(ep <= 0.25 + 1e-15);
+    prev = ep;
+  }
+  CHECK(prev > 0.2);
+}
+
 TEST_CASE("L^inf interpolation error of x^2 on a structured mesh is h^2/4") {
   const TriangleMesh mesh = structured_rectangle(0, 1, 0, 1, 8, 8);
   const EdgeTable edges = build_edges(mesh);

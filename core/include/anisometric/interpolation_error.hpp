@@ -39,6 +39,10 @@ struct ErrorResult {
   std::vector<double> per_triangle;       // e_T = ||.||_{L^p(T)} (or the max on T)
 };
 
+// Bad input (sizes not matching the mesh / edge table, non-finite nodal values, u not finite
+// at a quadrature point, p < 1 or NaN, bad quadrature options) throws std::invalid_argument;
+// a norm beyond the double range throws std::overflow_error (|e|^p itself never overflows:
+// p != 1, 2 is computed scaled by the max).
 ErrorResult fe_error(const TriangleMesh& mesh, const EdgeTable& edges, const FeFunction& uh,
                      const SmoothFunction& u, ErrorNorm norm, double p,
                      const QuadratureOptions& quadrature = {});
