@@ -1,9 +1,10 @@
 // Derivative recovery and expression evaluation: convergence orders, accuracy, throughput.
 //   bench_recovery [max_cells_per_side=256]
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -16,9 +17,8 @@ using namespace anisometric;
 
 namespace {
 
-double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+// Process CPU time: the numbers stay meaningful on a loaded machine (single-threaded code).
+double now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 auto smooth = [](auto x, auto y) {
   using std::cos;
@@ -62,11 +62,122 @@ Errors compare(const DerivativeField& rec, const DerivativeField& ex, const Edge
   return e;
 }
 
+// ---- comparison: Green-formula recovery + Jacobi smoothing, the scheme of FreeFem's MetricPk
+// (written here from its description, for measurement only). On each triangle the (m-1)-th
+// derivatives of the P_k interpolant are constant; at an interior vertex s,
+//   d^m f(s) ~ -(3 / |patch|) sum_T |T| d^(m-1) u_T (x) grad lambda_s|_T   (symmetrised),
+// boundary vertices take the mean of their neighbours closer to the interior, then
+// `iters` Jacobi sweeps average each vertex over its triangles.
+DerivativeField green_jacobi(const TriangleMesh& mesh, const EdgeTable& edges, const std::vector<double>& vv,
+                             const std::vector<double>& ev, int order, int iters = 3) {
+  const std::size_t nv = mesh.num_vertices();
+  const int m1 = order + 1;
+  DerivativeField d;
+  d.order = order;
+  d.values.assign(nv * m1, 0.0);
+  std::vector<double> area(nv, 0.0);
+  for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    const Vec2 p[3] = {mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]]};
+    const double a = mesh.signed_area(t);
+    double g[3][2];
+    for (int j = 0; j < 3; ++j) {
+      const Vec2 e{p[(j + 2) % 3].x - p[(j + 1) % 3].x, p[(j + 2) % 3].y - p[(j + 1) % 3].y};
+      g[j][0] = -e.y / (2 * a);
+      g[j][1] = e.x / (2 * a);
+    }
+    double du[3] = {0, 0, 0};  // gradient (P1) or Hessian (P2) of the interpolant on T
+    if (order == 2) {
+      for (int j = 0; j < 3; ++j) {
+        du[0] += vv[tri[j]] * g[j][0];
+        du[1] += vv[tri[j]] * g[j][1];
+      }
+    } else {
+      // P2: u = sum_j u_j l_j (2 l_j - 1) + sum_k 4 u_mid(k) l_(k+1) l_(k+2); Hessian constant
+      //   = sum_j 4 u_j g_j g_j^T + sum_k 4 u_k (g_a g_b^T + g_b g_a^T)
+      for (int j = 0; j < 3; ++j) {
+        const double u = vv[tri[j]];
+        du[0] += 4 * u * g[j][0] * g[j][0];
+        du[1] += 4 * u * g[j][0] * g[j][1];
+        du[2] += 4 * u * g[j][1] * g[j][1];
+      }
+      for (int k = 0; k < 3; ++k) {
+        const double u = ev[edges.triangle_edges[t][k]];
+        const int a1 = (k + 1) % 3, b1 = (k + 2) % 3;
+        du[0] += 4 * u * 2 * g[a1][0] * g[b1][0];
+        du[1] += 4 * u * (g[a1][0] * g[b1][1] + g[a1][1] * g[b1][0]);
+        du[2] += 4 * u * 2 * g[a1][1] * g[b1][1];
+      }
+    }
+    for (int j = 0; j < 3; ++j) {
+      double* o = d.values.data() + tri[j] * m1;
+      const double gx = g[j][0], gy = g[j][1];
+      if (order == 2) {
+        o[0] -= a * du[0] * gx;
+        o[1] -= a * 0.5 * (du[0] * gy + du[1] * gx);
+        o[2] -= a * du[1] * gy;
+      } else {
+        o[0] -= a * du[0] * gx;
+        o[1] -= a * (du[0] * gy + 2 * du[1] * gx) / 3;
+        o[2] -= a * (2 * du[1] * gy + du[2] * gx) / 3;
+        o[3] -= a * du[2] * gy;
+      }
+      area[tri[j]] += a;
+    }
+  }
+  for (std::size_t v = 0; v < nv; ++v)
+    for (int k = 0; k < m1; ++k) d.values[v * m1 + k] *= 3 / area[v];
+  // boundary: breadth-first from the interior, mean of the closer neighbours
+  std::vector<std::vector<int>> nb(nv);
+  for (const auto& e : edges.edges) {
+    nb[e[0]].push_back(e[1]);
+    nb[e[1]].push_back(e[0]);
+  }
+  std::vector<int> dist(nv, -1), queue;
+  for (std::size_t v = 0; v < nv; ++v)
+    if (!edges.vertex_on_boundary[v]) {
+      dist[v] = 0;
+      queue.push_back(static_cast<int>(v));
+    }
+  for (std::size_t i = 0; i < queue.size(); ++i)
+    for (int w : nb[queue[i]])
+      if (dist[w] < 0) {
+        dist[w] = dist[queue[i]] + 1;
+        queue.push_back(w);
+      }
+  for (int v : queue) {
+    if (dist[v] == 0) continue;
+    int count = 0;
+    std::vector<double> acc(m1, 0.0);
+    for (int w : nb[v])
+      if (dist[w] == dist[v] - 1) {
+        ++count;
+        for (int k = 0; k < m1; ++k) acc[k] += d.values[w * m1 + k];
+      }
+    for (int k = 0; k < m1; ++k) d.values[v * m1 + k] = acc[k] / count;
+  }
+  std::vector<int> card(nv, 0);
+  for (const auto& t : mesh.triangles)
+    for (int k : t) card[k] += 3;
+  std::vector<double> next(d.values.size());
+  for (int it = 0; it < iters; ++it) {
+    std::fill(next.begin(), next.end(), 0.0);
+    for (const auto& t : mesh.triangles)
+      for (int k = 0; k < m1; ++k) {
+        const double sum = d.values[t[0] * m1 + k] + d.values[t[1] * m1 + k] + d.values[t[2] * m1 + k];
+        for (int j : t) next[j * m1 + k] += sum;
+      }
+    for (std::size_t v = 0; v < nv; ++v)
+      for (int k = 0; k < m1; ++k) d.values[v * m1 + k] = next[v * m1 + k] / card[v];
+  }
+  return d;
+}
+
 struct Case {
   const char* name;
   bool p2;
   int order;
-  int extra;
+  int extra;  // -1: Green formula + 3 Jacobi sweeps (MetricPk-style), -2: Green formula alone
 };
 
 template <class F>
@@ -74,7 +185,10 @@ void convergence(const char* fname, F f, int max_n) {
   const AnalyticFunction<F> fun(f);
   const Case cases[] = {{"P1 Hessian, quadratic fit (q=2)", false, 2, 0}, {"P1 Hessian, cubic fit (q=3, default)", false, 2, 1},
                         {"P2 Hessian, cubic fit (q=3, default)", true, 2, 1}, {"P2 d3f, cubic fit (q=3)", true, 3, 0},
-                        {"P2 d3f, quartic fit (q=4, default)", true, 3, 1}, {"P1 d3f, quartic fit (q=4, default)", false, 3, 1}};
+                        {"P2 d3f, quartic fit (q=4, default)", true, 3, 1}, {"P1 d3f, quartic fit (q=4, default)", false, 3, 1},
+                        {"P1 Hessian, Green formula + 3 Jacobi (MetricPk-style)", false, 2, -1},
+                        {"P1 Hessian, Green formula, no smoothing", false, 2, -2},
+                        {"P2 d3f, Green formula + 3 Jacobi (MetricPk-style)", true, 3, -1}};
   std::printf("\n== convergence on [-1,1]^2, perturbed unstructured meshes (amplitude 0.25 h, random diagonals), f = %s\n", fname);
   std::printf("   error at a vertex = max over components |rec - exact| / max over the mesh |exact|;\n"
               "   max and rms over interior (int) and boundary (bdy) vertices; ord = log2(e(h)/e(h/2)), h = 2/n\n");
@@ -93,8 +207,9 @@ void convergence(const char* fname, F f, int max_n) {
       }
       RecoveryOptions opt;
       opt.extra_degree = c.extra;
-      const DerivativeField rec = c.p2 ? recover_derivatives_p2(mesh, edges, vv, ev, c.order, opt)
-                                       : recover_derivatives_p1(mesh, vv, c.order, opt);
+      const DerivativeField rec = c.extra < 0 ? green_jacobi(mesh, edges, vv, ev, c.order, c.extra == -1 ? 3 : 0)
+                                  : c.p2      ? recover_derivatives_p2(mesh, edges, vv, ev, c.order, opt)
+                                              : recover_derivatives_p1(mesh, vv, c.order, opt);
       const Errors e = compare(rec, sample_derivatives(mesh, fun, c.order), edges);
       auto rate = [n](double a, double b) { return n == 8 ? 0.0 : std::log2(a / b); };
       std::printf("   %5d %8zu | %9.2e %5.2f %9.2e %5.2f | %9.2e %5.2f %9.2e %5.2f\n", n, mesh.num_vertices(), e.interior,
@@ -115,7 +230,7 @@ void throughput(int n) {
     const Vec2 a = mesh.vertices[edges.edges[e][0]], b = mesh.vertices[edges.edges[e][1]];
     ev[e] = fun.value(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
   }
-  std::printf("\n== throughput, single thread, %zu vertices (%dx%d perturbed mesh)\n", mesh.num_vertices(), n, n);
+  std::printf("\n== throughput, single thread (CPU time), %zu vertices (%dx%d perturbed mesh)\n", mesh.num_vertices(), n, n);
   auto run = [&](const char* name, auto&& job) {
     job();  // warm-up
     int reps = 0;
@@ -137,6 +252,8 @@ void throughput(int n) {
   run("P2 Hessian, q=3 (default)", [&] { return recover_derivatives_p2(mesh, edges, vv, ev, 2); });
   run("P2 d3f, q=4 (default)", [&] { return recover_derivatives_p2(mesh, edges, vv, ev, 3); });
   run("P2 d3f, q=3", [&] { return recover_derivatives_p2(mesh, edges, vv, ev, 3, q2); });
+  run("P1 Hessian, Green + 3 Jacobi (MetricPk-style)", [&] { return green_jacobi(mesh, edges, vv, ev, 2); });
+  run("P2 d3f, Green + 3 Jacobi (MetricPk-style)", [&] { return green_jacobi(mesh, edges, vv, ev, 3); });
   run("sample_derivatives, AnalyticFunction, order 3", [&] { return sample_derivatives(mesh, fun, 3); });
   const auto parsed = parse_expression("tanh((2*x - sin(5*y))/0.1) + x^3 + x*y^2");
   run("sample_derivatives, parsed expression, ord 3", [&] { return sample_derivatives(mesh, *parsed, 3); });
@@ -149,7 +266,7 @@ void throughput(int n) {
 void expression_speed() {
   const auto parsed = parse_expression("tanh((2*x - sin(5*y))/0.1) + x^3 + x*y^2");
   const AnalyticFunction native(reference);
-  std::printf("\n== evaluations/s of the reference function tanh((2x - sin 5y)/0.1) + x^3 + x y^2\n");
+  std::printf("\n== evaluations/s (CPU time) of the reference function tanh((2x - sin 5y)/0.1) + x^3 + x y^2\n");
   for (int order : {0, 2, 3}) {
     for (int which = 0; which < 2; ++which) {
       const SmoothFunction& f = which ? static_cast<const SmoothFunction&>(native) : *parsed;

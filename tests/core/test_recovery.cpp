@@ -48,17 +48,24 @@ struct RandomPolynomial {
   }
 };
 
-// max |rec - exact| / max |exact| over the vertices selected by `which` (0 interior, 1 boundary, 2 all).
-double relative_error(const DerivativeField& rec, const DerivativeField& ex, const EdgeTable& edges, int which = 2) {
+// |rec - exact| / max |exact| over the vertices selected by `which` (0 interior, 1 boundary,
+// 2 all): the max over those vertices, or the root mean square if `rms`.
+double relative_error(const DerivativeField& rec, const DerivativeField& ex, const EdgeTable& edges, int which = 2,
+                      bool rms = false) {
   REQUIRE(rec.order == ex.order);
   REQUIRE(rec.size() == ex.size());
-  double scale = 0, err = 0;
+  double scale = 0, err = 0, sum = 0;
+  std::size_t count = 0;
   for (double v : ex.values) scale = std::fmax(scale, std::fabs(v));
   for (std::size_t v = 0; v < ex.size(); ++v) {
     if (which != 2 && edges.vertex_on_boundary[v] != which) continue;
-    for (int i = 0; i <= ex.order; ++i) err = std::fmax(err, std::fabs(rec.at(v)[i] - ex.at(v)[i]));
+    double d = 0;
+    for (int i = 0; i <= ex.order; ++i) d = std::fmax(d, std::fabs(rec.at(v)[i] - ex.at(v)[i]));
+    err = std::fmax(err, d);
+    sum += d * d;
+    ++count;
   }
-  return err / scale;
+  return (rms ? std::sqrt(sum / static_cast<double>(count)) : err) / scale;
 }
 
 bool all_finite(const DerivativeField& d) {
@@ -129,16 +136,16 @@ TEST_CASE("recovery: polynomials are recovered exactly, interior and boundary") 
 TEST_CASE("recovery: derivatives of a smooth field converge under refinement") {
   auto f = [](auto x, auto y) { return exp(0.7 * x - 0.4 * y) * sin(1.3 * x + 2.0 * y + 0.5) + cos(1.5 * x * y); };
   const AnalyticFunction<decltype(f)> fun(f);
-  // (P1 or P2, order, minimal observed order over h -> h/4); measured orders in bench_recovery
+  // (P1 or P2, order); observed order of the rms error over h -> h/4 must be close to 2
+  // (fits one degree above the derivative order). Measured orders: bench_recovery.
   struct Case {
     bool p2;
     int order;
-    double min_rate;
   };
-  for (const Case c : {Case{false, 2, 1.3}, Case{true, 2, 1.3}, Case{true, 3, 1.2}}) {
+  for (const Case c : {Case{false, 2}, Case{true, 2}, Case{true, 3}, Case{false, 3}}) {
     CAPTURE(c.p2);
     CAPTURE(c.order);
-    double err[2][2];
+    double rms[2][2], worst[2];
     for (int level = 0; level < 2; ++level) {
       const int n = level ? 64 : 16;
       const TriangleMesh mesh = testing::perturbed_rectangle(-1, 1, -1, 1, n, n, 0.25, 99u + n);
@@ -147,16 +154,17 @@ TEST_CASE("recovery: derivatives of a smooth field converge under refinement") {
       const DerivativeField rec = c.p2 ? recover_derivatives_p2(mesh, edges, data.vertex, data.edge, c.order)
                                        : recover_derivatives_p1(mesh, data.vertex, c.order);
       const DerivativeField exact = sample_derivatives(mesh, fun, c.order);
-      err[level][0] = relative_error(rec, exact, edges, 0);
-      err[level][1] = relative_error(rec, exact, edges, 1);
+      rms[level][0] = relative_error(rec, exact, edges, 0, true);
+      rms[level][1] = relative_error(rec, exact, edges, 1, true);
+      worst[level] = relative_error(rec, exact, edges, 2);
     }
-    const double rate_interior = std::log2(err[0][0] / err[1][0]) / 2, rate_boundary = std::log2(err[0][1] / err[1][1]) / 2;
-    CAPTURE(err[1][0]);
-    CAPTURE(err[1][1]);
-    CHECK(rate_interior > c.min_rate);
-    CHECK(rate_boundary > c.min_rate);
-    CHECK(err[1][0] < 0.01);
-    CHECK(err[1][1] < 0.05);
+    const double rate_interior = std::log2(rms[0][0] / rms[1][0]) / 2, rate_boundary = std::log2(rms[0][1] / rms[1][1]) / 2;
+    CAPTURE(rms[1][0]);
+    CAPTURE(rms[1][1]);
+    CHECK(rate_interior > 1.8);
+    CHECK(rate_boundary > 1.7);
+    CHECK(worst[1] < 0.02);
+    CHECK(worst[1] < worst[0] / 6);  // the maximum error converges too (at least like h^1.3)
   }
 }
 
