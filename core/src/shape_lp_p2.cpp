@@ -16,6 +16,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
+
 #include "anisometric/detail/cubic_roots.hpp"
 #include "anisometric/detail/cubic_shape.hpp"
 #include "anisometric/shape_matrix.hpp"
@@ -287,7 +289,7 @@ namespace detail {
 P2Result shape_lp_p2_detail(const Cubic& pi, double alpha) {
   check_finite(pi, "shape_lp_p2");
   if (!(alpha > 0) || !std::isfinite(alpha))
-    throw std::invalid_argument("shape_lp_p2: alpha must be a positive finite number, got " + std::to_string(alpha));
+    throw std::invalid_argument(fmt::format("shape_lp_p2: alpha must be a positive finite number, got {}", alpha));
   const CanonicalFrame f = canonical_frame(pi);
   if (f.zero) return {Sym2::identity(alpha), 1};  // pi = 0: Lambda_pi = R^2, only the disc binds
   const double ca = std::cbrt(f.amp), mu = ca * ca;
