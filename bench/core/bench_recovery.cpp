@@ -181,7 +181,7 @@ struct Case {
 };
 
 template <class F>
-void convergence(const char* fname, F f, int max_n) {
+void convergence(const char* fname, F f, int max_n, bool structured = false) {
   const AnalyticFunction<F> fun(f);
   const Case cases[] = {{"P1 Hessian, quadratic fit (q=2)", false, 2, 0}, {"P1 Hessian, cubic fit (q=3, default)", false, 2, 1},
                         {"P2 Hessian, cubic fit (q=3, default)", true, 2, 1}, {"P2 d3f, cubic fit (q=3)", true, 3, 0},
@@ -189,15 +189,21 @@ void convergence(const char* fname, F f, int max_n) {
                         {"P1 Hessian, Green formula + 3 Jacobi (MetricPk-style)", false, 2, -1},
                         {"P1 Hessian, Green formula, no smoothing", false, 2, -2},
                         {"P2 d3f, Green formula + 3 Jacobi (MetricPk-style)", true, 3, -1}};
-  std::printf("\n== convergence on [-1,1]^2, perturbed unstructured meshes (amplitude 0.25 h, random diagonals), f = %s\n", fname);
+  if (structured)
+    std::printf("\n== convergence on [-1,1]^2, STRUCTURED meshes (structured_rectangle, uniform diagonals), f = %s\n", fname);
+  else
+    std::printf("\n== convergence on [-1,1]^2, perturbed unstructured meshes (amplitude 0.25 h, random diagonals), f = %s\n",
+                fname);
   std::printf("   error at a vertex = max over components |rec - exact| / max over the mesh |exact|;\n"
               "   max and rms over interior (int) and boundary (bdy) vertices; ord = log2(e(h)/e(h/2)), h = 2/n\n");
   for (const Case& c : cases) {
+    if (structured && !(c.extra == -1 || (c.extra == 1 && (c.p2 == (c.order == 3))))) continue;
     std::printf("-- %s\n   %5s %8s | %9s %5s %9s %5s | %9s %5s %9s %5s\n", c.name, "n", "vertices", "int max", "ord",
                 "int rms", "ord", "bdy max", "ord", "bdy rms", "ord");
     Errors prev;
     for (int n = 8; n <= max_n; n *= 2) {
-      const TriangleMesh mesh = testing::perturbed_rectangle(-1, 1, -1, 1, n, n, 0.25, 1234u + n);
+      const TriangleMesh mesh = structured ? structured_rectangle(-1, 1, -1, 1, n, n)
+                                           : testing::perturbed_rectangle(-1, 1, -1, 1, n, n, 0.25, 1234u + n);
       const EdgeTable edges = build_edges(mesh);
       std::vector<double> vv(mesh.num_vertices()), ev(edges.edges.size());
       for (std::size_t v = 0; v < vv.size(); ++v) vv[v] = fun.value(mesh.vertices[v].x, mesh.vertices[v].y);
@@ -206,7 +212,7 @@ void convergence(const char* fname, F f, int max_n) {
         ev[e] = fun.value(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
       }
       RecoveryOptions opt;
-      opt.extra_degree = c.extra;
+      opt.extra_degree = std::max(c.extra, 0);
       const DerivativeField rec = c.extra < 0 ? green_jacobi(mesh, edges, vv, ev, c.order, c.extra == -1 ? 3 : 0)
                                   : c.p2      ? recover_derivatives_p2(mesh, edges, vv, ev, c.order, opt)
                                               : recover_derivatives_p1(mesh, vv, c.order, opt);
@@ -346,6 +352,7 @@ int main(int argc, char** argv) {
   expression_speed();
   throughput(max_n);
   convergence("exp(0.7x - 0.4y) sin(1.3x + 2y + 0.5) + cos(1.5xy)", smooth, max_n);
+  convergence("exp(0.7x - 0.4y) sin(1.3x + 2y + 0.5) + cos(1.5xy)", smooth, max_n, true);
   convergence("tanh((2x - sin 5y)/0.1) + x^3 + x y^2 (steep reference)", reference, max_n);
   return 0;
 }
