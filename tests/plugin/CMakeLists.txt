@@ -1,0 +1,50 @@
+# Tests of the FreeFem++ plugin: each runs the real `FreeFem++ -nw` on a script that asserts
+# its results and exits non-zero on failure. FF_LOADPATH = the plugin's build folder + the
+# folder of FreeFem's own plugins (MetricPk.so).
+if(NOT TARGET AnisoMetric)
+  message(STATUS "tests/plugin: the AnisoMetric plugin is not built, FreeFem tests skipped")
+  return()
+endif()
+find_program(FREEFEM_EXECUTABLE NAMES FreeFem++ FreeFem++-nw)
+if(NOT FREEFEM_EXECUTABLE)
+  message(STATUS "tests/plugin: FreeFem++ not found, FreeFem tests skipped")
+  return()
+endif()
+
+# "\;" keeps FreeFem's path separator inside the single ENVIRONMENT entry.
+set(_ff_env "FF_LOADPATH=$<TARGET_FILE_DIR:AnisoMetric>\;${FREEFEM_PLUGIN_DIR}")
+
+function(anisometric_freefem_test name script)
+  cmake_parse_arguments(T "" "DIR;TIMEOUT;PASS_REGULAR_EXPRESSION" "ARGS;LABELS" ${ARGN})
+  if(NOT T_DIR)
+    set(T_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  add_test(NAME ${name} COMMAND ${FREEFEM_EXECUTABLE} -nw -v 0 ${script} ${T_ARGS} WORKING_DIRECTORY ${T_DIR})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${_ff_env}" TIMEOUT ${T_TIMEOUT}
+    LABELS "plugin;freefem;${T_LABELS}")
+  if(T_PASS_REGULAR_EXPRESSION)
+    set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${T_PASS_REGULAR_EXPRESSION}")
+  endif()
+endfunction()
+
+anisometric_freefem_test(plugin_polynomials_spd test_polynomials.edp)
+anisometric_freefem_test(plugin_options test_options.edp)
+anisometric_freefem_test(plugin_unknown_option test_unknown_option.edp
+  PASS_REGULAR_EXPRESSION "Unused named parameter")
+anisometric_freefem_test(plugin_metricpk_x2 test_metricpk_x2.edp)
+anisometric_freefem_test(plugin_poisson test_poisson.edp TIMEOUT 300)
+
+# The comparison of the issue: ours below MetricPk at equal counts (rescaled by the optimal
+# rate to exactly 2000 triangles) on the thesis' function, for the four metrics.
+set(_examples ${PROJECT_SOURCE_DIR}/examples)
+foreach(cfg "1;L2" "1;H1" "2;L2" "2;H1")
+  list(GET cfg 0 deg)
+  list(GET cfg 1 norm)
+  anisometric_freefem_test(plugin_beats_metricpk_${norm}_P${deg} anisometric_vs_metricpk.edp DIR ${_examples}
+    ARGS -degree ${deg} -norm ${norm} -target 2000 -check 1 TIMEOUT 600 LABELS slow)
+endforeach()
+anisometric_freefem_test(plugin_reference_experiment reference_experiment.edp DIR ${_examples}
+  ARGS -passes 3 -check 1 TIMEOUT 900 LABELS slow)
