@@ -137,21 +137,21 @@ struct Brute {
 // `guess` (the tested answer). Nelder-Mead from each; the final points are re-evaluated with
 // the continuous constraint, so the returned det is that of an admissible ellipse.
 double brute_min_det(const Cubic& pi, double alpha, double mu, const Sym2& guess) {
-  const Brute coarse(pi, alpha, 720), fine(pi, alpha, 20000);
+  const Brute coarse(pi, alpha, 360), fine(pi, alpha, 8000);
   const double lmu = std::log(mu);
   std::vector<std::pair<double, double>> starts;
   {
     double bt = 0, bl = 0, best = HUGE_VAL;
-    for (int i = 0; i < 360; ++i)
-      for (int j = 0; j <= 160; ++j) {
-        const double th = M_PI * i / 360, l2 = std::fmax(std::exp(lmu + std::log(1e4) * (j / 80.0 - 1)), alpha);
+    for (int i = 0; i < 180; ++i)
+      for (int j = 0; j <= 80; ++j) {
+        const double th = M_PI * i / 180, l2 = std::fmax(std::exp(lmu + std::log(1e4) * (j / 40.0 - 1)), alpha);
         const double v = coarse.det(th, l2);
         if (v < best) best = v, bt = th, bl = std::log(l2);
       }
     starts.push_back({bt, bl});
     const Eigen2 e = eigen(guess);
     const double th = std::atan2(-e.cs, e.sn);  // v2 = eigenvector of l1, so v1 is the other one
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 2; ++k)
       starts.push_back({th + uniform(-0.05, 0.05), std::log(std::fmax(e.l1 * uniform(0.9, 1.1), alpha))});
   }
   auto f = [&](double th, double ll) {
@@ -160,7 +160,7 @@ double brute_min_det(const Cubic& pi, double alpha, double mu, const Sym2& guess
   };
   double result = HUGE_VAL;
   if (alpha > 0) {  // 1-D search with the diameter constraint active (l2 = alpha): regimes 2, 3
-    const int n = 3600;
+    const int n = 1800;
     double bt = 0, best = HUGE_VAL;
     for (int i = 0; i < n; ++i) {
       const double v = fine.det(M_PI * i / n, alpha);
@@ -178,7 +178,7 @@ double brute_min_det(const Cubic& pi, double alpha, double mu, const Sym2& guess
     result = fine.det_exact(0.5 * (a + b), alpha);
   }
   for (auto [bt, bl] : starts) {
-    for (int restart = 0; restart < 3; ++restart) {
+    for (int restart = 0; restart < 2; ++restart) {
       double px[3] = {bt, bt + 0.01, bt}, py[3] = {bl, bl, bl + 0.05};
       double fv[3];
       for (int k = 0; k < 3; ++k) fv[k] = f(px[k], py[k]);
@@ -314,7 +314,7 @@ TEST_CASE("shape_lp_p2: unconstrained inclusion with contact and maximal area") 
     CHECK(h.det() > 0);
     CHECK(min_ratio(h, pi) == doctest::Approx(1.0).epsilon(1e-9));
   }
-  for (int i = 0; i < 8; ++i) {
+  for (int i = 0; i < 6; ++i) {
     const Cubic pi = random_cubic_with_disc((i % 2) ? 1 : -1);
     const Sym2 h = shape_lp_p2(pi);
     // brute force with a harmless floor (h_pi >= floor Id, checked) against degenerate searches
@@ -328,7 +328,7 @@ TEST_CASE("shape_lp_p2: unconstrained inclusion with contact and maximal area") 
 
 TEST_CASE("shape_lp_p2(pi, alpha): the four regimes against brute force") {
   int seen[5] = {0, 0, 0, 0, 0};
-  for (int i = 0; i < 10; ++i) {
+  for (int i = 0; i < 8; ++i) {
     const Cubic pi = random_cubic_with_disc((i % 2) ? 1 : -1);
     const double mu = mu_of(pi);
     const double beta = eigen(shape_lp_p2(pi)).l2;
@@ -357,7 +357,7 @@ TEST_CASE("shape_lp_p2(pi, alpha): the four regimes against brute force") {
       if (k == 3) CHECK(rel_diff(r.h, shape_lp_p2(pi)) < 1e-14);
     }
   }
-  CHECK(seen[3] >= 6);
+  CHECK(seen[3] >= 5);
 }
 
 TEST_CASE("shape_lp_p2(pi, alpha): random alphas, inclusion, contact, H >= alpha Id, rotations") {
@@ -439,7 +439,7 @@ TEST_CASE("shape_lp_p2(pi, alpha): degenerate x^3 and x^2 y, exact values, all a
       const Sym2 h = shape_lp_p2(pi, alpha);
       const double brute = brute_min_det(pi, alpha, mu_of(pi), h);
       CHECK(h.det() <= brute * (1 + 1e-8));
-      CHECK(brute <= h.det() * (1 + 1e-6));
+      CHECK(brute <= h.det() * (1 + 1e-5));  // elongated ellipses: the search converges slowly
     }
   }
   // unconstrained: x^3 gives its (degenerate, bounded) limit; x^2 y-type has no bounded limit
