@@ -64,6 +64,20 @@ int main(int argc, char** argv) {
       std::printf("\n");
       prev = e;
     }
+    const InterpolationErrors ref = interpolation_errors(mesh, layer, {32});
+    for (double tol : {1e-2, 1e-3, 1e-4, 1e-6}) {
+      QuadratureOptions q;
+      q.adaptive_tolerance = tol;
+      const InterpolationErrors e = interpolation_errors(mesh, layer, q);
+      std::printf("adaptive tol %.0e: %5.1f points/triangle, rel. error vs s=32: %.1e %.1e %.1e %.1e\n", tol,
+                  static_cast<double>(last_error_evaluation_count()) / mesh.num_triangles(),
+                  std::fabs(e.L2_P1 / ref.L2_P1 - 1), std::fabs(e.H1_P1 / ref.H1_P1 - 1),
+                  std::fabs(e.L2_P2 / ref.L2_P2 - 1), std::fabs(e.H1_P2 / ref.H1_P2 - 1));
+    }
+    const InterpolationErrors s4 = interpolation_errors(mesh, layer);
+    std::printf("fixed s=4:       192.0 points/triangle, rel. error vs s=32: %.1e %.1e %.1e %.1e\n",
+                std::fabs(s4.L2_P1 / ref.L2_P1 - 1), std::fabs(s4.H1_P1 / ref.H1_P1 - 1),
+                std::fabs(s4.L2_P2 / ref.L2_P2 - 1), std::fabs(s4.H1_P2 / ref.H1_P2 - 1));
     }
     return 0;
   }
@@ -72,11 +86,11 @@ int main(int argc, char** argv) {
               "CPU seconds (std::clock, min over repetitions); 'edges' = build_edges, 'interp' = P2 interpolant,\n"
               "'errors' = fe_errors for the 4 errors, 'total' = interpolation_errors() (all of it)\n");
   const auto parsed = parse_expression("tanh((2*x - sin(5*y))/0.1) + x^3 + x*y^2");
-  std::printf("%10s %9s %9s %9s %9s %14s %12s %13s\n", "triangles", "edges", "interp", "errors", "total", "errors ns/pt",
-              "cubic total", "parsed total");
+  std::printf("%10s %9s %9s %9s %9s %14s %12s %13s %15s\n", "triangles", "edges", "interp", "errors", "total",
+              "errors ns/pt", "cubic total", "parsed total", "adapt-1e-3 tot");
   for (int n : {32, 100, 316}) {
     const TriangleMesh mesh = structured_rectangle(-1, 1, -1, 1, n, n);
-    double te = 1e300, ti = 1e300, tf = 1e300, tl = 1e300, tc = 1e300, tp = 1e300;
+    double te = 1e300, ti = 1e300, tf = 1e300, tl = 1e300, tc = 1e300, tp = 1e300, ta = 1e300;
     const int reps = n < 300 ? 5 : 3;
     for (int r = 0; r < reps; ++r) {
       std::clock_t c0 = std::clock();
@@ -96,6 +110,12 @@ int main(int argc, char** argv) {
       c0 = std::clock();
       const InterpolationErrors c = interpolation_errors(mesh, cubic);
       tc = std::fmin(tc, cpu_since(c0));
+      QuadratureOptions q;
+      q.adaptive_tolerance = 1e-3;
+      c0 = std::clock();
+      const InterpolationErrors ea = interpolation_errors(mesh, layer, q);
+      ta = std::fmin(ta, cpu_since(c0));
+      if (std::fabs(ea.H1_P1 / e.H1_P1 - 1) > 1e-3) return 1;
       if (r < 2) {
         c0 = std::clock();
         const InterpolationErrors pe = interpolation_errors(mesh, *parsed);
@@ -104,8 +124,8 @@ int main(int argc, char** argv) {
       }
       if (!(e.L2_P1 > 0) || !(c.L2_P1 > 0) || errs[0].total != e.L2_P1) return 1;  // keep the results alive
     }
-    std::printf("%10zu %9.4f %9.4f %9.4f %9.4f %14.1f %12.4f %13.4f\n", mesh.num_triangles(), te, ti, tf, tl,
-                1e9 * tf / (192.0 * mesh.num_triangles()), tc, tp);
+    std::printf("%10zu %9.4f %9.4f %9.4f %9.4f %14.1f %12.4f %13.4f %15.4f\n", mesh.num_triangles(), te, ti, tf, tl,
+                1e9 * tf / (192.0 * mesh.num_triangles()), tc, tp, ta);
   }
   return 0;
 }

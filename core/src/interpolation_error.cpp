@@ -8,8 +8,8 @@
 // We therefore use a composite rule: T is split into s^2 similar sub-triangles and a
 // degree-6 Dunavant rule (12 points) is applied on each. On a sub-triangle of diameter
 // diam(T)/s the integrand is well resolved, and the rule error decreases like s^-7 once the
-// layer is resolved. (An adaptive rule, refining only the triangles whose two-level
-// estimates disagree, would cut the cost where f is smooth; not needed so far.)
+// layer is resolved. An adaptive variant (QuadratureOptions::adaptive_tolerance > 0) doubles
+// s per triangle until two levels agree; it is opt-in, the default stays the fixed s = 4.
 //
 // Measured (bench_errors --accuracy; f = tanh((2x - sin 5y)/0.1) + x^3 + x y^2), relative
 // change of the errors L2-P1, H1-P1, L2-P2, H1-P2 from s/2 to s:
@@ -22,6 +22,10 @@
 // So s = 4 (192 points per triangle) gives the table errors to ~1e-8 relative on the
 // 2000-triangle mesh and to ~1e-3 even when a triangle is wider than the layer; the default
 // is s = 4. Raise it for meshes much coarser than the features of f.
+// Adaptive, relative error against s = 32 (L2-P1 H1-P1 L2-P2 H1-P2), points per triangle:
+//   2048 triangles: tol 1e-2:  73 pts, < 2.7e-6;  tol 1e-3:  94 pts, < 5e-8
+//   128 triangles:  tol 1e-2: 312 pts, < 4.6e-4;  tol 1e-3: 810 pts, < 4.3e-7
+// (fixed s = 4 on the 128 triangles: up to 1.5e-3). Timings: bench_errors.
 #include "anisometric/interpolation_error.hpp"
 
 #include <algorithm>
@@ -221,7 +225,14 @@ void check_edges(const TriangleMesh& mesh, const EdgeTable& edges) {
 void check_quadrature(const QuadratureOptions& q) {
   if (q.subdivisions < 1 || q.subdivisions > 64)
     throw std::invalid_argument("quadrature: subdivisions must be in 1..64, got " + std::to_string(q.subdivisions));
+  if (!(q.adaptive_tolerance >= 0) || !std::isfinite(q.adaptive_tolerance))
+    throw std::invalid_argument("quadrature: adaptive_tolerance must be finite and >= 0");
+  if (q.adaptive_tolerance > 0 && (q.max_subdivisions < 1 || q.max_subdivisions > 64))
+    throw std::invalid_argument("quadrature: max_subdivisions must be in 1..64, got " +
+                                std::to_string(q.max_subdivisions));
 }
+
+thread_local std::size_t last_evaluation_count_ = 0;
 
 }  // namespace
 
@@ -253,18 +264,106 @@ FeFunction interpolate(const TriangleMesh& mesh, const EdgeTable& edges, const S
   return uh;
 }
 
+namespace {
+
+// Evaluates the errors of all requests on one triangle with a given composite rule.
+class TriangleEvaluator {
+ public:
+  TriangleEvaluator(const TriangleMesh& mesh, const EdgeTable& edges, std::span<const ErrorRequest> requests,
+                    const SmoothFunction& u, double p, int mode)
+      : mesh_(mesh), edges_(edges), req_(requests), u_(u), p_(p), mode_(mode), coef_(requests.size()) {
+    for (const auto& r : requests) {
+      const bool grad = r.norm == ErrorNorm::W1p;
+      kernel_.push_back(pick(mode, r.uh->degree, grad));
+      fallback_.push_back(pick(0, r.uh->degree, grad));  // scaled, for |e|^2 overflowing
+      order_ = std::max(order_, grad ? 1 : 0);
+    }
+  }
+
+  // Select triangle t: geometry and local FE coefficients.
+  void load(std::size_t t) {
+    t_ = t;
+    const auto& tri = mesh_.triangles[t];
+    p0_ = mesh_.vertices[tri[0]];
+    const Vec2 p1 = mesh_.vertices[tri[1]], p2 = mesh_.vertices[tri[2]];
+    J_ = {p1.x - p0_.x, p2.x - p0_.x, p1.y - p0_.y, p2.y - p0_.y, 0};
+    const double det = J_.j00 * J_.j11 - J_.j01 * J_.j10, area = 0.5 * std::fabs(det);
+    J_.inv = 1 / det;
+    area_factor_ = mode_ == 3 ? 1.0 : mode_ == 2 ? std::sqrt(area) : mode_ == 1 ? area : std::pow(area, 1 / p_);
+    for (std::size_t r = 0; r < req_.size(); ++r) {
+      const FeFunction& uh = *req_[r].uh;
+      auto& c = coef_[r];
+      for (int k = 0; k < 3; ++k) c[k] = uh.vertex_values[tri[k]];
+      if (uh.degree == 2)
+        for (int k = 0; k < 3; ++k) c[3 + k] = uh.edge_values[edges_.triangle_edges[t][k]];
+    }
+  }
+
+  // e_T for every request, with the rule `ref`, into e[0..nr).
+  void evaluate(const RefTables& ref, double* e) {
+    const std::size_t n = ref.n;
+    if (val_.f.size() < n) {
+      val_.f.resize(n);
+      val_.fx.resize(n);
+      val_.fy.resize(n);
+      val_.scratch.resize(n);
+    }
+    // the exact function, once per point for all requests
+    bool finite = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Taylor3 ft = u_.taylor(p0_.x + J_.j00 * ref.xi[i] + J_.j01 * ref.eta[i],
+                                   p0_.y + J_.j10 * ref.xi[i] + J_.j11 * ref.eta[i], order_);
+      val_.f[i] = ft.f;
+      val_.fx[i] = ft.d1[0];
+      val_.fy[i] = ft.d1[1];
+      finite &= std::isfinite(ft.f) & std::isfinite(ft.d1[0]) & std::isfinite(ft.d1[1]);
+    }
+    evaluations_ += n;
+    if (!finite)
+      throw std::invalid_argument("fe_error: the exact function is not finite (value or gradient) in triangle " +
+                                  std::to_string(t_));
+    for (std::size_t r = 0; r < req_.size(); ++r) {
+      double m = kernel_[r](ref, val_, coef_[r].data(), J_, p_);
+      if (std::isinf(m) && mode_ == 2) m = fallback_[r](ref, val_, coef_[r].data(), J_, p_);  // |e|^2 overflowed
+      e[r] = m * area_factor_;
+      if (!std::isfinite(e[r]))  // inputs are finite: only an overflow gets here
+        throw std::overflow_error("fe_error: the error on triangle " + std::to_string(t_) +
+                                  " overflows the double range");
+    }
+  }
+
+ private:
+  const TriangleMesh& mesh_;
+  const EdgeTable& edges_;
+  std::span<const ErrorRequest> req_;
+  const SmoothFunction& u_;
+  double p_;
+  int mode_, order_ = 0;
+  std::vector<TriangleMeanNorm> kernel_, fallback_;
+  std::vector<std::array<double, 6>> coef_;
+  PointValues val_;
+  std::size_t t_ = 0;
+  Vec2 p0_;
+  Jacobian J_{};
+  double area_factor_ = 1;
+
+ public:
+  std::size_t evaluations_ = 0;  // number of evaluations of u
+};
+
+}  // namespace
+
 std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& edges,
                                    std::span<const ErrorRequest> requests, const SmoothFunction& u, double p,
                                    const QuadratureOptions& quadrature) {
   check_p(p);
   check_quadrature(quadrature);
   mesh.validate();
-  bool any_p2 = false, any_grad = false;
+  bool any_p2 = false;
   for (const auto& r : requests) {
     if (r.uh == nullptr) throw std::invalid_argument("fe_errors: null FE function");
     check_fe(mesh, edges, *r.uh);
     any_p2 |= r.uh->degree == 2;
-    any_grad |= r.norm == ErrorNorm::W1p;
   }
   if (any_p2) check_edges(mesh, edges);
   const std::size_t nr = requests.size(), nt = mesh.num_triangles();
@@ -274,56 +373,57 @@ std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& ed
 
   const bool inf = std::isinf(p);
   const int mode = inf ? 3 : p == 2 ? 2 : p == 1 ? 1 : 0;
-  const RefTables ref = make_tables(quadrature, inf);
-  const std::size_t npts = ref.n;
-  const int order = any_grad ? 1 : 0;
-  std::vector<TriangleMeanNorm> kernel(nr), fallback(nr);
-  for (std::size_t r = 0; r < nr; ++r) {
-    const bool grad = requests[r].norm == ErrorNorm::W1p;
-    kernel[r] = pick(mode, requests[r].uh->degree, grad);
-    fallback[r] = pick(0, requests[r].uh->degree, grad);  // scaled, for |e|^2 overflowing
-  }
-  std::vector<std::array<double, 6>> coef(nr);
-  PointValues val;
-  val.f.resize(npts);
-  val.fx.resize(npts);
-  val.fy.resize(npts);
-  val.scratch.resize(npts);
+  TriangleEvaluator ev(mesh, edges, requests, u, p, mode);
+  std::vector<double> e(nr);
 
-  for (std::size_t t = 0; t < nt; ++t) {
-    const auto& tri = mesh.triangles[t];
-    const Vec2 p0 = mesh.vertices[tri[0]], p1 = mesh.vertices[tri[1]], p2 = mesh.vertices[tri[2]];
-    Jacobian J{p1.x - p0.x, p2.x - p0.x, p1.y - p0.y, p2.y - p0.y, 0};
-    const double det = J.j00 * J.j11 - J.j01 * J.j10, area = 0.5 * std::fabs(det);
-    J.inv = 1 / det;
-    const double area_factor = inf ? 1.0 : mode == 2 ? std::sqrt(area) : mode == 1 ? area : std::pow(area, 1 / p);
-    // the exact function, once per point for all requests
-    bool finite = true;
-    for (std::size_t i = 0; i < npts; ++i) {
-      const Taylor3 ft =
-          u.taylor(p0.x + J.j00 * ref.xi[i] + J.j01 * ref.eta[i], p0.y + J.j10 * ref.xi[i] + J.j11 * ref.eta[i], order);
-      val.f[i] = ft.f;
-      val.fx[i] = ft.d1[0];
-      val.fy[i] = ft.d1[1];
-      finite &= std::isfinite(ft.f) & std::isfinite(ft.d1[0]) & std::isfinite(ft.d1[1]);
+  if (quadrature.adaptive_tolerance == 0 || inf) {  // fixed composite rule
+    const RefTables ref = make_tables(quadrature, inf);
+    for (std::size_t t = 0; t < nt; ++t) {
+      ev.load(t);
+      ev.evaluate(ref, e.data());
+      for (std::size_t r = 0; r < nr; ++r) out[r].per_triangle[t] = e[r];
     }
-    if (!finite)
-      throw std::invalid_argument("fe_error: the exact function is not finite (value or gradient) in triangle " +
-                                  std::to_string(t));
-    for (std::size_t r = 0; r < nr; ++r) {
-      const FeFunction& uh = *requests[r].uh;
-      auto& c = coef[r];
-      for (int k = 0; k < 3; ++k) c[k] = uh.vertex_values[tri[k]];
-      if (uh.degree == 2)
-        for (int k = 0; k < 3; ++k) c[3 + k] = uh.edge_values[edges.triangle_edges[t][k]];
-      double m = kernel[r](ref, val, c.data(), J, p);
-      if (std::isinf(m) && mode == 2) m = fallback[r](ref, val, c.data(), J, p);  // |e|^2 overflowed
-      out[r].per_triangle[t] = m * area_factor;
-      if (!std::isfinite(out[r].per_triangle[t]))  // inputs are finite: only an overflow gets here
-        throw std::overflow_error("fe_error: the error on triangle " + std::to_string(t) +
-                                  " overflows the double range");
+  } else {
+    // Adaptive: levels s = 1, 2, 4, ... <= max_subdivisions. Pass 1: s = 1 and s = 2 on every
+    // triangle, giving a typical triangle error e_typ = ||e|| / nt^(1/p) per request. Pass 2:
+    // on each triangle, double s while some request has |e_T(s) - e_T(s/2)| > tol (e_T(s) + e_typ).
+    const double tol = quadrature.adaptive_tolerance;
+    std::vector<RefTables> levels;  // levels[k]: s = 2^k
+    for (int s = 1; s <= quadrature.max_subdivisions; s *= 2) levels.push_back(make_tables({s, quadrature.degree}, false));
+    std::vector<double> coarse(nt * nr);
+    std::vector<double> e1(nr);
+    for (std::size_t t = 0; t < nt; ++t) {
+      ev.load(t);
+      ev.evaluate(levels[0], e1.data());
+      for (std::size_t r = 0; r < nr; ++r) coarse[t * nr + r] = e1[r];
+      if (levels.size() > 1) {
+        ev.evaluate(levels[1], e.data());
+        for (std::size_t r = 0; r < nr; ++r) out[r].per_triangle[t] = e[r];
+      } else {
+        for (std::size_t r = 0; r < nr; ++r) out[r].per_triangle[t] = e1[r];
+      }
+    }
+    std::vector<double> typical(nr);
+    for (std::size_t r = 0; r < nr; ++r)
+      typical[r] = combine(out[r].per_triangle, mode, p) / std::pow(static_cast<double>(nt), 1 / p);
+    for (std::size_t t = 0; t < nt; ++t) {
+      for (std::size_t r = 0; r < nr; ++r) e[r] = out[r].per_triangle[t];
+      std::copy_n(coarse.begin() + t * nr, nr, e1.begin());
+      bool loaded = false;
+      for (std::size_t k = 2; k < levels.size(); ++k) {
+        bool converged = true;
+        for (std::size_t r = 0; r < nr && converged; ++r)
+          converged = std::fabs(e[r] - e1[r]) <= tol * (e[r] + typical[r]);
+        if (converged) break;
+        if (!loaded) ev.load(t);
+        loaded = true;
+        e1 = e;
+        ev.evaluate(levels[k], e.data());
+      }
+      for (std::size_t r = 0; r < nr; ++r) out[r].per_triangle[t] = e[r];
     }
   }
+  last_evaluation_count_ = ev.evaluations_;
   for (std::size_t r = 0; r < nr; ++r) {
     out[r].total = combine(out[r].per_triangle, mode, p);
     if (!std::isfinite(out[r].total))
@@ -331,6 +431,8 @@ std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& ed
   }
   return out;
 }
+
+std::size_t last_error_evaluation_count() { return last_evaluation_count_; }
 
 ErrorResult fe_error(const TriangleMesh& mesh, const EdgeTable& edges, const FeFunction& uh, const SmoothFunction& u,
                      ErrorNorm norm, double p, const QuadratureOptions& quadrature) {

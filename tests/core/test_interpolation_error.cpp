@@ -41,6 +41,21 @@ class Smooth final : public SmoothFunction {
   }
 };
 
+// f = tanh((2x - sin 5y)/0.1) + x^3 + x y^2: a sharp layer (the reference function).
+class Layer final : public SmoothFunction {
+ public:
+  Taylor3 taylor(double x, double y, int order) const override {
+    const double th = std::tanh((2 * x - std::sin(5 * y)) / 0.1);
+    Taylor3 t;
+    t.f = th + x * x * x + x * y * y;
+    if (order >= 1) {
+      const double s2 = 1 - th * th;
+      t.d1 = {20 * s2 + 3 * x * x + y * y, -50 * std::cos(5 * y) * s2 + 2 * x * y};
+    }
+    return t;
+  }
+};
+
 // NaN in the half plane x > 0.5.
 class Bad final : public SmoothFunction {
  public:
@@ -317,4 +332,41 @@ TEST_CASE("fe_error: bad input throws") {
   CHECK_THROWS_AS(fe_error(mesh, edges, p1, u, ErrorNorm::Lp, 2, {4, 9}), std::invalid_argument);
   const EdgeTable other = build_edges(structured_rectangle(0, 1, 0, 1, 2, 2));
   CHECK_THROWS_AS(fe_error(mesh, other, p2, u, ErrorNorm::Lp, 2), std::invalid_argument);
+}
+
+TEST_CASE("composite rule across a sharp layer: s = 4 is converged, adaptive matches") {
+  const Layer f;
+  const TriangleMesh mesh = structured_rectangle(-1, 1, -1, 1, 8, 8);  // h = 0.25 > layer width
+  const InterpolationErrors ref = interpolation_errors(mesh, f, {32});
+  const InterpolationErrors s1 = interpolation_errors(mesh, f, {1});
+  const InterpolationErrors s4 = interpolation_errors(mesh, f, {4});
+  const double r1 = std::fabs(s1.H1_P1 / ref.H1_P1 - 1), r4 = std::fabs(s4.H1_P1 / ref.H1_P1 - 1);
+  CHECK(r1 > 1e-2);  // one Dunavant rule per triangle is visibly wrong here
+  CHECK(r4 < 2e-3);
+  CHECK(r4 < r1 / 10);
+  QuadratureOptions adaptive;
+  adaptive.adaptive_tolerance = 1e-6;
+  const InterpolationErrors a = interpolation_errors(mesh, f, adaptive);
+  CHECK(a.L2_P1 == doctest::Approx(ref.L2_P1).epsilon(1e-6));
+  CHECK(a.H1_P1 == doctest::Approx(ref.H1_P1).epsilon(1e-6));
+  CHECK(a.L2_P2 == doctest::Approx(ref.L2_P2).epsilon(1e-6));
+  CHECK(a.H1_P2 == doctest::Approx(ref.H1_P2).epsilon(1e-6));
+  CHECK(last_error_evaluation_count() > 60 * mesh.num_triangles());  // it did refine
+
+  // where u is resolved the adaptive rule stops at s = 2: 12 + 48 points per triangle
+  const Smooth u;
+  const TriangleMesh fine = structured_rectangle(-1, 1, -1, 1, 16, 16);
+  adaptive.adaptive_tolerance = 1e-2;
+  const InterpolationErrors b = interpolation_errors(fine, u, adaptive);
+  CHECK(last_error_evaluation_count() < 70 * fine.num_triangles());
+  const InterpolationErrors c = interpolation_errors(fine, u);
+  CHECK(last_error_evaluation_count() == 192 * fine.num_triangles());
+  CHECK(b.L2_P1 == doctest::Approx(c.L2_P1).epsilon(1e-4));
+  CHECK(b.H1_P2 == doctest::Approx(c.H1_P2).epsilon(1e-4));
+  // still exact on polynomials
+  const Poly quadratic({0.3, -1.2, 2.5, 1.7, -0.8, 3.1, 0, 0});
+  const EdgeTable edges = build_edges(fine);
+  CHECK(interpolation_error(fine, edges, quadratic, 2, ErrorNorm::W1p, 3.0, adaptive).total < 1e-12);
+  adaptive.adaptive_tolerance = -1;
+  CHECK_THROWS_AS(interpolation_errors(fine, u, adaptive), std::invalid_argument);
 }

@@ -20,6 +20,12 @@ struct QuadratureOptions {
   // Exactness degree of the rule on each sub-triangle (1..8; 6 = Dunavant 12 points, 8 =
   // Dunavant 16 points; see quadrature.hpp).
   int degree = 6;
+  // > 0: adaptive instead (finite p only; p = inf always uses the fixed rule): per triangle,
+  // s = 1, 2, 4, ... up to max_subdivisions, stopping when two successive levels agree:
+  // |e_T(s) - e_T(s/2)| <= tol (e_T(s) + e_typ), e_typ = total / n_T^(1/p) (estimated at
+  // s = 2). Costs 60 evaluations of u per triangle where u is resolved, against 192 at s = 4.
+  double adaptive_tolerance = 0;
+  int max_subdivisions = 32;
   // p = infinity: the max over the sub-triangle quadrature points and vertices.
 };
 
@@ -38,6 +44,10 @@ struct ErrorResult {
   double total = 0;                       // (sum_T e_T^p)^(1/p), or max for p = inf
   std::vector<double> per_triangle;       // e_T = ||.||_{L^p(T)} (or the max on T)
 };
+
+// Number of evaluations of u at quadrature points made by the last fe_errors / fe_error /
+// interpolation_error(s) call in this thread (for cost measurements and tests).
+std::size_t last_error_evaluation_count();
 
 // Bad input (sizes not matching the mesh / edge table, non-finite nodal values, u not finite
 // at a quadrature point, p < 1 or NaN, bad quadrature options) throws std::invalid_argument;
