@@ -33,7 +33,7 @@ endfunction()
 anisometric_freefem_test(plugin_polynomials_spd test_polynomials.edp)
 anisometric_freefem_test(plugin_options test_options.edp)
 anisometric_freefem_test(plugin_unknown_option test_unknown_option.edp
-  PASS_REGULAR_EXPRESSION "Unused named parameter")
+  PASS_REGULAR_EXPRESSION "the parameter is 'degre' is unused")
 anisometric_freefem_test(plugin_metricpk_x2 test_metricpk_x2.edp)
 anisometric_freefem_test(plugin_poisson test_poisson.edp TIMEOUT 300)
 
