@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <random>
 #include <algorithm>
 #include <string>
 #include <vector>
@@ -226,6 +227,42 @@ void convergence(const char* fname, F f, int max_n, bool structured = false) {
   }
 }
 
+// Rough data, like a P1 solution of a PDE: nodal values + noise of amplitude
+// 0.1 h^2 max|d^2 f| (the size of the P1 interpolation error). No method converges then;
+// this measures how much each amplifies the noise (rms over all vertices).
+void noisy(int max_n) {
+  const AnalyticFunction fun(smooth);
+  std::printf("\n== P1 Hessian from noisy nodal values (noise 0.1 h^2 max|H|, uniform), smooth f, perturbed meshes\n");
+  std::printf("   rms error / max|H| over all vertices\n   %5s %10s %10s %12s %12s %12s\n", "n", "q=2", "q=3", "q=2+2 sweeps",
+              "q=3+2 sweeps", "Green+3Jac");
+  for (int n = 16; n <= max_n; n *= 2) {
+    const TriangleMesh mesh = testing::perturbed_rectangle(-1, 1, -1, 1, n, n, 0.25, 4321u + n);
+    const EdgeTable edges = build_edges(mesh);
+    const DerivativeField exact = sample_derivatives(mesh, fun, 2);
+    double hmax = 0;
+    for (double v : exact.values) hmax = std::fmax(hmax, std::fabs(v));
+    const double h = 2.0 / n;
+    std::mt19937 rng(n);
+    std::vector<double> vv(mesh.num_vertices());
+    for (std::size_t v = 0; v < vv.size(); ++v)
+      vv[v] = fun.value(mesh.vertices[v].x, mesh.vertices[v].y) +
+              0.1 * h * h * hmax * (2.0 * (rng() >> 5) / double(1u << 27) - 1.0);
+    RecoveryOptions o[4];
+    o[0].extra_degree = 0;
+    o[2].extra_degree = 0;
+    o[2].smoothing_sweeps = o[3].smoothing_sweeps = 2;
+    double e[5];
+    for (int k = 0; k < 4; ++k) {
+      const Errors er = compare(recover_derivatives_p1(mesh, vv, 2, o[k]), exact, edges);
+      e[k] = std::hypot(er.rms_interior, er.rms_boundary);
+    }
+    const Errors er = compare(green_jacobi(mesh, edges, vv, {}, 2), exact, edges);
+    e[4] = std::hypot(er.rms_interior, er.rms_boundary);
+    std::printf("   %5d %10.2e %10.2e %12.2e %12.2e %12.2e\n", n, e[0], e[1], e[2], e[3], e[4]);
+  }
+  std::printf("   (hypot of the interior and boundary rms)\n");
+}
+
 void throughput(int n) {
   const AnalyticFunction fun(reference);
   const TriangleMesh mesh = testing::perturbed_rectangle(-1, 1, -1, 1, n, n, 0.25, 77u);
@@ -353,6 +390,7 @@ int main(int argc, char** argv) {
   throughput(max_n);
   convergence("exp(0.7x - 0.4y) sin(1.3x + 2y + 0.5) + cos(1.5xy)", smooth, max_n);
   convergence("exp(0.7x - 0.4y) sin(1.3x + 2y + 0.5) + cos(1.5xy)", smooth, max_n, true);
+  noisy(max_n);
   convergence("tanh((2x - sin 5y)/0.1) + x^3 + x y^2 (steep reference)", reference, max_n);
   return 0;
 }

@@ -273,6 +273,8 @@ class PatchBuilder {
 DerivativeField recover(const Data& data, int order, const RecoveryOptions& opt, RecoveryReport* report) {
   if (opt.extra_degree < 0 || opt.extra_degree > 1)
     throw std::invalid_argument("recovery: extra_degree must be 0 or 1");
+  if (opt.smoothing_sweeps < 0 || opt.smoothing_sweeps > 100)
+    throw std::invalid_argument("recovery: smoothing_sweeps must be in 0..100");
   if (opt.max_rings < 1 || opt.max_rings > 8) throw std::invalid_argument("recovery: max_rings must be in 1..8");
   if (!(opt.points_ratio >= 1) || !(opt.boundary_points_ratio >= 1))
     throw std::invalid_argument("recovery: points ratios must be >= 1");
@@ -319,6 +321,22 @@ DerivativeField recover(const Data& data, int order, const RecoveryOptions& opt,
       fitter.fit(patch.gather(last_ring), order, order, opt, true, out);
       rep.degenerate++;
       rep.rings[std::min<std::size_t>(last_ring, rep.rings.size() - 1)]++;
+    }
+  }
+  // optional Jacobi smoothing over the vertex neighbourhoods
+  if (opt.smoothing_sweeps > 0) {
+    const int m1 = order + 1;
+    std::vector<double> next(field.values.size());
+    for (int sweep = 0; sweep < opt.smoothing_sweeps; ++sweep) {
+      for (std::size_t v = 0; v < nv; ++v) {
+        const auto row = nbr.row(static_cast<int>(v));
+        for (int k = 0; k < m1; ++k) {
+          double sum = field.values[v * m1 + k];
+          for (int w : row) sum += field.values[static_cast<std::size_t>(w) * m1 + k];
+          next[v * m1 + k] = sum / static_cast<double>(row.size() + 1);
+        }
+      }
+      field.values.swap(next);
     }
   }
   if (report) *report = rep;

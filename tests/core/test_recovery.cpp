@@ -261,3 +261,24 @@ TEST_CASE("recovery: degenerate patches give finite derivatives, bad input a cle
   CHECK_THROWS_AS(recover_derivatives_p1(one, v3, 1), std::invalid_argument);
   CHECK_THROWS_AS(recover_derivatives_p2(one, e1, v3, std::vector<double>{1}, 2), std::invalid_argument);
 }
+
+TEST_CASE("recovery: smoothing sweeps keep constant Hessians and damp noise") {
+  const TriangleMesh mesh = testing::perturbed_rectangle(0, 1, 0, 1, 20, 20, 0.25, 8u);
+  const EdgeTable edges = build_edges(mesh);
+  auto q = [](auto x, auto y) { return 1.5 * x * x - 0.5 * x * y + 2.0 * y * y + x; };
+  const AnalyticFunction<decltype(q)> fun(q);
+  const Nodal data = nodal_values(mesh, edges, fun);
+  const RecoveryOptions rough = RecoveryOptions::rough_data();
+  CHECK(relative_error(recover_derivatives_p1(mesh, data.vertex, 2, rough), sample_derivatives(mesh, fun, 2), edges) < 1e-9);
+  // noisy values: the smoothed recovery is closer to the truth (rms)
+  std::mt19937 rng(3);
+  std::vector<double> noisy = data.vertex;
+  for (double& v : noisy) v += 1e-4 * (static_cast<double>(rng() % 2001) / 1000.0 - 1.0);
+  const DerivativeField exact = sample_derivatives(mesh, fun, 2);
+  const double plain = relative_error(recover_derivatives_p1(mesh, noisy, 2), exact, edges, 2, true);
+  const double smoothed = relative_error(recover_derivatives_p1(mesh, noisy, 2, rough), exact, edges, 2, true);
+  CHECK(smoothed < 0.6 * plain);
+  RecoveryOptions bad;
+  bad.smoothing_sweeps = -1;
+  CHECK_THROWS_AS(recover_derivatives_p1(mesh, data.vertex, 2, bad), std::invalid_argument);
+}

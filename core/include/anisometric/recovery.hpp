@@ -24,6 +24,7 @@
 //     used, which sets undetermined derivatives to 0: finite, never NaN.
 //  5. The m-th derivatives of the fitted polynomial at v are pulled back by A
 //     (d^m f = d^m g o A, a tensor congruence).
+//  6. Optionally (smoothing_sweeps > 0) the field is averaged over vertex neighbourhoods.
 // Polynomials of degree <= q are reproduced exactly (up to rounding) on any patch that
 // passes the rank test, interior or boundary.
 #include <array>
@@ -43,6 +44,21 @@ struct RecoveryOptions {
   double boundary_points_ratio = 2;  // boundary vertices: larger patches
   double rank_tolerance = 1e-6;      // relative pivot threshold of the whitened QR
   bool weighted = true;              // weights 1/(1 + |zeta|^2/2), else uniform
+  // Optional Jacobi sweeps afterwards, each replacing d^m f(v) by its mean over v and its
+  // neighbours: damps noise of rough data (e.g. a PDE solution), at the price of exactness
+  // for polynomials of degree > m and of an O(h^2) smoothing bias. 0 = off (default).
+  int smoothing_sweeps = 0;
+
+  // Preset for rough data such as a P1/P2 PDE solution (nodal errors ~ h^(k+1)): the lower
+  // fit degree amplifies noise less and two sweeps damp it (bench_recovery, "noisy": rms
+  // Hessian error 0.054 vs 0.10 for the default at noise 0.1 h^2 max|H|). For exact nodal
+  // values (interpolants of known functions) the default is far more accurate.
+  static RecoveryOptions rough_data() {
+    RecoveryOptions o;
+    o.extra_degree = 0;
+    o.smoothing_sweeps = 2;
+    return o;
+  }
 };
 
 // Diagnostics of one recovery (optional output).
