@@ -166,6 +166,28 @@ std::vector<Token> lexical_check(const std::string& s) {
             throw ExpressionError("\"" + name + "\" is not a function (missing '*' before '('?)", start);
           throw ExpressionError("unknown function \"" + name + "\"", start);
         }
+        // arity check (GiNaC's reader would take "f()" for any arity and crash)
+        int depth = 0, args = 1;
+        bool empty = true;
+        for (std::size_t k = j; k < n; ++k) {
+          const char ch = s[k];
+          if (ch == '(') {
+            if (depth++ > 0) empty = false;
+          } else if (ch == ')') {
+            if (--depth == 0) break;
+            empty = false;
+          } else if (ch == ',' && depth == 1) {
+            ++args;
+          } else if (!std::isspace(static_cast<unsigned char>(ch))) {
+            empty = false;
+          }
+        }
+        const int arity = (name == "pow" || name == "atan2") ? 2 : 1;
+        if (depth == 0 && (empty || args != arity))
+          throw ExpressionError("function \"" + name + "\" takes " + std::to_string(arity) +
+                                    (arity == 1 ? " argument" : " arguments") + ", got " +
+                                    std::to_string(empty ? 0 : args),
+                                start);
       } else if (name != "x" && name != "y" && name != "pi" && name != "e") {
         if (function_names().count(name))
           throw ExpressionError("function \"" + name + "\" needs its argument in parentheses", start);
@@ -205,12 +227,69 @@ std::vector<Token> lexical_check(const std::string& s) {
       tokens.push_back({std::string(1, c), i});
       ++i;
     } else {
+      if (static_cast<unsigned char>(c) >= 0x80)
+        throw ExpressionError("unexpected non-ASCII character (only ASCII is accepted)", i);
       throw ExpressionError(std::string("unexpected character '") + c + "'", i);
     }
   }
   if (!open.empty()) throw ExpressionError("unmatched '('", open.back());
   if (tokens.empty()) throw ExpressionError("empty expression", 0);
   return tokens;
+}
+
+// GiNaC's parser reads a sign that follows a binary operator as applying to the whole rest
+// of the (parenthesised) expression: "2*-x + 1" becomes 2*(-x + 1) and "x^-2*y" becomes
+// x^(-2*y). To keep the usual convention (the sign applies to the next factor, including
+// its powers: x*-y^2 = x*(-(y^2))) such operands are wrapped in parentheses before GiNaC
+// sees the text. This is a token-level rewrite, not a parser: the grammar stays GiNaC's.
+bool is_operand_end(const std::vector<Token>& t, std::size_t k) {
+  const std::string& x = t[k].text;
+  if (x == ")") return true;
+  if (digit(x[0]) || x[0] == '.') return true;
+  if (ident_start(x[0])) return !(k + 1 < t.size() && t[k + 1].text == "(");
+  return false;
+}
+
+std::size_t matching_paren(const std::vector<Token>& t, std::size_t open) {
+  int depth = 0;
+  for (std::size_t k = open; k < t.size(); ++k) {
+    if (t[k].text == "(") ++depth;
+    if (t[k].text == ")" && --depth == 0) return k;
+  }
+  return t.size() - 1;
+}
+
+// End (exclusive) of the signed factor starting at token i: signs, an atom, ^ factor.
+std::size_t factor_end(const std::vector<Token>& t, std::size_t i) {
+  while (i < t.size() && (t[i].text == "+" || t[i].text == "-")) ++i;
+  if (i >= t.size()) return i;
+  if (t[i].text == "(") {
+    i = matching_paren(t, i) + 1;
+  } else if (ident_start(t[i].text[0]) && i + 1 < t.size() && t[i + 1].text == "(") {
+    i = matching_paren(t, i + 1) + 1;
+  } else if (digit(t[i].text[0]) || t[i].text[0] == '.' || ident_start(t[i].text[0])) {
+    ++i;
+  } else {
+    return i;  // malformed: GiNaC will report it
+  }
+  if (i < t.size() && t[i].text == "^") return factor_end(t, i + 1);
+  return i;
+}
+
+std::string with_signed_factors_grouped(const std::vector<Token>& t, std::size_t begin, std::size_t end) {
+  std::string out;
+  for (std::size_t k = begin; k < end; ++k) {
+    out += t[k].text;
+    out += ' ';
+    const std::string& x = t[k].text;
+    const bool binary = x == "*" || x == "/" || x == "^" || ((x == "+" || x == "-") && k > begin && is_operand_end(t, k - 1));
+    if (binary && k + 1 < end && (t[k + 1].text == "+" || t[k + 1].text == "-")) {
+      const std::size_t e = std::min(factor_end(t, k + 1), end);
+      out += "( " + with_signed_factors_grouped(t, k + 1, e) + ") ";
+      k = e - 1;
+    }
+  }
+  return out;
 }
 
 // GiNaC reports no column (always 0), but its lexer has consumed the offending token (plus
@@ -326,6 +405,7 @@ class Compiler {
         const int t = compile(e.op(i));
         acc = acc < 0 ? t : binary(Op::Add, acc, t);
       }
+      if (!std::isfinite(c)) throw ExpressionError("a constant in \"" + to_string(e) + "\" overflows a double", 0);
       if (c != 0) {
         Instr in{Op::AddC};
         in.a = acc;
@@ -353,6 +433,7 @@ class Compiler {
         const int t = compile(f);
         num = num < 0 ? t : binary(Op::Mul, num, t);
       }
+      if (!std::isfinite(c)) throw ExpressionError("a constant in \"" + to_string(e) + "\" overflows a double", 0);
       if (num < 0) num = constant(1.0);
       if (den >= 0) num = binary(Op::Div, num, den);
       if (c != 1) {
@@ -368,7 +449,7 @@ class Compiler {
       double p;
       if (real_numeric(expo, &p)) {
         const int b = compile(base);
-        if (p == std::nearbyint(p) && std::fabs(p) <= 64) {
+        if (p == std::nearbyint(p) && std::fabs(p) <= 1024) {
           Instr in{Op::PowI};
           in.a = b;
           in.n = static_cast<int>(p);
@@ -405,7 +486,9 @@ class Compiler {
   static std::string to_string(const GiNaC::ex& e) {
     std::ostringstream os;
     os << e;
-    return os.str();
+    std::string t = os.str();
+    if (t.size() > 60) t = t.substr(0, 57) + "...";
+    return t;
   }
 
   const GiNaC::symbol& x_;
@@ -428,8 +511,18 @@ std::unique_ptr<SmoothFunction> parse_expression(const std::string& text) {
   GiNaC::prototype_table funcs = GiNaC::get_default_reader();
   funcs[GiNaC::prototype("ln", 1)] = ln_reader;
   GiNaC::ex e;
-  std::istringstream in(text);
+  bool parsed = false;
   try {
+    GiNaC::parser parse(table, true, funcs);
+    e = parse(with_signed_factors_grouped(tokens, 0, tokens.size()));
+    parsed = true;
+  } catch (const GiNaC::pole_error& err) {
+    throw ExpressionError(std::string("the expression is singular (") + err.what() + ")", 0);
+  } catch (const std::exception&) {
+    // syntax error: parse the text as typed below, to locate the error in it
+  }
+  std::istringstream in(text);
+  if (!parsed) try {
     GiNaC::parser parse(table, true, funcs);
     e = parse(in);
   } catch (const GiNaC::pole_error& err) {
@@ -438,10 +531,15 @@ std::unique_ptr<SmoothFunction> parse_expression(const std::string& text) {
     in.clear();
     const std::streamoff consumed = in.tellg();
     std::string got;
-    const std::string msg = clean_ginac_message(err.what(), &got);
+    std::string msg = clean_ginac_message(err.what(), &got);
+    if (msg.find("power should have exactly 2 operands") != std::string::npos) {
+      msg = "chained power a^b^c is ambiguous: write (a^b)^c or a^(b^c)";
+      got = "^";
+    }
     const std::size_t c = consumed < 0 ? text.size() : static_cast<std::size_t>(consumed);
     throw ExpressionError(msg, locate(tokens, c, got, text.size()));
   }
+  if (!parsed) throw ExpressionError("the expression could not be parsed", 0);
   Compiler compiler(x, y, tokens);
   std::vector<Instr> program;
   try {

@@ -71,6 +71,27 @@ TEST_CASE("expression: derivatives equal the jet evaluation of the same formula"
   const auto c = parse_expression("pi * e + 1e-2 + .5");
   CHECK(c->value(0.3, 0.4) == doctest::Approx(M_PI * M_E + 0.51).epsilon(1e-15));
   CHECK(parse_expression("x")->taylor(2, 3, 3).d1[0] == 1.0);
+  // operator precedence and unary minus follow the usual conventions
+  CHECK(parse_expression("-x^2")->value(3, 0) == -9.0);
+  CHECK(parse_expression("x^-2")->value(2, 0) == 0.25);
+  CHECK(parse_expression("2*-x + x--y")->value(1, 2) == 1.0);
+  // a sign after an operator applies to the next factor only (GiNaC alone would read
+  // "2*-x + 1" as 2*(-x + 1) and "x^-y*2" as x^(-y*2))
+  CHECK(parse_expression("2*-x + 1")->value(1, 2) == -1.0);
+  CHECK(parse_expression("x^-y*2")->value(3, 2) == doctest::Approx(2.0 / 9));
+  CHECK(parse_expression("1 - -x + 1")->value(1, 2) == 3.0);
+  CHECK(parse_expression("x*-y^2 + 1")->value(1, 2) == -3.0);
+  CHECK(parse_expression("x/-y*2")->value(1, 2) == -1.0);
+  CHECK(parse_expression("exp(-x^2/0.5)*-sin(-y)")->value(1, 2) == doctest::Approx(std::exp(-2.0) * std::sin(2.0)));
+  // a long expression (more instructions than the evaluator's stack buffer)
+  std::string longer = "0";
+  for (int k = 1; k <= 60; ++k) longer += " + sin(" + std::to_string(k) + "*x + y)";
+  auto many = [](auto x, auto y) {
+    decltype(x) r(0.0);
+    for (int k = 1; k <= 60; ++k) r = r + sin(static_cast<double>(k) * x + y);
+    return r;
+  };
+  check_same(parse_expression(longer)->taylor(0.3, 0.2, 3), AnalyticFunction<decltype(many)>(many).taylor(0.3, 0.2, 3));
 }
 
 TEST_CASE("expression: malformed input names the position and the problem") {
@@ -89,6 +110,11 @@ TEST_CASE("expression: malformed input names the position and the problem") {
   CHECK(error_position("x + 1 +", "unexpected token") == 7);
   CHECK(error_position("   ", "empty") == 0);
   CHECK(error_position("x + zeta(y)", "zeta") == 4);
+  CHECK(error_position("x + sin()", "takes 1 argument, got 0") == 4);
+  CHECK(error_position("pow(x) + y", "takes 2 arguments, got 1") == 0);
+  CHECK(error_position("2^3^2", "ambiguous") == 3);
+  CHECK(error_position("x + \xc3\xa9", "non-ASCII") == 4);
+  CHECK(error_position("10^400*x", "overflows") == 0);
   CHECK_THROWS_AS(parse_expression("log(0) + x"), ExpressionError);
   CHECK_THROWS_AS(parse_expression("x + I"), ExpressionError);
 }

@@ -246,7 +246,7 @@ Jet<N> pow(const Jet<N>& a, int n) {
 }
 template <int N>
 Jet<N> pow(const Jet<N>& a, double p) {
-  if (p == std::nearbyint(p) && std::fabs(p) <= 64) return pow(a, static_cast<int>(p));
+  if (p == std::nearbyint(p) && std::fabs(p) <= 1024) return pow(a, static_cast<int>(p));
   if (p == 0.5) return sqrt(a);
   const double v = a.value(), v0 = std::pow(v, p), i = 1.0 / v;
   return Jet<N>::compose(a, {v0, p * v0 * i, p * (p - 1) / 2 * v0 * i * i, p * (p - 1) * (p - 2) / 6 * v0 * i * i * i});
