@@ -114,6 +114,32 @@ std::vector<double> sample_values(const TriangleMesh& mesh, const SmoothFunction
   return v;
 }
 
+TriangleMesh refine_uniformly(const TriangleMesh& mesh, int levels) {
+  TriangleMesh m = mesh;
+  for (int l = 0; l < levels; ++l) {
+    const EdgeTable e = build_edges(m);
+    TriangleMesh r;
+    r.vertices = m.vertices;
+    const int nv = static_cast<int>(m.num_vertices());
+    for (const auto& ed : e.edges) {
+      const Vec2 a = m.vertices[static_cast<std::size_t>(ed[0])], b = m.vertices[static_cast<std::size_t>(ed[1])];
+      r.vertices.push_back({0.5 * (a.x + b.x), 0.5 * (a.y + b.y)});
+    }
+    r.triangles.reserve(4 * m.num_triangles());
+    for (std::size_t t = 0; t < m.num_triangles(); ++t) {
+      const auto& v = m.triangles[t];
+      const auto& te = e.triangle_edges[t];  // edge k opposite vertex k
+      const int m0 = nv + te[0], m1 = nv + te[1], m2 = nv + te[2];
+      r.triangles.push_back({v[0], m2, m1});
+      r.triangles.push_back({m2, v[1], m0});
+      r.triangles.push_back({m1, m0, v[2]});
+      r.triangles.push_back({m0, m1, m2});
+    }
+    m = std::move(r);
+  }
+  return m;
+}
+
 TriangleMesh initial_background(const Domain& domain, double target, int resolution) {
   const BoundingBox& b = domain.bounds();
   int n = resolution > 0 ? resolution : std::clamp(static_cast<int>(std::lround(2.5 * std::sqrt(target))), 60, 400);
@@ -228,6 +254,18 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
       const bool within = std::fabs(n / target - 1) <= options.target_tolerance;
       if (!last || within || attempt >= options.max_count_retries) break;
     }
+    if (options.optimize_edges && problem.exact) {
+      const auto t1 = Clock::now();
+      EdgeSwapOptions eo;
+      eo.degree = spec.degree;
+      eo.gradient = spec.norm == Norm::W1p;
+      eo.p = spec.p;
+      const MeshOptimizationReport rep = optimize_mesh(mesh, *problem.exact, eo, options.relocate_vertices);
+      pass.edge_swaps = rep.swaps;
+      pass.vertex_moves = rep.moves;
+      pass.swap_seconds = since(t1);
+      pass.seconds.remesh += pass.swap_seconds;
+    }
     pass.triangles = mesh.num_triangles();
     pass.vertices = mesh.num_vertices();
 
@@ -256,21 +294,18 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
     if (options.compute_errors && problem.exact) {
       const EdgeTable edges = build_edges(mesh);
       const SmoothFunction& f = *problem.exact;
-      ErrorResult own;
-      const ErrorResult l2p1 = interpolation_error(mesh, edges, f, 1, ErrorNorm::Lp, 2, options.quadrature);
-      const ErrorResult h1p1 = interpolation_error(mesh, edges, f, 1, ErrorNorm::W1p, 2, options.quadrature);
-      const ErrorResult l2p2 = interpolation_error(mesh, edges, f, 2, ErrorNorm::Lp, 2, options.quadrature);
-      const ErrorResult h1p2 = interpolation_error(mesh, edges, f, 2, ErrorNorm::W1p, 2, options.quadrature);
-      pass.errors = {l2p1.total, h1p1.total, l2p2.total, h1p2.total};
+      // the four errors of the thesis' table in one pass over the quadrature points
+      const FeFunction i1 = interpolate(mesh, edges, f, 1), i2 = interpolate(mesh, edges, f, 2);
+      const ErrorRequest req[4] = {{&i1, ErrorNorm::Lp}, {&i1, ErrorNorm::W1p}, {&i2, ErrorNorm::Lp}, {&i2, ErrorNorm::W1p}};
+      std::vector<ErrorResult> r = fe_errors(mesh, edges, req, f, 2, options.quadrature);
+      pass.errors = {r[0].total, r[1].total, r[2].total, r[3].total};
       pass.has_errors = true;
+      const std::size_t own = (spec.degree == 1 ? 0 : 2) + (spec.norm == Norm::Lp ? 0 : 1);
       if (spec.p == 2) {
-        const ErrorResult* pick = spec.norm == Norm::Lp ? (spec.degree == 1 ? &l2p1 : &l2p2) : (spec.degree == 1 ? &h1p1 : &h1p2);
-        pass.local_error = pick->per_triangle;
+        pass.local_error = std::move(r[own].per_triangle);
       } else {
-        pass.local_error = interpolation_error(mesh, edges, f, spec.degree,
-                                               spec.norm == Norm::Lp ? ErrorNorm::Lp : ErrorNorm::W1p, spec.p,
-                                               options.quadrature)
-                               .per_triangle;
+        const ErrorRequest one[1] = {req[own]};
+        pass.local_error = std::move(fe_errors(mesh, edges, one, f, spec.p, options.quadrature)[0].per_triangle);
       }
     }
     pass.seconds.errors += since(t0);
@@ -290,9 +325,18 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
 
     if (observer) observer(pass);
     const bool count_ok = std::fabs(static_cast<double>(pass.triangles) / target - 1) <= options.target_tolerance;
-    current = std::move(mesh);
-    data.values = pass.field;
-    data.derivatives = pass.derivatives;
+    if (!from_field && !problem.solve && options.source == DerivativeSource::Exact && options.background_refinement > 0 && k < iterations) {
+      // a finer background for the next pass, with exact derivatives on it (timed as derivatives)
+      const auto t1 = Clock::now();
+      current = refine_uniformly(mesh, options.background_refinement);
+      data = derivatives_on(current, problem, options);
+      cached.reset();
+      carried.derivatives = since(t1);
+    } else {
+      current = std::move(mesh);
+      data.values = pass.field;
+      data.derivatives = pass.derivatives;
+    }
     result.passes.push_back(std::move(pass));
     if (last) break;
     if (settled) {

@@ -52,7 +52,11 @@ struct Settings {
   double gradation = -1;
   int smoothing = -1;
   int initial_resolution = 0;
+  int background_refinement = 2;
   bool no_errors = false;
+  bool no_swaps = false;
+  bool no_moves = false;
+  std::string optimize = "auto";
   bool quiet = false;
   int gmsh_verbosity = 0;
   std::string colour_by = "auto";
@@ -87,6 +91,7 @@ std::string format_pass(const PassResult& p, double target, bool has_exact) {
   std::string s = fmt::format("pass {}: {} triangles ({:+.1f}% of {}), {} vertices", p.index, p.triangles,
                               100.0 * (static_cast<double>(p.triangles) / target - 1), target, p.vertices);
   if (p.remeshings > 1) s += fmt::format(" [{} remeshings]", p.remeshings);
+  if (p.edge_swaps + p.vertex_moves > 0) s += fmt::format(", {} edge swaps, {} vertex moves", p.edge_swaps, p.vertex_moves);
   if (has_exact && p.has_errors)
     s += fmt::format("\n  errors  L2-P1 {:.4g}  H1-P1 {:.4g}  L2-P2 {:.4g}  H1-P2 {:.4g}", p.errors.L2_P1, p.errors.H1_P1,
                      p.errors.L2_P2, p.errors.H1_P2);
@@ -173,7 +178,12 @@ int run(const Settings& s, std::ostream& log) {
   options.max_count_retries = s.retries;
   options.source = s.recover ? DerivativeSource::Recovered : DerivativeSource::Exact;
   options.initial_resolution = s.initial_resolution;
+  options.background_refinement = s.background_refinement;
   options.compute_errors = !s.no_errors;
+  // error-driven optimisation: 'auto' = on up to 50k triangles (its cost grows faster than BAMG's)
+  const bool optimize = s.optimize == "on" || (s.optimize == "auto" && s.target <= 50000);
+  options.optimize_edges = optimize && !s.no_swaps;
+  options.relocate_vertices = optimize && !s.no_moves;
   if (s.quadrature_subdivisions > 0) options.quadrature.subdivisions = s.quadrature_subdivisions;
   else if (s.target > 50000) options.quadrature.subdivisions = 2;  // small triangles: a lighter rule is exact enough
   if (!problem.input_mesh && !problem.solve && problem.exact) {
@@ -239,6 +249,7 @@ int run(const Settings& s, std::ostream& log) {
     light.index = p.index, light.triangles = p.triangles, light.vertices = p.vertices, light.requested = p.requested;
     light.remeshings = p.remeshings, light.has_errors = p.has_errors, light.errors = p.errors, light.quality = p.quality;
     light.remesh_timings = p.remesh_timings;
+    light.edge_swaps = p.edge_swaps, light.swap_seconds = p.swap_seconds, light.vertex_moves = p.vertex_moves;
     light.seconds = p.seconds;
     light.seconds.output += std::chrono::duration<double>(Clock::now() - t0).count();
     done.push_back(light);
@@ -323,7 +334,16 @@ int run_adapt_command(int argc, char** argv) {
   app.add_option("--gradation", s.gradation, "BAMG gradation (gmsh Mesh.SmoothRatio; < 1.1 disables; default 1.8)");
   app.add_option("--smoothing", s.smoothing, "gmsh Mesh.Smoothing passes (default 1)");
   app.add_option("--initial-resolution", s.initial_resolution, "squares per side of the first background grid (0: auto)");
+  app.add_option("--background-refinement", s.background_refinement,
+                 "exact derivatives: the next pass' background is the mesh split 4^R times")->capture_default_str();
   app.add_option("--quadrature", s.quadrature_subdivisions, "error quadrature: sub-triangles per side (default 4; 2 above 50k)");
+  app.add_option("--optimize", s.optimize,
+                 "error-driven mesh optimisation after each remeshing (exact function only): auto (on up to 50k "
+                 "triangles), on, off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "on", "off"}));
+  app.add_flag("--no-swaps", s.no_swaps, "no error-driven edge swaps after remeshing (exact function only)");
+  app.add_flag("--no-moves", s.no_moves, "no error-driven vertex relocation after remeshing (exact function only)");
   app.add_flag("--no-errors", s.no_errors, "skip the interpolation errors");
   app.add_option("--colour-by", s.colour_by, "picture colouring: auto, field, error, sliverness")
       ->check(CLI::IsMember({"auto", "field", "error", "sliverness"}));

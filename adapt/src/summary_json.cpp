@@ -47,6 +47,9 @@ std::string summary_json(const RunInfo& info, const std::vector<PassResult>& pas
     q["quality"] = {{"S", number(p.quality.S)}, {"rho", number(p.quality.rho)}, {"sigma", number(p.quality.sigma)}};
     q["seconds"] = {{"derivatives", p.seconds.derivatives}, {"metric", p.seconds.metric}, {"remesh", p.seconds.remesh},
                     {"errors", p.seconds.errors}, {"output", p.seconds.output}};
+    q["edge_swaps"] = p.edge_swaps;
+    q["vertex_moves"] = p.vertex_moves;
+    q["optimization_seconds"] = p.swap_seconds;
     q["gmsh_seconds"] = {{"background", p.remesh_timings.background}, {"generate", p.remesh_timings.generate},
                          {"extract", p.remesh_timings.extract}};
     arr.push_back(std::move(q));

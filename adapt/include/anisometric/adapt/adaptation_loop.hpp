@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "anisometric/adapt/domain.hpp"
+#include "anisometric/adapt/edge_optimizer.hpp"
 #include "anisometric/adapt/remesher.hpp"
 #include "anisometric/derivative_field.hpp"
 #include "anisometric/interpolation_error.hpp"
@@ -31,6 +32,14 @@ struct AdaptOptions {
   double stop_change = 0.01;         // stop when the triangle count and own error change less
   DerivativeSource source = DerivativeSource::Exact;
   int initial_resolution = 0;        // squares per side of the first background grid (0: auto)
+  // With exact derivatives, the background of pass k >= 2 is the previous mesh split
+  // uniformly this many times (each triangle into 4): the metric is sampled exactly on a
+  // finer set than the mesh it came from, so BAMG's linear interpolation of it is sharper.
+  int background_refinement = 2;
+  // Error-driven edge swaps after each remeshing when the exact function is known
+  // (edge_optimizer.hpp); timed as part of "remesh".
+  bool optimize_edges = true;
+  bool relocate_vertices = true;     // and error-driven vertex moves (interior vertices)
   bool compute_errors = true;        // the four interpolation errors (needs the exact function)
   QuadratureOptions quadrature;      // for the errors
 };
@@ -70,6 +79,9 @@ struct PassResult {
   MeshQuality quality;
   StageSeconds seconds;
   RemeshTimings remesh_timings;      // last remeshing of the pass
+  std::size_t edge_swaps = 0;        // error-driven swaps applied (0 if disabled)
+  std::size_t vertex_moves = 0;      // error-driven vertex moves
+  double swap_seconds = 0;           // their cost (included in seconds.remesh)
 };
 
 // Called after each pass (writing outputs there is timed as the pass's "output" stage by the
@@ -88,6 +100,9 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
 
 // The uniform grid the first pass starts from (bounding box of the domain).
 TriangleMesh initial_background(const Domain& domain, double target, int resolution = 0);
+
+// Each triangle split into 4 by its edge midpoints, `levels` times.
+TriangleMesh refine_uniformly(const TriangleMesh& mesh, int levels);
 
 // Per-vertex P1 values of f (throws std::domain_error naming the point where not finite).
 std::vector<double> sample_values(const TriangleMesh& mesh, const SmoothFunction& f);

@@ -1,0 +1,47 @@
+#pragma once
+// Error-driven edge swaps (post-processing of a remeshed pass when the exact function is
+// known): an interior edge whose two triangles form a convex quadrilateral is swapped when
+// the other diagonal lowers the sum of the two triangles' local interpolation errors
+// sum_T ||f - I_k f||^p_{X(T)} in the metric's own norm X (L^p or the W^{1,p} semi-norm)
+// and degree k. The vertices and the triangle count do not change; the global error only
+// decreases. This repairs BAMG's obtuse slivers along layers (notes/reference-experiment.md:
+// with alpha = 100 they carry most of the H1-P1 error).
+#include <cstddef>
+
+#include "anisometric/mesh.hpp"
+#include "anisometric/smooth_function.hpp"
+
+namespace anisometric {
+
+struct EdgeSwapOptions {
+  int degree = 1;            // Lagrange degree k of the interpolant
+  bool gradient = false;     // W^{1,p} semi-norm (else L^p)
+  double p = 2;
+  int max_sweeps = 8;
+  double min_gain = 1e-6;    // relative decrease required to swap
+  int subdivisions = 2;      // local composite quadrature (sub-triangles per side)
+};
+
+struct EdgeSwapReport {
+  std::size_t swaps = 0;
+  int sweeps = 0;
+  double before = 0, after = 0;  // sum of local errors^p (the local rule's estimate)
+};
+
+EdgeSwapReport optimize_edges(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options);
+
+// Error-driven relocation of interior vertices: each vertex tries moves towards / away from
+// each neighbour (fractions `step`, then step/2, ...) and keeps the one that lowers the sum
+// of local errors of its star while every triangle of the star stays positively oriented.
+// Boundary vertices are fixed. Returns the number of moves.
+std::size_t relocate_vertices(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options,
+                              int rounds = 3, double step = 0.2);
+
+// Swaps, then relocation, then swaps again.
+struct MeshOptimizationReport {
+  std::size_t swaps = 0, moves = 0;
+};
+MeshOptimizationReport optimize_mesh(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options,
+                                     bool relocate = true);
+
+}  // namespace anisometric
