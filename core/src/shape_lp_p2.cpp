@@ -77,7 +77,7 @@ CanonicalFrame canonical_frame(const Cubic& pi_in) {
     const double t = roots.r[k] - b1;
     // direction R_w (t, 1), normalised
     double x = wx * t - wy, y = wy * t + wx;
-    const double nrm = std::hypot(x, y);
+    const double nrm = std::sqrt(x * x + y * y);
     x /= nrm, y /= nrm;
     // one Newton step on the angle for g(z(theta)) = 0: d/dtheta g(z) = x g_y - y g_x
     const double gx = 3 * (g.a * x * x + 2 * g.b * x * y + g.c * y * y);
@@ -85,7 +85,7 @@ CanonicalFrame canonical_frame(const Cubic& pi_in) {
     const double dg = x * gy - y * gx;
     if (dg != 0) {
       const double dt = std::clamp(-g(x, y) / dg, -1e-3, 1e-3);
-      const double nx = x - dt * y, ny = y + dt * x, nn = std::hypot(nx, ny);
+      const double nx = x - dt * y, ny = y + dt * x, nn = std::sqrt(nx * nx + ny * ny);
       x = nx / nn, y = ny / nn;
     }
     const double v = std::fabs(pi(x, y));
@@ -128,7 +128,8 @@ Family make_family(double C, double D) {
       fam.g = s13 * s13 * s13 * s13 / (12 * disc);
       // thesis ordering (r1, r2, r3) -> cyclic permutations of the roots
       const int ord[3][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}};
-      auto dif = [&](int i, int j) { return r.diff(i, j); };
+      const double dm[3][3] = {{0, d01, d02}, {-d01, 0, d12}, {-d02, -d12, 0}};
+      auto dif = [&](int i, int j) { return dm[i][j]; };
       for (int o = 0; o < 3; ++o) {
         const int i = ord[o][0], j = ord[o][1], k = ord[o][2];
         const double dij = dif(i, j), dik = dif(i, k), djk = dif(j, k);
@@ -219,6 +220,12 @@ bool h2_admissible(double C, double D, double al) {
 detail::P2Result canonical_constrained(double C, double D, double al) {
   // Regime 1 (Proposition family3, part 1): alpha >= mu_p = 1 -> alpha Id. Exact.
   if (al >= 1) return {Sym2::identity(al), 1};
+  const double delta0 = 4 * C * C * C + D * D;  // = -disc / 27
+  if (delta0 < 0) {  // disc > 0: regime 4 test by the closed form, before any root is computed
+    const double s = 1.0 / (kCbrt2 * std::cbrt(-delta0));
+    const Sym2 h{-2 * C * s, -D * s, 2 * C * C * s};
+    if (eigen(h).l2 >= al) return {h, 4};
+  }
   const Family fam = make_family(C, D);
   // Regime 4 (part 4): alpha <= beta_p = lambda_min(h_p) -> h_p. Closed form / Lemma lemmaChgVar.
   if (fam.kind == 1 || fam.kind == -1) {

@@ -39,11 +39,14 @@ inline double poly_scale(const double* c, int deg, double x) {
 // The unique root of P in [a, b] given P(a) P(b) <= 0 and P monotone there.
 inline double poly_bracketed_root(const double* c, int deg, double a, double b, double fa) {
   double lo = a, hi = b;  // invariant: sign(P(lo)) == sign(fa)
-  double x = 0.5 * (a + b);
+  // start from the secant (regula falsi) point: on a monotone piece Newton then converges fast
+  const double fb = poly_eval(c, deg, b);
+  double x = (fa != fb) ? a - fa * (b - a) / (fb - fa) : 0.5 * (a + b);
+  if (!(x > a && x < b)) x = 0.5 * (a + b);
   for (int it = 0; it < 100; ++it) {
     double f, df;
     poly_eval2(c, deg, x, f, df);
-    if (f == 0) return x;
+    if (std::fabs(f) <= 4e-16 * poly_scale(c, deg, x)) return x;  // rounding level reached
     if ((f > 0) == (fa > 0))
       lo = x;
     else
@@ -51,9 +54,9 @@ inline double poly_bracketed_root(const double* c, int deg, double a, double b, 
     double nx = (df != 0) ? x - f / df : 0.5 * (lo + hi);
     const bool inside = (nx > std::fmin(lo, hi)) && (nx < std::fmax(lo, hi));
     if (!inside) nx = 0.5 * (lo + hi);
-    if (std::fabs(nx - x) <= 4e-16 * std::fmax(std::fabs(x), 1e-300) || lo == hi) return nx;
+    if (std::fabs(nx - x) <= 1e-15 * std::fabs(x) || lo == hi) return nx;
     x = nx;
-    if (std::fabs(hi - lo) <= 4e-16 * std::fmax(std::fabs(lo), std::fabs(hi))) return x;
+    if (std::fabs(hi - lo) <= 1e-15 * std::fmax(std::fabs(lo), std::fabs(hi))) return x;
   }
   return x;
 }
