@@ -377,7 +377,7 @@ void expression_accuracy() {
       }
     std::printf("   steep reference:         order0 %.2e  order1 %.2e  order2 %.2e  order3 %.2e\n", err[0] / sc[0],
                 err[1] / sc[1], err[2] / sc[2], err[3] / sc[3]);
-    std::printf("   (the closed form's own long-double rounding of sin(5y) near the layer, |u| ~ 20/h, limits order 3 at ~1e-15)\n");
+    std::printf("   (residual: the double rounding of the argument u = 20x - 10 sin 5y, amplified by tanh's steepness)\n");
   }
 }
 

@@ -27,6 +27,16 @@
 //  6. Optionally (smoothing_sweeps > 0) the field is averaged over vertex neighbourhoods.
 // Polynomials of degree <= q are reproduced exactly (up to rounding) on any patch that
 // passes the rank test, interior or boundary.
+//
+// Measured (bench_recovery, smooth f, perturbed unstructured meshes of [-1,1]^2, h = 2/n,
+// n = 8..512): the rms error converges like h^2.0 for the P1 Hessian (q = 3), the P2
+// Hessian (q = 3), the P2 third derivatives (q = 4) and the P1 third derivatives (q = 4),
+// at interior and at boundary vertices alike (boundary errors 2-4x larger); the max error
+// like h^1.6..2. With q = order (extra_degree = 0) the order drops to h^1.
+// Compared with the Green-formula recovery + Jacobi smoothing of FreeFem's MetricPk (also
+// in the bench): on these meshes the latter stops converging (rms ~1e-2 of max|d^m f|),
+// the unsmoothed Green formula has an O(1) error (12%), and even on structured meshes its
+// boundary values (copied from the interior) converge like h only.
 #include <array>
 #include <cstddef>
 #include <span>
