@@ -28,6 +28,7 @@
 #include "anisometric/mesh.hpp"
 #include "anisometric/metric_field.hpp"
 #include "anisometric/recovery.hpp"
+#include "anisometric/regularisation.hpp"
 
 using namespace Fem2D;
 
@@ -47,8 +48,8 @@ class AnisoMetric : public E_F0mps {
  public:
   static basicAC_F0::name_and_type name_param[];
   typedef KN_<double> Result;
-  static const int n_name_param = 8;
-  enum Param { kDegree, kNorm, kP, kAlpha, kTarget, kHmin, kHmax, kDerivatives };
+  static const int n_name_param = 10;
+  enum Param { kDegree, kNorm, kP, kAlpha, kTarget, kHmin, kHmax, kDerivatives, kGrading, kLipschitz };
   Expression nargs[n_name_param];
   Expression expTh = nullptr;
   Expression expu = nullptr;   // u as a real expression (always)
@@ -80,7 +81,8 @@ class AnisoMetric : public E_F0mps {
 basicAC_F0::name_and_type AnisoMetric::name_param[AnisoMetric::n_name_param] = {
     {"degree", &typeid(long)},   {"norm", &typeid(string*)},  {"p", &typeid(double)},
     {"alpha", &typeid(double)},  {"target", &typeid(double)}, {"hmin", &typeid(double)},
-    {"hmax", &typeid(double)},   {"derivatives", &typeid(KN<double>*)}};
+    {"hmax", &typeid(double)},   {"derivatives", &typeid(KN<double>*)},
+    {"grading", &typeid(double)}, {"lipschitz", &typeid(double)}};
 
 // Where the values of u come from (see the file comment).
 enum class Data { Sampled, P1Dofs, P2Dofs };
@@ -212,7 +214,24 @@ AnyType AnisoMetric::compute(Stack stack) const {
   const am::DerivativeField derivatives =
       data == Data::P1Dofs ? am::recover_derivatives_p1(mesh, vertex_values, order)
                            : am::recover_derivatives_p2(mesh, edges, vertex_values, edge_values, order);
-  const am::MetricFieldResult field = am::build_metric_field(mesh, derivatives, options);
+  am::MetricFieldResult field = am::build_metric_field(mesh, derivatives, options);
+
+  // Optional thesis Part III regularisation (graded / Lipschitz-size metrics), then rescaled
+  // to the same target: only ever refines, so the clamps and SPD-ness are kept.
+  const double grading = arg(kGrading, stack, 0.0), lipschitz = arg(kLipschitz, stack, 0.0);
+  if (!(grading >= 0 && std::isfinite(grading)) || !(lipschitz >= 0 && std::isfinite(lipschitz)))
+    ExecError("anisoMetric: grading and lipschitz must be >= 0 (0 = off), got grading=" + num(grading) +
+              " lipschitz=" + num(lipschitz));
+  if (grading > 0 || lipschitz > 0) {
+    am::RegularisationOptions reg;
+    reg.grading = grading;
+    reg.lipschitz = lipschitz;
+    reg.target_triangles = options.target_triangles;
+    reg.hmin = options.hmin;
+    reg.hmax = options.hmax;
+    am::regularise_metric(mesh, field.metric, reg);
+    field.predicted_triangles = am::predicted_triangle_count(mesh, field.metric);
+  }
 
   if (KN<double>* out = arg(kDerivatives, stack, static_cast<KN<double>*>(nullptr))) {
     out->resize(static_cast<long>(derivatives.values.size()));

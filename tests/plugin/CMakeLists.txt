@@ -46,5 +46,9 @@ foreach(cfg "1;L2" "1;H1" "2;L2" "2;H1")
   anisometric_freefem_test(plugin_beats_metricpk_${norm}_P${deg} anisometric_vs_metricpk.edp DIR ${_examples}
     ARGS -degree ${deg} -norm ${norm} -target 2000 -check 1 TIMEOUT 600 LABELS slow)
 endforeach()
+# The thesis' alpha = 100 for H1-P1 needs the Part III size regularisation to beat MetricPk
+# (raw, BAMG turns it into obtuse slivers).
+anisometric_freefem_test(plugin_beats_metricpk_H1_P1_alpha100 anisometric_vs_metricpk.edp DIR ${_examples}
+  ARGS -degree 1 -norm H1 -alpha 100 -lipschitz 0.5 -target 2000 -check 1 TIMEOUT 600 LABELS slow)
 anisometric_freefem_test(plugin_reference_experiment reference_experiment.edp DIR ${_examples}
   ARGS -passes 3 -check 1 TIMEOUT 900 LABELS slow)
