@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -92,6 +93,12 @@ class CornerSolution final : public SmoothFunction {
   double alpha_;
 };
 
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 int square_cells(int triangles, double fraction_kept) {
   // 2 n^2 fraction_kept ~ triangles
   return std::max(1, static_cast<int>(std::lround(std::sqrt(triangles / (2 * fraction_kept)))));
@@ -150,7 +157,7 @@ std::shared_ptr<const SmoothFunction> l_shape_solution() { return std::make_shar
 PdeCase interior_layer_case(double delta) {
   PdeCase c;
   c.name = "interior_layer";
-  c.description = "-Laplace u = f on [-1,1]^2, u = tanh((2x - sin 5y)/delta), delta = " + std::to_string(delta) +
+  c.description = "-Laplace u = f on [-1,1]^2, u = tanh((2x - sin 5y)/delta), delta = " + short_number(delta) +
                   ", Dirichlet boundary (P1/P2, CHOLMOD)";
   c.domain = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
   c.exact = interior_layer_solution(delta);
@@ -169,7 +176,7 @@ PdeCase interior_layer_case(double delta) {
 PdeCase boundary_layer_case(double eps) {
   PdeCase c;
   c.name = "boundary_layer";
-  c.description = "-eps Laplace u + (1,1).grad u = f on [0,1]^2, eps = " + std::to_string(eps) +
+  c.description = "-eps Laplace u + (1,1).grad u = f on [0,1]^2, eps = " + short_number(eps) +
                   ", u = X(x)X(y) with exponential layers at x = 1, y = 1, u = 0 on the boundary (SUPG, UMFPACK)";
   c.domain = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   c.exact = boundary_layer_solution(eps);

@@ -1,0 +1,62 @@
+#pragma once
+// Convergence studies of the PDE cases (issue 6, item 3): for a sequence of triangle counts,
+// the adaptation loop with the finite element solve inside (derivatives recovered from u_h),
+// and uniform meshes of about the same counts; true errors ||u - u_h||_L2, |u - u_h|_H1,
+// least-squares slopes of log(error) against log(triangles), a CSV and a log-log PNG.
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "anisometric/interpolation_error.hpp"
+#include "anisometric/metric_field.hpp"
+
+namespace anisometric {
+
+struct StudyOptions {
+  std::string case_name = "interior_layer";
+  Norm norm = Norm::Lp;           // the metric's norm (L2 or H1, p = 2)
+  int degree = 1;                 // P1 or P2
+  double alpha = 0;               // anisotropy limit of the metric (0: none)
+  std::vector<double> targets;    // triangle counts
+  int iterations = 4;             // adaptation passes per target
+  double tolerance = 0.05;        // relative tolerance on the adapted triangle count
+  bool uniform = true;            // also uniform meshes of the same counts
+  QuadratureOptions quadrature;   // for the true errors
+};
+
+struct StudyRow {
+  std::string mesh;               // "adapted" or "uniform"
+  double target = 0;
+  std::size_t triangles = 0, vertices = 0;
+  int dofs = 0;
+  double l2 = 0, h1 = 0;          // true errors on the final mesh
+  int passes = 0;
+  // final pass (adapted) or the single solve (uniform), seconds
+  double solve = 0, assembly = 0, factorise = 0, recover = 0, metric = 0, remesh = 0, errors = 0, total = 0;
+};
+
+struct Slope {
+  double slope = 0, intercept = 0;  // log(e) = intercept + slope log(N)
+  int points = 0;
+};
+// Least squares on (log n, log e); needs at least two distinct positive points.
+Slope fit_slope(const std::vector<double>& n, const std::vector<double>& e);
+
+struct StudyResult {
+  StudyOptions options;
+  std::vector<StudyRow> rows;
+  Slope adapted_l2, adapted_h1, uniform_l2, uniform_h1;
+  double optimal_l2 = 0, optimal_h1 = 0;  // -(k+1)/2 and -k/2
+};
+
+// Throws std::invalid_argument for an unknown case or bad options.
+StudyResult run_study(const StudyOptions& options, std::ostream* log = nullptr);
+
+void write_study_csv(const std::filesystem::path& path, const StudyResult& r);
+// Error (in the metric's norm, and the other norm fainter) against triangles, log-log, with
+// the optimal slopes drawn through the adapted points.
+void write_study_png(const std::filesystem::path& path, const StudyResult& r);
+std::string describe_slopes(const StudyResult& r);
+
+}  // namespace anisometric

@@ -1,0 +1,112 @@
+// `anisometric study`: convergence studies of the PDE cases (issue 6, item 3).
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "anisometric/adapt/commands.hpp"
+#include "anisometric/adapt/gmsh_session.hpp"
+#include "anisometric/adapt/pde_cases_study.hpp"
+#include "anisometric/fem/cases.hpp"
+
+namespace anisometric::cli {
+
+namespace {
+
+std::vector<double> parse_targets(const std::string& text) {
+  std::vector<double> t;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || !(v >= 10)) throw std::invalid_argument(fmt::format("--targets: '{}' is not a count >= 10", item));
+    t.push_back(v);
+  }
+  if (t.empty()) throw std::invalid_argument("--targets: give a comma-separated list, e.g. 1000,2000,4000");
+  return t;
+}
+
+}  // namespace
+
+int run_study_command(int argc, char** argv) {
+  CLI::App app{"anisometric study: convergence of finite element solutions on adapted meshes (solve -> recover\n"
+               "derivatives of u_h -> metric -> remesh, per pass) and on uniform meshes, for a PDE case"};
+  app.name("anisometric study");
+  std::string case_name = "interior_layer", norm = "L2", targets = "1000,2000,4000,8000,16000", out = "study_out";
+  StudyOptions o;
+  bool no_uniform = false, quiet = false;
+  app.add_option("--case,-c", case_name, "PDE case ('list' to print them)")->capture_default_str();
+  app.add_option("--norm,-n", norm, "error norm of the metric: L2 or H1")->capture_default_str()->check(CLI::IsMember({"L2", "H1", "l2", "h1"}));
+  app.add_option("--degree,-k", o.degree, "finite element degree 1 or 2")->capture_default_str()->check(CLI::IsMember({1, 2}));
+  app.add_option("--alpha", o.alpha, "anisotropy limit of the metric: cond(h) <= alpha^2 (0: none)")->capture_default_str();
+  app.add_option("--targets,-t", targets, "comma-separated triangle counts")->capture_default_str();
+  app.add_option("--iterations,-i", o.iterations, "adaptation passes per target")->capture_default_str();
+  app.add_option("--tolerance", o.tolerance, "relative tolerance on the adapted triangle count")->capture_default_str();
+  app.add_option("--quadrature", o.quadrature.subdivisions, "error quadrature: sub-triangles per side")->capture_default_str();
+  app.add_flag("--no-uniform", no_uniform, "skip the uniform meshes");
+  app.add_option("--out,-o", out, "output folder (study.csv, study.png, slopes.txt)")->capture_default_str();
+  app.add_flag("--quiet,-q", quiet, "no progress output");
+  app.footer(
+      "Example:\n"
+      "  anisometric study --case interior_layer --norm H1 --degree 1 --targets 1000,2000,4000,8000,16000,32000,64000\n"
+      "Prints the least-squares slopes of log(error) against log(triangles) (optimal: L2 -(k+1)/2, H1 -k/2).");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (case_name == "list") {
+    for (const fem::PdeCase& c : fem::pde_cases()) std::cout << fmt::format("  {:16s} {}\n", c.name, c.description);
+    return 0;
+  }
+  try {
+    o.case_name = case_name;
+    o.norm = (norm == "L2" || norm == "l2") ? Norm::Lp : Norm::W1p;
+    o.targets = parse_targets(targets);
+    o.uniform = !no_uniform;
+    if (!(o.alpha == 0 || o.alpha >= 1)) throw std::invalid_argument("--alpha must be 0 or >= 1");
+    (void)fem::pde_case(case_name);  // unknown names fail before any work
+    namespace fs = std::filesystem;
+    const fs::path dir = out;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) throw std::invalid_argument(fmt::format("cannot create --out folder '{}'", out));
+    if (!quiet)
+      std::cout << fmt::format("anisometric study: case {} | metric {} P{}{} | {} target(s) | {} pass(es) each\n", case_name,
+                               o.norm == Norm::Lp ? "L2" : "H1", o.degree, o.alpha > 0 ? fmt::format(" alpha={}", o.alpha) : "",
+                               o.targets.size(), o.iterations)
+                << std::flush;
+    const StudyResult r = run_study(o, quiet ? nullptr : &std::cout);
+    write_study_csv(dir / "study.csv", r);
+    write_study_png(dir / "study.png", r);
+    const std::string slopes = describe_slopes(r);
+    {
+      std::ofstream f(dir / "slopes.txt");
+      f << slopes;
+    }
+    std::cout << slopes;
+    if (!quiet) std::cout << fmt::format("wrote {}/study.csv, study.png, slopes.txt\n", out);
+    return 0;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "anisometric study: " << e.what() << "\n";
+    return 2;
+  } catch (const GmshError& e) {
+    std::cerr << "anisometric study: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "anisometric study: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace anisometric::cli
