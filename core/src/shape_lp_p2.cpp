@@ -175,6 +175,12 @@ Family make_family(double C, double D) {
   return fam;
 }
 
+// smallest eigenvalue, without the hypot of eigen()
+double lambda_min(const Sym2& h) {
+  const double hd = 0.5 * (h.a - h.c);
+  return 0.5 * (h.a + h.c) - std::sqrt(hd * hd + h.b * h.b);
+}
+
 Sym2 outer(Vec2 w, double s) { return {s * w.x * w.x, s * w.x * w.y, s * w.y * w.y}; }
 
 Sym2 family_member(const Family& fam, int o, double l1, double l2) {
@@ -220,22 +226,26 @@ bool h2_admissible(double C, double D, double al) {
 detail::P2Result canonical_constrained(double C, double D, double al) {
   // Regime 1 (Proposition family3, part 1): alpha >= mu_p = 1 -> alpha Id. Exact.
   if (al >= 1) return {Sym2::identity(al), 1};
+  // Regime 4 (part 4) for disc > 0: alpha <= beta_p = lambda_min(h_p) -> h_p, by the closed
+  // form, before any root is computed.
   const double delta0 = 4 * C * C * C + D * D;  // = -disc / 27
-  if (delta0 < 0) {  // disc > 0: regime 4 test by the closed form, before any root is computed
+  if (delta0 < 0) {
     const double s = 1.0 / (kCbrt2 * std::cbrt(-delta0));
     const Sym2 h{-2 * C * s, -D * s, 2 * C * C * s};
-    if (eigen(h).l2 >= al) return {h, 4};
-  }
-  const Family fam = make_family(C, D);
-  // Regime 4 (part 4): alpha <= beta_p = lambda_min(h_p) -> h_p. Closed form / Lemma lemmaChgVar.
-  if (fam.kind == 1 || fam.kind == -1) {
-    const Sym2 h = canonical_unconstrained(C, D, fam);
-    if (eigen(h).l2 >= al) return {h, 4};
+    if (lambda_min(h) >= al) return {h, 4};
   }
   // Regime 2 (part 2): alpha_p <= alpha -> diag(mu_p, alpha) = diag(1, alpha) in this frame.
   // Exact algebraic admissibility test (quartic form, minimum via a cubic).
   const Sym2 h2{1, 0, al};
-  if (fam.kind == 2 || h2_admissible(C, D, al)) return {h2, 2};
+  const bool h2_ok = h2_admissible(C, D, al);
+  if (delta0 < 0 && h2_ok) return {h2, 2};  // (regime 4 was excluded above)
+  const Family fam = make_family(C, D);
+  // Regime 4 (part 4) for disc < 0: alpha <= beta_p = lambda_min(h_p) -> h_p (Lemma lemmaChgVar).
+  if (fam.kind == -1) {
+    const Sym2 h = canonical_unconstrained(C, D, fam);
+    if (lambda_min(h) >= al) return {h, 4};
+  }
+  if (fam.kind == 2 || h2_ok) return {h2, 2};
   // Regime 3 (part 3): quadri-tangent family, lambda from det(H_lambda - alpha Id) = 0, a quartic
   // (a cubic for x^2 y) solved by recursive root isolation + safeguarded Newton. The reference
   // ellipses (Proposition propEllipseMax's proof: k(h) is the x-coefficient, h the y-one) are
@@ -243,38 +253,72 @@ detail::P2Result canonical_constrained(double C, double D, double al) {
   // where H_lambda - alpha Id is PSD is an admissible ellipse; the optimum is the one of least
   // det H_lambda = g l1 l2. With n_i = |psi_i|^2: det(l1 A1 + l2 A2 - al Id)
   //   = g l1 l2 - al (l1 n1 + l2 n2) + al^2.
+  //
+  // Every family member lies in Lambda_p, so its largest eigenvalue is >= mu_p = 1 > alpha and
+  // sign det(H_lambda - alpha Id) = sign(lambda_min(H_lambda) - alpha): the admissible lambdas are
+  // where the polynomial is >= 0, and it is < 0 at the unconstrained optimum (regime 4 excluded).
+  // det H_lambda is monotone on each side of that optimum, so the answer is the root closest to
+  // it on each side: the largest root in (0, 1] (x(x^2 - 3y^2), for each of the three V), the
+  // largest in (0, hi] (x^2 y), the largest in (0, 2^(1/3)] and the smallest in [2^(1/3), 2]
+  // (x(x^2 + 3y^2)). Only those roots are refined. If rounding defeats the PSD guard below, all
+  // roots are examined instead.
   double best_det = HUGE_VAL;
   Sym2 best{};
   const double g = fam.g;
+  // x(x^2 - 3y^2): the three V are tried by increasing |psi1|^2 (a heuristic for the winner),
+  // and V is skipped when it provably cannot beat the best lambda* found so far: for
+  // lambda in [lambda*, 1], lambda_min(H) >= alpha needs trace H <= 2 det H / alpha, while
+  // trace H >= n1 + lambda* n2 (k >= 1) and det H <= det H_{lambda*}.
+  int order[3] = {0, 1, 2};
+  double nn1[3], nn2[3];
   for (int o = 0; o < fam.count; ++o) {
-    const double n1 = fam.psi1[o].x * fam.psi1[o].x + fam.psi1[o].y * fam.psi1[o].y;
-    const double n2 = fam.psi2[o].x * fam.psi2[o].x + fam.psi2[o].y * fam.psi2[o].y;
-    double c[5];
-    int deg = 4;
-    double lo = 0, hi;
-    if (fam.kind == 1) {  // x(x^2 - 3y^2): diag((4 - l^3) / (3 l^2), l), 0 < l <= 1
-      c[0] = -4 * al * n1, c[1] = 4 * g, c[2] = 3 * al * al, c[3] = al * (n1 - 3 * n2), c[4] = -g;
-      hi = 1;
-    } else if (fam.kind == -1) {  // x(x^2 + 3y^2): diag((4 + l^3) / (3 l^2), l), 0 < l <= 2
-      c[0] = -4 * al * n1, c[1] = 4 * g, c[2] = 3 * al * al, c[3] = -al * (3 * n2 + n1), c[4] = g;
-      hi = 2;
-    } else {  // x^2 y: l2 = 4 / (27 l^2), l > 0; lambda_min(H) <= 4 g / (27 l^2 n1)
-      c[0] = -4 * al * n2, c[1] = 4 * g, c[2] = 27 * al * al, c[3] = -27 * al * n1;
-      deg = 3;
-      hi = 2 * std::sqrt(4 * g / (27 * al * n1));
-    }
-    double roots[4];
-    const int nr = detail::poly_roots_in(c, deg, lo, hi, roots);
-    for (int i = 0; i < nr; ++i) {
-      const double l = roots[i];
-      if (!(l > 0)) continue;
-      // (x-coefficient, y-coefficient) of the reference ellipse
-      const double k = (fam.kind == 1) ? (4 - l * l * l) / (3 * l * l) : (4 + l * l * l) / (3 * l * l);
-      const double e1 = (fam.kind == 0) ? l : k, e2 = (fam.kind == 0) ? 4 / (27 * l * l) : l;
-      const Sym2 H = family_member(fam, o, e1, e2);
-      if (H.trace() - 2 * al < -1e-9 * H.trace()) continue;  // the other eigenvalue is < alpha
-      const double det = g * e1 * e2;
-      if (det < best_det) best_det = det, best = H;
+    nn1[o] = fam.psi1[o].x * fam.psi1[o].x + fam.psi1[o].y * fam.psi1[o].y;
+    nn2[o] = fam.psi2[o].x * fam.psi2[o].x + fam.psi2[o].y * fam.psi2[o].y;
+  }
+  if (fam.count == 3) std::sort(order, order + 3, [&](int i, int j) { return nn1[i] < nn1[j]; });
+  for (int pass = 0; pass < 2 && best_det == HUGE_VAL; ++pass) {
+    double best_l = 0;
+    for (int oi = 0; oi < fam.count; ++oi) {
+      const int o = order[oi];
+      const double n1 = nn1[o], n2 = nn2[o];
+      if (pass == 0 && fam.kind == 1 && best_det < HUGE_VAL && n1 + best_l * n2 > 2 * best_det / al) continue;
+      double c[5];
+      int deg = 4;
+      double hi;
+      if (fam.kind == 1) {  // x(x^2 - 3y^2): diag((4 - l^3) / (3 l^2), l), 0 < l <= 1
+        c[0] = -4 * al * n1, c[1] = 4 * g, c[2] = 3 * al * al, c[3] = al * (n1 - 3 * n2), c[4] = -g;
+        hi = 1;
+      } else if (fam.kind == -1) {  // x(x^2 + 3y^2): diag((4 + l^3) / (3 l^2), l), 0 < l <= 2
+        c[0] = -4 * al * n1, c[1] = 4 * g, c[2] = 3 * al * al, c[3] = -al * (3 * n2 + n1), c[4] = g;
+        hi = 2;
+      } else {  // x^2 y: diag(l, 4 / (27 l^2)), l > 0; lambda_min(H) <= 4 g / (27 l^2 n1)
+        c[0] = -4 * al * n2, c[1] = 4 * g, c[2] = 27 * al * al, c[3] = -27 * al * n1;
+        deg = 3;
+        hi = 2 * std::sqrt(4 * g / (27 * al * n1));
+      }
+      double roots[4];
+      int nr = 0;
+      if (pass == 0) {
+        if (fam.kind == -1) {
+          if (detail::poly_extreme_root(c, deg, 0, kCbrt2, true, roots[nr])) ++nr;
+          if (detail::poly_extreme_root(c, deg, kCbrt2, 2, false, roots[nr])) ++nr;
+        } else if (detail::poly_extreme_root(c, deg, 0, hi, true, roots[nr])) {
+          ++nr;
+        }
+      } else {
+        nr = detail::poly_roots_in(c, deg, 0, hi, roots);
+      }
+      for (int i = 0; i < nr; ++i) {
+        const double l = roots[i];
+        if (!(l > 0)) continue;
+        // (x-coefficient, y-coefficient) of the reference ellipse
+        const double k = (fam.kind == 1) ? (4 - l * l * l) / (3 * l * l) : (4 + l * l * l) / (3 * l * l);
+        const double e1 = (fam.kind == 0) ? l : k, e2 = (fam.kind == 0) ? 4 / (27 * l * l) : l;
+        const Sym2 H = family_member(fam, o, e1, e2);
+        if (H.trace() - 2 * al < -1e-9 * H.trace()) continue;  // the other eigenvalue is < alpha
+        const double det = g * e1 * e2;
+        if (det < best_det) best_det = det, best = H, best_l = l;
+      }
     }
   }
   if (best_det < HUGE_VAL) return {best, 3};

@@ -109,6 +109,53 @@ inline int poly_roots_in(const double* c, int deg, double lo, double hi, double*
   return n;
 }
 
+// The largest (rightmost = true) or smallest root of P in [lo, hi], with the same isolation and
+// double-root rule as poly_roots_in, but only the piece holding that root is refined.
+inline bool poly_extreme_root(const double* c, int deg, double lo, double hi, bool rightmost, double& root) {
+  while (deg > 0 && c[deg] == 0) --deg;
+  if (deg <= 2) {
+    double r[2];
+    const int n = poly_roots_in(c, deg, lo, hi, r);
+    if (n == 0) return false;
+    root = rightmost ? r[n - 1] : r[0];
+    return true;
+  }
+  double dc[4];
+  for (int i = 1; i <= deg; ++i) dc[i - 1] = i * c[i];
+  double crit[4];
+  const int nc = poly_roots_in(dc, deg - 1, lo, hi, crit);
+  double pts[6];
+  int np = 0;
+  pts[np++] = lo;
+  for (int i = 0; i < nc; ++i)
+    if (crit[i] > pts[np - 1] && crit[i] < hi) pts[np++] = crit[i];
+  pts[np++] = hi;
+  double fv[6];
+  for (int i = 0; i < np; ++i) fv[i] = poly_eval(c, deg, pts[i]);
+  const int first = rightmost ? np - 1 : 0, step = rightmost ? -1 : 1;
+  if (fv[first] == 0) {
+    root = pts[first];
+    return true;
+  }
+  for (int i = first + step; i >= 0 && i < np; i += step) {
+    const int j = i - step;  // the previous breakpoint in the scan
+    if (fv[i] == 0) {
+      root = pts[i];
+      return true;
+    }
+    if ((fv[i] > 0) != (fv[j] > 0)) {
+      const int a = std::min(i, j), b = std::max(i, j);
+      root = poly_bracketed_root(c, deg, pts[a], pts[b], fv[a]);
+      return true;
+    }
+    if (i > 0 && i < np - 1 && std::fabs(fv[i]) <= 1e-13 * poly_scale(c, deg, pts[i])) {
+      root = pts[i];
+      return true;
+    }
+  }
+  return false;
+}
+
 // Depressed cubic t^3 + p t + q. Returns 3 (three real roots r[0] >= r[1] >= r[2]) or 1 (one
 // real root r[0] and the complex pair u +- i v, v >= 0). Accurate differences are provided
 // separately by the callers through the trigonometric / Cardano parametrisations.
