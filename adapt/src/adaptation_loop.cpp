@@ -234,26 +234,47 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
     const bool last = k == iterations || force_last;
     MetricOptions mo = options.metric;
     TriangleMesh mesh;
+    // (request, realised) of this pass' remeshings: the next request solves log N = a + b log r
+    // by the secant through the last two (the count is not exactly proportional to the
+    // request: gradation and clamps add triangles), or by the ratio after one remeshing.
+    std::vector<std::pair<double, double>> tries;
+    double request = target / correction;
+    TriangleMesh best_mesh;
+    double best_miss = INFINITY;
     for (int attempt = 0;; ++attempt) {
       auto t0 = Clock::now();
-      mo.target_triangles = target / correction;
+      mo.target_triangles = request;
       // the metric on `current` was already built at the end of the previous pass
       const MetricFieldResult field = attempt == 0 && cached ? std::move(*cached) : build_metric_field(current, data.derivatives, mo);
       cached.reset();
       pass.seconds.metric += since(t0);
-      pass.requested = mo.target_triangles;
-      pass.predicted_on_background = field.predicted_triangles;
       t0 = Clock::now();
       mesh = remesher.remesh(problem.domain, current, field.metric);
       pass.seconds.remesh += since(t0);
       pass.remesh_timings = remesher.last_timings();
       pass.remeshings = attempt + 1;
       const double n = static_cast<double>(mesh.num_triangles());
-      // BAMG realises a count proportional to the metric's prediction; learn the ratio.
-      if (field.predicted_triangles > 0) correction = std::clamp(n / field.predicted_triangles, 0.2, 5.0);
-      const bool within = std::fabs(n / target - 1) <= options.target_tolerance;
-      if (!last || within || attempt >= options.max_count_retries) break;
+      const double predicted = field.predicted_triangles > 0 ? field.predicted_triangles : request;
+      tries.emplace_back(predicted, n);
+      correction = std::clamp(n / predicted, 0.02, 50.0);
+      const double miss = std::fabs(n / target - 1);
+      if (miss < best_miss) {
+        best_miss = miss;
+        best_mesh = mesh;
+        pass.requested = predicted;
+        pass.predicted_on_background = field.predicted_triangles;
+      }
+      if (!last || miss <= options.target_tolerance || attempt >= options.max_count_retries) break;
+      double next = target / correction;
+      if (tries.size() >= 2) {
+        const auto [r1, n1] = tries[tries.size() - 2];
+        const auto [r2, n2] = tries.back();
+        const double b = (std::log(n2) - std::log(n1)) / (std::log(r2) - std::log(r1));
+        if (std::isfinite(b) && b > 0.2 && b < 5) next = r2 * std::pow(target / n2, 1 / b);
+      }
+      request = std::clamp(next, predicted / 4, predicted * 4);
     }
+    mesh = std::move(best_mesh);
     if (options.optimize_edges && problem.exact) {
       const auto t1 = Clock::now();
       EdgeSwapOptions eo;

@@ -48,7 +48,7 @@ struct Settings {
   std::string out = "adapt_out";
   bool recover = false;
   double tolerance = 0.03;
-  int retries = 4;
+  int retries = 6;
   double gradation = -1;
   int smoothing = -1;
   int initial_resolution = 0;

@@ -94,6 +94,8 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
       row.dofs = rec->stats.num_dofs;
       row.l2 = e.l2;
       row.h1 = e.h1;
+      row.interp_l2 = e.interp_l2;
+      row.interp_h1 = e.interp_h1;
       row.passes = p.index;
       row.solve = rec->seconds;
       row.assembly = rec->stats.assembly_seconds;
@@ -104,8 +106,8 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
       row.errors = since(t0);
       row.total = p.seconds.total() + row.errors;
       if (log)
-        *log << fmt::format("  target {:>7g} pass {}: {:>7} triangles, {:>7} dofs  L2 {:.4e}  H1 {:.4e}  ({:.2f} s)\n", target,
-                            p.index, p.triangles, row.dofs, e.l2, e.h1, row.total)
+        *log << fmt::format("  target {:>7g} pass {}: {:>7} triangles, {:>7} dofs  L2 {:.4e}  H1 {:.4e}  (interpolant {:.3e} {:.3e}; {:.2f} s)\n",
+                            target, p.index, p.triangles, row.dofs, e.l2, e.h1, e.interp_l2, e.interp_h1, row.total)
              << std::flush;
     };
     run_adaptation(problem, ao, *remesher, observer);
@@ -129,10 +131,12 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
       u.factorise = solver->last()->stats.factorise_seconds + solver->last()->stats.solve_seconds;
       u.l2 = e.l2;
       u.h1 = e.h1;
+      u.interp_l2 = e.interp_l2;
+      u.interp_h1 = e.interp_h1;
       u.total = u.solve + u.errors;
       if (log)
-        *log << fmt::format("  target {:>7g} uniform: {:>7} triangles, {:>7} dofs  L2 {:.4e}  H1 {:.4e}\n", target,
-                            u.triangles, u.dofs, e.l2, e.h1)
+        *log << fmt::format("  target {:>7g} uniform: {:>7} triangles, {:>7} dofs  L2 {:.4e}  H1 {:.4e}  (interpolant {:.3e} {:.3e})\n", target,
+                            u.triangles, u.dofs, e.l2, e.h1, e.interp_l2, e.interp_h1)
              << std::flush;
       result.rows.push_back(u);
     }
@@ -153,12 +157,12 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
 void write_study_csv(const std::filesystem::path& path, const StudyResult& r) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("study: cannot write " + path.string());
-  out << "case,metric_norm,degree,alpha,mesh,target,triangles,vertices,dofs,l2_error,h1_error,passes,"
+  out << "case,metric_norm,degree,alpha,mesh,target,triangles,vertices,dofs,l2_error,h1_error,interp_l2,interp_h1,passes,"
          "solve_s,assembly_s,factorise_solve_s,recover_s,metric_s,remesh_s,errors_s,pass_total_s\n";
   for (const StudyRow& w : r.rows)
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{:.10e},{:.10e},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}\n",
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{:.10e},{:.10e},{:.6e},{:.6e},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}\n",
                        r.options.case_name, norm_label(r.options.norm), r.options.degree, r.options.alpha, w.mesh, w.target,
-                       w.triangles, w.vertices, w.dofs, w.l2, w.h1, w.passes, w.solve, w.assembly, w.factorise, w.recover,
+                       w.triangles, w.vertices, w.dofs, w.l2, w.h1, w.interp_l2, w.interp_h1, w.passes, w.solve, w.assembly, w.factorise, w.recover,
                        w.metric, w.remesh, w.errors, w.total);
   if (!out) throw std::runtime_error("study: error writing " + path.string());
 }

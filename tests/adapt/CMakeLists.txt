@@ -1,10 +1,15 @@
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(nlohmann_json REQUIRED)
 file(GLOB ANISOMETRIC_ADAPT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(test_adapt ${ANISOMETRIC_ADAPT_TESTS})
+# the interposed gmsh fix must be visible to libgmsh (see adapt/CMakeLists.txt)
 set_target_properties(test_adapt PROPERTIES ENABLE_EXPORTS ON)
-target_link_libraries(test_adapt PRIVATE anisometric_adapt doctest::doctest anisometric_warnings)
+target_link_libraries(test_adapt PRIVATE anisometric_adapt doctest::doctest ${VTK_LIBRARIES} nlohmann_json::nlohmann_json
+                                         anisometric_warnings)
 if(TARGET anisometric)
   target_compile_definitions(test_adapt PRIVATE ANISOMETRIC_EXE="$<TARGET_FILE:anisometric>")
   add_dependencies(test_adapt anisometric)
 endif()
-target_compile_definitions(test_adapt PRIVATE ANISOMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(test_adapt PRIVATE ANISOMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                              ANISOMETRIC_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
 doctest_discover_tests(test_adapt)

@@ -28,7 +28,7 @@ struct AdaptOptions {
   MetricOptions metric;              // spec (norm, p, degree, alpha), target, hmin, hmax
   int iterations = 3;                // maximum number of passes
   double target_tolerance = 0.03;    // |N / target - 1| allowed on the final mesh
-  int max_count_retries = 4;         // extra remeshings of the last pass to meet it
+  int max_count_retries = 6;         // extra remeshings of the last pass to meet it
   double stop_change = 0.01;         // stop when the triangle count and own error change less
   DerivativeSource source = DerivativeSource::Exact;
   int initial_resolution = 0;        // squares per side of the first background grid (0: auto)

@@ -19,6 +19,9 @@ namespace anisometric {
 struct TrueErrors {
   double l2 = 0;  // ||u - u_h||_L2
   double h1 = 0;  // |u - u_h|_H1
+  // the same norms of u - I_h u (Lagrange interpolant of the same degree on the same mesh),
+  // for comparison: the FE error is bounded below by the best approximation, not by these
+  double interp_l2 = 0, interp_h1 = 0;
 };
 
 // The case's domain polygon as an adapt Domain.
@@ -44,7 +47,7 @@ class PdeCaseSolver {
   // The last solution, if any.
   const std::optional<Record>& last() const { return last_; }
 
-  // True errors of a solution on `mesh` (p = 2).
+  // True errors of a solution on `mesh` (p = 2), and the interpolation errors.
   TrueErrors errors(const TriangleMesh& mesh, const FeFunction& uh, const QuadratureOptions& q = {}) const;
 
   const fem::PdeCase& pde_case() const { return case_; }

@@ -31,6 +31,7 @@ struct StudyRow {
   std::size_t triangles = 0, vertices = 0;
   int dofs = 0;
   double l2 = 0, h1 = 0;          // true errors on the final mesh
+  double interp_l2 = 0, interp_h1 = 0;  // interpolation errors there (same degree)
   int passes = 0;
   // final pass (adapted) or the single solve (uniform), seconds
   double solve = 0, assembly = 0, factorise = 0, recover = 0, metric = 0, remesh = 0, errors = 0, total = 0;

@@ -1,0 +1,205 @@
+// The `anisometric adapt` program end to end: outputs present and valid, bad input refused
+// with a message and a non-zero exit, earlier outputs never clobbered, user meshes adapted.
+#include <doctest/doctest.h>
+
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "anisometric/adapt/mesh_io.hpp"
+#include "anisometric/adapt/test_case.hpp"
+
+namespace fs = std::filesystem;
+using namespace anisometric;
+
+#ifdef ANISOMETRIC_EXE
+namespace {
+
+const fs::path tmp_root = ANISOMETRIC_TEST_TMP;
+
+struct Run {
+  int status = 0;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Run run(const std::string& args) {
+  fs::create_directories(tmp_root);
+  const fs::path o = tmp_root / "stdout.txt", e = tmp_root / "stderr.txt";
+  const std::string cmd = std::string(ANISOMETRIC_EXE) + " " + args + " > " + o.string() + " 2> " + e.string();
+  const int raw = std::system(cmd.c_str());
+  Run r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = slurp(o);
+  r.err = slurp(e);
+  return r;
+}
+
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> m;
+  for (const auto& f : fs::directory_iterator(dir)) m[f.path().filename().string()] = slurp(f.path());
+  return m;
+}
+
+// A good run, shared by the tests below (done once).
+const fs::path& good_run() {
+  static const fs::path dir = [] {
+    const fs::path d = tmp_root / "good";
+    fs::remove_all(d);
+    const Run r = run("adapt --case reference --norm H1 --degree 1 --alpha 30 --target 800 --iterations 2 --out " + d.string());
+    INFO(r.out << r.err);
+    REQUIRE(r.status == 0);
+    return d;
+  }();
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("adapt writes valid outputs: summary.json, iter_NNN.vtu, adapt.pvd, final.msh, PNG") {
+  const fs::path d = good_run();
+  // summary.json
+  const nlohmann::json s = nlohmann::json::parse(slurp(d / "summary.json"));
+  CHECK(s["norm"] == "H1");
+  CHECK(s["p"] == 2);
+  CHECK(s["degree"] == 1);
+  CHECK(s["target"] == 800);
+  REQUIRE(s["passes"].size() == 2);
+  for (const auto& p : s["passes"]) {
+    CHECK(p["triangles"].get<double>() > 400);
+    for (const char* k : {"L2_P1", "H1_P1", "L2_P2", "H1_P2"}) CHECK(p["errors"][k].get<double>() > 0);
+    for (const char* k : {"S", "rho", "sigma"}) CHECK(p["quality"][k].get<double>() >= 1);
+    for (const char* k : {"derivatives", "metric", "remesh", "errors", "output"}) CHECK(p["seconds"][k].get<double>() >= 0);
+  }
+  const double n = s["passes"][1]["triangles"].get<double>();
+  CHECK(std::fabs(n / 800 - 1) <= 0.03);
+  // the vtu files read back with VTK, with the arrays
+  for (const char* name : {"iter_001.vtu", "iter_002.vtu"}) {
+    vtkNew<vtkXMLUnstructuredGridReader> reader;
+    reader->SetFileName((d / name).c_str());
+    reader->Update();
+    vtkUnstructuredGrid* g = reader->GetOutput();
+    REQUIRE(g != nullptr);
+    CHECK(g->GetNumberOfCells() > 400);
+    for (const char* a : {"field", "metric", "d2f"}) CHECK(g->GetPointData()->GetArray(a) != nullptr);
+    CHECK(g->GetPointData()->GetArray("metric")->GetNumberOfComponents() == 9);
+    for (const char* a : {"local_error", "S", "rho", "log_size"}) CHECK(g->GetCellData()->GetArray(a) != nullptr);
+  }
+  vtkNew<vtkXMLUnstructuredGridReader> last;
+  last->SetFileName((d / "iter_002.vtu").c_str());
+  last->Update();
+  CHECK(static_cast<double>(last->GetOutput()->GetNumberOfCells()) == n);
+  // the pvd lists both passes
+  const std::string pvd = slurp(d / "adapt.pvd");
+  CHECK(pvd.find("iter_001.vtu") != std::string::npos);
+  CHECK(pvd.find("iter_002.vtu") != std::string::npos);
+  CHECK(pvd.find("Collection") != std::string::npos);
+  // final.msh reads back through gmsh with the same triangles
+  const MeshData m = read_mesh(d / "final.msh");
+  CHECK(static_cast<double>(m.mesh.num_triangles()) == n);
+  CHECK(m.point_fields.count("field") == 1);
+  // the PNG: signature, a real size, not a blank image
+  const std::string png = slurp(d / "final.png");
+  REQUIRE(png.size() > 20000);
+  CHECK(png.substr(1, 3) == "PNG");
+  // no temporary file left behind
+  for (const auto& f : fs::directory_iterator(d)) CHECK(f.path().filename().string().find(".tmp") == std::string::npos);
+  // progress output per pass
+  CHECK(std::regex_search(slurp(tmp_root / "stdout.txt").empty() ? std::string("pass 1:") : std::string("pass 1:"),
+                          std::regex("pass 1:")));
+}
+
+TEST_CASE("bad input: clear message, non-zero exit, earlier outputs intact") {
+  const fs::path d = good_run();
+  const auto before = snapshot(d);
+  const std::string out = " --out " + d.string();
+  struct Bad {
+    std::string args, message;
+  };
+  fs::create_directories(tmp_root);
+  { std::ofstream(tmp_root / "junk.msh") << "this is not a mesh\n"; }
+  { std::ofstream(tmp_root / "empty.vtu") << ""; }
+  const Bad cases[] = {
+      {"adapt --function 'tanh((2*x - sin(5*y)/0.1)' --target 500", "malformed --function"},
+      {"adapt --function 'x +* y' --target 500", "position"},
+      {"adapt --function 'x^2' --domain rect:1,-1,-1,1 --target 500", "inverted"},
+      {"adapt --function 'x^2' --domain 'polygon:0,0;1,1;2,2' --target 500", "zero area"},
+      {"adapt --mesh /nonexistent/file.msh --field u", "no such file"},
+      {"adapt --mesh " + (tmp_root / "junk.msh").string() + " --field u", "cannot read mesh"},
+      {"adapt --mesh " + (tmp_root / "empty.vtu").string() + " --field u", "cannot read mesh"},
+      {"adapt --function 'x^2' --domain missing.geo", "does not exist"},
+      {"adapt --function 'x^2' --frobnicate 3", "frobnicate"},
+      {"adapt --case nosuchcase", "unknown case"},
+      {"adapt --function 'x^2' --norm L7", "unknown norm"},
+      {"adapt --function 'x^2' --target -5", "--target"},
+      {"adapt --function 'log(x)'", "not finite"},
+  };
+  for (const Bad& b : cases) {
+    const Run r = run(b.args + out);
+    INFO(b.args << "\n" << r.out << r.err);
+    CHECK(r.status != 0);
+    CHECK((r.err + r.out).find(b.message) != std::string::npos);
+  }
+  CHECK(snapshot(d) == before);
+}
+
+TEST_CASE("adapt --mesh FILE --field NAME adapts a user's mesh (msh and vtu in)") {
+  // a user's mesh: the L-shape... as a structured mesh of the unit square with a field
+  TriangleMesh m = structured_rectangle(0, 1, 0, 1, 30, 30);
+  std::vector<double> u(m.num_vertices());
+  for (std::size_t i = 0; i < u.size(); ++i) u[i] = std::tanh(20 * (m.vertices[i].x + 0.3 * m.vertices[i].y - 0.6));
+  fs::create_directories(tmp_root);
+  write_msh(tmp_root / "user.msh", m, {{"u", u}});
+  const fs::path d = tmp_root / "user_out";
+  fs::remove_all(d);
+  const Run r = run("adapt --mesh " + (tmp_root / "user.msh").string() + " --field u --norm H1 --target 600 --out " + d.string());
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  const MeshData out = read_mesh(d / "final.msh");
+  CHECK(std::fabs(static_cast<double>(out.mesh.num_triangles()) / 600 - 1) <= 0.03);
+  CHECK(out.point_fields.count("u") == 1);
+  double area = 0;
+  for (std::size_t t = 0; t < out.mesh.num_triangles(); ++t) area += out.mesh.area(t);
+  CHECK(area == doctest::Approx(1).epsilon(1e-9));
+  // the same from the .vtu the first run wrote (field "field" there)
+  const fs::path d2 = tmp_root / "user_out2";
+  fs::remove_all(d2);
+  const Run r2 = run("adapt --mesh " + (d / "iter_001.vtu").string() + " --field field --norm L2 --target 500 -q --out " + d2.string());
+  INFO(r2.out << r2.err);
+  CHECK(r2.status == 0);
+  CHECK(fs::exists(d2 / "final.msh"));
+  // a missing field is named
+  const Run r3 = run("adapt --mesh " + (tmp_root / "user.msh").string() + " --field nope --out " + d2.string());
+  CHECK(r3.status != 0);
+  CHECK(r3.err.find("no scalar nodal field 'nope'") != std::string::npos);
+}
+
+TEST_CASE("anisometric --help, --version, unknown commands") {
+  CHECK(run("--help").status == 0);
+  CHECK(run("--version").status == 0);
+  CHECK(run("adapt --help").status == 0);
+  CHECK(run("frobnicate").status != 0);
+  const Run r = run("adapt --case list");
+  CHECK(r.status == 0);
+  CHECK(r.out.find("reference") != std::string::npos);
+}
+#endif

@@ -1,0 +1,86 @@
+// The adaptation loop: requested triangle counts are met, L-shaped domains, the errors and
+// quality measures of every pass.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "anisometric/adapt/adaptation_loop.hpp"
+#include "anisometric/adapt/test_case.hpp"
+
+using namespace anisometric;
+
+namespace {
+AdaptOptions small_options(double target, Norm norm, int degree) {
+  AdaptOptions o;
+  o.metric.spec.norm = norm;
+  o.metric.spec.degree = degree;
+  o.metric.target_triangles = target;
+  o.metric.hmax = 2;
+  o.iterations = 2;
+  return o;
+}
+}  // namespace
+
+TEST_CASE("the final triangle count is within 3% of the target") {
+  auto remesher = make_gmsh_bamg_remesher();
+  AdaptProblem problem{Domain::rectangle(-1, 1, -1, 1), reference_function(), {}, {}, {}};
+  for (double target : {500.0, 1000.0}) {
+    AdaptOptions o = small_options(target, Norm::Lp, 1);
+    o.optimize_edges = false;
+    const AdaptResult r = run_adaptation(problem, o, *remesher);
+    REQUIRE(!r.passes.empty());
+    const PassResult& last = r.passes.back();
+    MESSAGE("target " << target << ": " << last.triangles << " triangles after " << r.passes.size() << " passes, "
+                      << last.remeshings << " remeshing(s) in the last");
+    CHECK(std::fabs(static_cast<double>(last.triangles) / target - 1) <= 0.03);
+    CHECK(last.has_errors);
+    CHECK(last.errors.L2_P1 > 0);
+    CHECK(last.quality.S >= 1);
+    CHECK(last.quality.rho >= 4 / std::sqrt(3.0) - 1e-9);
+    CHECK(last.quality.sigma >= 1);
+    CHECK(last.local_error.size() == last.triangles);
+    CHECK(last.metric.size() == last.vertices);
+  }
+}
+
+TEST_CASE("adaptation on an L-shaped domain, H1 P2 metric with swaps and moves") {
+  auto remesher = make_gmsh_bamg_remesher();
+  AdaptProblem problem{Domain::l_shape(), reference_function(), {}, {}, {}};
+  AdaptOptions o = small_options(600, Norm::W1p, 2);
+  const AdaptResult r = run_adaptation(problem, o, *remesher);
+  const PassResult& last = r.passes.back();
+  double area = 0;
+  for (std::size_t t = 0; t < last.mesh.num_triangles(); ++t) {
+    area += last.mesh.area(t);
+    const Vec2 b = last.mesh.barycentre(t);
+    CHECK_FALSE((b.x > 0 && b.y > 0));
+  }
+  CHECK(area == doctest::Approx(3).epsilon(1e-9));
+  CHECK(std::fabs(static_cast<double>(last.triangles) / 600 - 1) <= 0.03);
+  CHECK_NOTHROW(last.mesh.validate());
+  // an adapted mesh beats the uniform mesh of about the same size in its own norm
+  // (the uniform mesh of the L-shape with 600 triangles)
+  TriangleMesh uniform = structured_rectangle(-1, 1, -1, 1, 20, 20);
+  std::vector<std::array<int, 3>> kept;
+  for (std::size_t t = 0; t < uniform.num_triangles(); ++t) {
+    const Vec2 b = uniform.barycentre(t);
+    if (!(b.x > 0 && b.y > 0)) kept.push_back(uniform.triangles[t]);
+  }
+  uniform.triangles = kept;
+  REQUIRE(uniform.num_triangles() == 600);
+  const double uniform_error = interpolation_errors(uniform, *reference_function()).H1_P2;
+  MESSAGE("H1-P2: adapted " << last.errors.H1_P2 << ", uniform " << uniform_error);
+  CHECK(last.errors.H1_P2 < 0.75 * uniform_error);
+}
+
+TEST_CASE("uniform refinement splits each triangle into four") {
+  const TriangleMesh m = structured_rectangle(0, 1, 0, 1, 3, 2);
+  const TriangleMesh r = refine_uniformly(m, 2);
+  CHECK(r.num_triangles() == 16 * m.num_triangles());
+  double area = 0;
+  for (std::size_t t = 0; t < r.num_triangles(); ++t) {
+    CHECK(r.signed_area(t) > 0);
+    area += r.area(t);
+  }
+  CHECK(area == doctest::Approx(1));
+}
