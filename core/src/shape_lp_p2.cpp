@@ -118,7 +118,8 @@ Family make_family(double C, double D) {
   Family fam;
   const detail::DepressedCubicRoots r = detail::solve_depressed_cubic(3 * C, D);
   if (r.n == 3) {
-    const double d01 = r.diff(0, 1), d02 = r.diff(0, 2), d12 = r.diff(1, 2);
+    double d01, d02, d12;
+    r.diffs(d01, d02, d12);
     if (d01 != 0 && d02 != 0 && d12 != 0) {
       fam.kind = 1;
       fam.count = 3;

@@ -36,10 +36,12 @@ inline double poly_scale(const double* c, int deg, double x) {
   return v;
 }
 
-// The unique root of P in [a, b] given P(a) P(b) <= 0 and P monotone there.
+// The unique root of P in [a, b] given P(a) P(b) <= 0 and P monotone there: Newton from the
+// secant (regula falsi) point, kept inside a shrinking bracket (bisection when it leaves it).
+// Stops when the Newton step is below 1e-14 relative (the step taken then makes the error
+// negligible) or when |P| is at its rounding level.
 inline double poly_bracketed_root(const double* c, int deg, double a, double b, double fa) {
   double lo = a, hi = b;  // invariant: sign(P(lo)) == sign(fa)
-  // start from the secant (regula falsi) point: on a monotone piece Newton then converges fast
   const double fb = poly_eval(c, deg, b);
   double x = (fa != fb) ? a - fa * (b - a) / (fb - fa) : 0.5 * (a + b);
   if (!(x > a && x < b)) x = 0.5 * (a + b);
@@ -54,7 +56,7 @@ inline double poly_bracketed_root(const double* c, int deg, double a, double b, 
     double nx = (df != 0) ? x - f / df : 0.5 * (lo + hi);
     const bool inside = (nx > std::fmin(lo, hi)) && (nx < std::fmax(lo, hi));
     if (!inside) nx = 0.5 * (lo + hi);
-    if (std::fabs(nx - x) <= 1e-15 * std::fabs(x) || lo == hi) return nx;
+    if (std::fabs(nx - x) <= 1e-14 * std::fabs(x) || lo == hi) return nx;
     x = nx;
     if (std::fabs(hi - lo) <= 1e-15 * std::fmax(std::fabs(lo), std::fabs(hi))) return x;
   }
@@ -109,49 +111,46 @@ inline int poly_roots_in(const double* c, int deg, double lo, double hi, double*
   return n;
 }
 
-// The largest (rightmost = true) or smallest root of P in [lo, hi], with the same isolation and
-// double-root rule as poly_roots_in, but only the piece holding that root is refined.
+// The largest (rightmost = true) or smallest root of P in [lo, hi] (deg <= 4), with the same
+// double-root rule as poly_roots_in. Lazy isolation: starting from the far end, only the critical
+// points needed to reach the first sign change are computed (recursively, the same way).
 inline bool poly_extreme_root(const double* c, int deg, double lo, double hi, bool rightmost, double& root) {
   while (deg > 0 && c[deg] == 0) --deg;
-  if (deg <= 2) {
-    double r[2];
-    const int n = poly_roots_in(c, deg, lo, hi, r);
-    if (n == 0) return false;
-    root = rightmost ? r[n - 1] : r[0];
-    return true;
+  if (deg <= 0 || !(lo <= hi)) return false;
+  if (deg == 1) {
+    const double x = -c[0] / c[1];
+    if (x >= lo && x <= hi) {
+      root = x;
+      return true;
+    }
+    return false;
   }
   double dc[4];
   for (int i = 1; i <= deg; ++i) dc[i - 1] = i * c[i];
-  double crit[4];
-  const int nc = poly_roots_in(dc, deg - 1, lo, hi, crit);
-  double pts[6];
-  int np = 0;
-  pts[np++] = lo;
-  for (int i = 0; i < nc; ++i)
-    if (crit[i] > pts[np - 1] && crit[i] < hi) pts[np++] = crit[i];
-  pts[np++] = hi;
-  double fv[6];
-  for (int i = 0; i < np; ++i) fv[i] = poly_eval(c, deg, pts[i]);
-  const int first = rightmost ? np - 1 : 0, step = rightmost ? -1 : 1;
-  if (fv[first] == 0) {
-    root = pts[first];
+  double b = rightmost ? hi : lo;  // current end of the unexplored part
+  double fb = poly_eval(c, deg, b);
+  if (fb == 0) {
+    root = b;
     return true;
   }
-  for (int i = first + step; i >= 0 && i < np; i += step) {
-    const int j = i - step;  // the previous breakpoint in the scan
-    if (fv[i] == 0) {
-      root = pts[i];
+  for (int guard = 0; guard < 8; ++guard) {
+    // the critical point nearest to b inside the unexplored part, excluding b itself
+    const double w = 1e-15 * std::fmax(std::fabs(b), 1e-300);
+    double cp = 0;
+    const bool have = rightmost ? (b - w > lo && poly_extreme_root(dc, deg - 1, lo, b - w, true, cp))
+                                : (b + w < hi && poly_extreme_root(dc, deg - 1, b + w, hi, false, cp));
+    const double a = have ? cp : (rightmost ? lo : hi);
+    const double fa = poly_eval(c, deg, a);
+    if ((fa > 0) != (fb > 0) && fa != 0) {
+      root = rightmost ? poly_bracketed_root(c, deg, a, b, fa) : poly_bracketed_root(c, deg, b, a, fb);
       return true;
     }
-    if ((fv[i] > 0) != (fv[j] > 0)) {
-      const int a = std::min(i, j), b = std::max(i, j);
-      root = poly_bracketed_root(c, deg, pts[a], pts[b], fv[a]);
+    if (fa == 0 || (have && std::fabs(fa) <= 1e-13 * poly_scale(c, deg, a))) {
+      root = a;
       return true;
     }
-    if (i > 0 && i < np - 1 && std::fabs(fv[i]) <= 1e-13 * poly_scale(c, deg, pts[i])) {
-      root = pts[i];
-      return true;
-    }
+    if (!have) return false;
+    b = a, fb = fa;
   }
   return false;
 }
@@ -166,8 +165,21 @@ struct DepressedCubicRoots {
   // n == 3: r_k = m cos(phi_k), phi_k = theta/3 - 2 pi k/3; exact differences from
   // r_i - r_j = -2 m sin((phi_i + phi_j)/2) sin((phi_i - phi_j)/2).
   double m = 0, phi[3] = {0, 0, 0};
+  double cs = 1, sn = 0;  // cos, sin of theta / 3 = phi_0
   double diff(int i, int j) const {
     return -2 * m * std::sin(0.5 * (phi[i] + phi[j])) * std::sin(0.5 * (phi[i] - phi[j]));
+  }
+  // d01 = r0 - r1, d02 = r0 - r2, d12 = r1 - r2 from the single (cos, sin)(theta / 3):
+  // (phi_i + phi_j) / 2 = theta/3 - pi/3, theta/3 - 2pi/3, theta/3 - pi; sin((phi_i - phi_j)/2)
+  // = sin(pi/3), sin(2pi/3), sin(pi/3), all sqrt(3)/2.
+  void diffs(double& d01, double& d02, double& d12) const {
+    constexpr double h3 = 0.86602540378443864676;  // sqrt(3) / 2
+    const double s01 = 0.5 * sn - h3 * cs;          // sin(t - pi/3)
+    const double s02 = -0.5 * sn - h3 * cs;         // sin(t - 2pi/3)
+    const double s12 = -sn;                          // sin(t - pi)
+    d01 = -2 * m * s01 * h3;
+    d02 = -2 * m * s02 * h3;
+    d12 = -2 * m * s12 * h3;
   }
 };
 
@@ -181,10 +193,12 @@ inline DepressedCubicRoots solve_depressed_cubic(double p, double q) {
     s.m = 2 * sq;
     const double arg = std::clamp(-q2 / (sq * sq * sq), -1.0, 1.0);
     const double theta = std::acos(arg);
-    for (int k = 0; k < 3; ++k) {
-      s.phi[k] = theta / 3 - 2 * M_PI * k / 3;
-      s.r[k] = s.m * std::cos(s.phi[k]);
-    }
+    constexpr double h3 = 0.86602540378443864676;
+    s.cs = std::cos(theta / 3), s.sn = std::sin(theta / 3);
+    for (int k = 0; k < 3; ++k) s.phi[k] = theta / 3 - 2 * M_PI * k / 3;
+    s.r[0] = s.m * s.cs;
+    s.r[1] = s.m * (-0.5 * s.cs + h3 * s.sn);  // cos(t - 2pi/3)
+    s.r[2] = s.m * (-0.5 * s.cs - h3 * s.sn);  // cos(t + 2pi/3)
     return s;
   }
   // one real root and a complex pair (or a multiple root): Cardano
