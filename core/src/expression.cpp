@@ -318,8 +318,6 @@ std::string clean_ginac_message(const std::string& what, std::string* got) {
   return m;
 }
 
-GiNaC::ex ln_reader(const GiNaC::exvector& args) { return GiNaC::log(args[0]); }
-
 // ---- GiNaC tree -> program ------------------------------------------------------------
 class Compiler {
  public:
@@ -509,7 +507,9 @@ std::unique_ptr<SmoothFunction> parse_expression(const std::string& text) {
   table["pi"] = GiNaC::Pi;
   table["e"] = GiNaC::exp(GiNaC::ex(1));
   GiNaC::prototype_table funcs = GiNaC::get_default_reader();
-  funcs[GiNaC::prototype("ln", 1)] = ln_reader;
+  // "ln" = GiNaC's own "log" entry (GiNaC 1.8 stores function serials in this table, not
+  // callable readers, so the entry is copied rather than written).
+  if (auto it = funcs.find(GiNaC::prototype("log", 1)); it != funcs.end()) funcs[GiNaC::prototype("ln", 1)] = it->second;
   GiNaC::ex e;
   bool parsed = false;
   try {
