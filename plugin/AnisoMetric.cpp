@@ -168,8 +168,8 @@ AnyType AnisoMetric::compute(Stack stack) const {
   const double diameter = std::hypot(xmax - xmin, ymax - ymin);
   options.hmax = arg(kHmax, stack, diameter);
   options.hmin = arg(kHmin, stack, 1e-6 * diameter);
-  if (!(options.hmin > 0 && options.hmax > 0 && options.hmin <= options.hmax && std::isfinite(options.hmax)))
-    ExecError("anisoMetric: need 0 < hmin <= hmax, got hmin=" + num(options.hmin) +
+  if (!(options.hmin > 0 && options.hmin < options.hmax && std::isfinite(options.hmax)))
+    ExecError("anisoMetric: need 0 < hmin < hmax, got hmin=" + num(options.hmin) +
               " hmax=" + num(options.hmax));
   options.validate();
   const am::EdgeTable edges = am::build_edges(mesh);
