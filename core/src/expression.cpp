@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -500,6 +501,10 @@ class Compiler {
 
 std::unique_ptr<SmoothFunction> parse_expression(const std::string& text) {
   const std::vector<Token> tokens = lexical_check(text);
+  // GiNaC's expression objects share global state (reference counts, flyweights): one
+  // parse at a time. The compiled program does not touch GiNaC, so evaluation is lock-free.
+  static std::mutex ginac_mutex;
+  const std::lock_guard<std::mutex> lock(ginac_mutex);
   GiNaC::symbol x("x"), y("y");
   GiNaC::symtab table;
   table["x"] = x;

@@ -142,4 +142,13 @@ TEST_CASE("expression: concurrent evaluation is consistent") {
     });
   for (auto& th : threads) th.join();
   for (int t = 0; t < 4; ++t) CHECK(ok[t] == 1);
+  // parsing concurrently is safe too
+  std::vector<double> values(4, 0.0);
+  threads.clear();
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&values, t] {
+      for (int i = 0; i < 20; ++i) values[t] += parse_expression("sin(x)^2 + cos(x)^2 + " + std::to_string(t) + "*y")->value(0.3, 1.0);
+    });
+  for (auto& th : threads) th.join();
+  for (int t = 0; t < 4; ++t) CHECK(values[t] == doctest::Approx(20.0 * (1 + t)));
 }

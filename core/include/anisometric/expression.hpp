@@ -43,7 +43,8 @@ class ExpressionError : public std::invalid_argument {
   std::size_t position_;
 };
 
-// Parse `text` in the variables x, y. The returned function's taylor() throws
+// Parse `text` in the variables x, y (thread-safe; the GiNaC stage is serialised by a
+// mutex). The returned function's taylor() throws
 // std::domain_error (naming the point) where the expression is not finite, e.g. log(x)
 // at x <= 0, so no NaN leaves it.
 std::unique_ptr<SmoothFunction> parse_expression(const std::string& text);
