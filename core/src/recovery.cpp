@@ -136,7 +136,9 @@ class Fitter {
       std::fill(out, out + m + 1, 0.0);
       return true;
     }
-    const double l2 = std::max(e.l2, 1e-24 * e.l1);
+    // whitening stretches by at most 1e6 (patch aspect ratio): flatter patches are treated
+    // as the collinear configurations they numerically are (the rank test then fails)
+    const double l2 = std::max(e.l2, 1e-12 * e.l1);
     const Sym2 a = from_eigen(1 / std::sqrt(e.l1), 1 / std::sqrt(l2), e.cs, e.sn);
 
     mat_.resize(n, p);

@@ -282,3 +282,19 @@ TEST_CASE("recovery: smoothing sweeps keep constant Hessians and damp noise") {
   bad.smoothing_sweeps = -1;
   CHECK_THROWS_AS(recover_derivatives_p1(mesh, data.vertex, 2, bad), std::invalid_argument);
 }
+
+TEST_CASE("recovery: extremely flat cells keep finite values and the resolved derivative") {
+  // cells 1/30 x 3e-9 (aspect ratio 1e7) under an isotropic function: the y-derivatives are
+  // not resolvable from such data (model error aliases into them) but stay finite; f_xx,
+  // resolved along the cells, stays accurate.
+  const TriangleMesh mesh = structured_rectangle(0, 1, 0, 1e-8, 30, 3);
+  std::vector<double> v;
+  for (const Vec2& p : mesh.vertices) v.push_back(p.x * p.x + std::sin(p.x));
+  const DerivativeField h = recover_derivatives_p1(mesh, v, 2);
+  REQUIRE(all_finite(h));
+  double worst_xx = 0;
+  for (std::size_t k = 0; k < mesh.num_vertices(); ++k)
+    worst_xx = std::fmax(worst_xx, std::fabs(h.at(k)[0] - (2 - std::sin(mesh.vertices[k].x))));
+  CHECK(worst_xx < 1e-2);
+  CHECK(all_finite(recover_derivatives_p1(mesh, v, 3)));
+}
