@@ -42,15 +42,27 @@ void check_finite(const Cubic& pi, const char* who) {
     throw std::invalid_argument(std::string(who) + ": non-finite coefficient in the cubic pi");
 }
 
+// pi o R for the rotation R = [[c, -s], [s, c]] (columns u = (c, s), v = (-s, c)): the symmetric
+// tensor contractions T(u,u,u), T(u,u,v), T(u,v,v), T(v,v,v), written out.
+Cubic rotate_cubic(const Cubic& p, double c, double s) {
+  auto T = [&](double x1, double y1, double x2, double y2, double x3, double y3) {
+    return p.a * x1 * x2 * x3 + p.b * (x1 * x2 * y3 + x1 * y2 * x3 + y1 * x2 * x3) +
+           p.c * (x1 * y2 * y3 + y1 * x2 * y3 + y1 * y2 * x3) + p.d * y1 * y2 * y3;
+  };
+  return {T(c, s, c, s, c, s), T(c, s, c, s, -s, c), T(c, s, -s, c, -s, c), T(-s, c, -s, c, -s, c)};
+}
+
 CanonicalFrame canonical_frame(const Cubic& pi_in) {
   CanonicalFrame f;
-  const double s = std::fmax(std::fmax(std::fabs(pi_in.a), std::fabs(pi_in.b)),
-                             std::fmax(std::fabs(pi_in.c), std::fabs(pi_in.d)));
+  const double m1 = std::fabs(pi_in.a) > std::fabs(pi_in.b) ? std::fabs(pi_in.a) : std::fabs(pi_in.b);
+  const double m2 = std::fabs(pi_in.c) > std::fabs(pi_in.d) ? std::fabs(pi_in.c) : std::fabs(pi_in.d);
+  const double s = m1 > m2 ? m1 : m2;
   if (s == 0) {
     f.zero = true;
     return f;
   }
-  const Cubic pi{pi_in.a / s, pi_in.b / s, pi_in.c / s, pi_in.d / s};
+  const double is = 1 / s;
+  const Cubic pi{pi_in.a * is, pi_in.b * is, pi_in.c * is, pi_in.d * is};
   // g = (x pi_y - y pi_x) / 3 = b x^3 + (2c - a) x^2 y + (d - 2b) x y^2 - c y^3: its real root
   // lines are the critical directions of pi on the unit circle. The map pi -> g is injective
   // on cubics (no nonzero rotation-invariant cubic), so g != 0.
@@ -66,7 +78,7 @@ CanonicalFrame canonical_frame(const Cubic& pi_in) {
     if (v > gbest) gbest = v, best = i;
   }
   const double wx = ws[best][0], wy = ws[best][1];
-  const Cubic gw = g.compose(Mat2{wx, -wy, wy, wx});
+  const Cubic gw = rotate_cubic(g, wx, wy);
   // gw(t, 1) = A t^3 + 3B t^2 + 3C t + D, A = g(w) != 0; t = x - B/A depresses it.
   const double b1 = gw.b / gw.a, c1 = gw.c / gw.a, d1 = gw.d / gw.a;
   const double p = 3 * c1 - 3 * b1 * b1;
@@ -92,7 +104,7 @@ CanonicalFrame canonical_frame(const Cubic& pi_in) {
     if (v > best_val) best_val = v, zx = x, zy = y;
   }
   f.cs = zx, f.sn = zy;
-  const Cubic pr = pi.compose(f.rotation());  // pr.b = 0 up to rounding (z_pi is critical)
+  const Cubic pr = rotate_cubic(pi, f.cs, f.sn);  // pr.b = 0 up to rounding (z_pi is critical)
   const double A = pr.a;
   f.sigma = (A >= 0) ? 1.0 : -1.0;
   f.amp = s * std::fabs(A);
@@ -212,6 +224,23 @@ bool h2_admissible(double C, double D, double al) {
   if (q0 > q4) std::reverse(c, c + 5);                                  // Phi(1, u)
   if (c[4] == 0) return c[3] == 0 && c[2] >= 0 && c[1] == 0;  // (only for al = 0 degenerate)
   const double dc[4] = {c[1], 2 * c[2], 3 * c[3], 4 * c[4]};
+  if (std::fabs(dc[3]) >= 1e-6 * (std::fabs(dc[0]) + std::fabs(dc[1]) + std::fabs(dc[2]))) {
+    // critical points by the closed-form cubic + two Newton steps: an error d in a critical
+    // point changes Phi there by O(d^2), so no isolation is needed for the minimum
+    const double b1 = dc[2] / (3 * dc[3]), c1 = dc[1] / dc[3], d1 = dc[0] / dc[3];
+    const detail::DepressedCubicRoots r = detail::solve_depressed_cubic(c1 - 3 * b1 * b1, 2 * b1 * b1 * b1 - b1 * c1 + d1);
+    for (int k = 0; k < r.n; ++k) {
+      double x = r.r[k] - b1;
+      for (int it = 0; it < 2; ++it) {
+        double v, dv;
+        detail::poly_eval2(dc, 3, x, v, dv);
+        if (dv != 0) x -= v / dv;
+      }
+      const double v = detail::poly_eval(c, 4, x);
+      if (v < -1e-13 * detail::poly_scale(c, 4, x)) return false;
+    }
+    return true;
+  }
   double bound = 0;
   for (int i = 0; i < 3; ++i) bound = std::fmax(bound, std::fabs(dc[i] / dc[3]));
   bound = 1 + bound;
@@ -282,7 +311,14 @@ detail::P2Result canonical_constrained(double C, double D, double al) {
     for (int oi = 0; oi < fam.count; ++oi) {
       const int o = order[oi];
       const double n1 = nn1[o], n2 = nn2[o];
-      if (pass == 0 && fam.kind == 1 && best_det < HUGE_VAL && n1 + best_l * n2 > 2 * best_det / al) continue;
+      if (pass == 0 && fam.kind == 1 && best_det < HUGE_VAL) {
+        if (n1 + best_l * n2 > 2 * best_det / al) continue;
+        // interval bound of the polynomial on [lambda*, 1]: det(H - al Id) = k (g l - al n1)
+        // - al l n2 + al^2 with 1 <= k <= k(lambda*), lambda* <= l <= 1; < 0 means no admissible l
+        const double kmax = (4 - best_l * best_l * best_l) / (3 * best_l * best_l);
+        const double tmax = g - al * n1;
+        if ((tmax <= 0 ? tmax : kmax * tmax) - al * best_l * n2 + al * al < 0) continue;
+      }
       double c[5];
       int deg = 4;
       double hi;
@@ -328,8 +364,13 @@ detail::P2Result canonical_constrained(double C, double D, double al) {
   return {h2, 2};
 }
 
-Sym2 to_original(const Sym2& h, const CanonicalFrame& f) {
-  const double ca = std::cbrt(f.amp), scale = ca * ca;
+double mu_of(const CanonicalFrame& f) {
+  const double ca = std::cbrt(f.amp);
+  return ca * ca;
+}
+
+// scale = amp^(2/3) = mu_pi
+Sym2 to_original(const Sym2& h, const CanonicalFrame& f, double scale) {
   const Mat2 Rt = f.rotation().transpose();
   return scale * congruence(h, Rt);  // h_pi = R h_p R^T, rescaled
 }
@@ -346,8 +387,11 @@ P2Result shape_lp_p2_detail(const Cubic& pi, double alpha) {
   if (f.zero) return {Sym2::identity(alpha), 1};  // pi = 0: Lambda_pi = R^2, only the disc binds
   const double ca = std::cbrt(f.amp), mu = ca * ca;
   P2Result r = canonical_constrained(f.C, f.D, alpha / mu);
-  r.h = to_original(r.h, f);
-  if (r.regime == 1) r.h = Sym2::identity(alpha);  // exact
+  if (r.regime == 1) {
+    r.h = Sym2::identity(alpha);  // exact
+    return r;
+  }
+  r.h = to_original(r.h, f, mu);
   return r;
 }
 
@@ -368,10 +412,10 @@ Sym2 shape_lp_p2(const Cubic& pi) {
   const CanonicalFrame f = canonical_frame(pi);
   if (f.zero) return {};
   const Family fam = make_family(f.C, f.D);
-  if (fam.kind == 2) return to_original(Sym2{1, 0, 0}, f);
+  if (fam.kind == 2) return to_original(Sym2{1, 0, 0}, f, mu_of(f));
   if (fam.kind == 0)
     throw std::domain_error("shape_lp_p2: pi has a double root (disc = 0, x^2 y type): no bounded optimal ellipse, use shape_lp_p2(pi, alpha)");
-  return to_original(canonical_unconstrained(f.C, f.D, fam), f);
+  return to_original(canonical_unconstrained(f.C, f.D, fam), f, mu_of(f));
 }
 
 // Lemma lemmaChgVar: phi = R Psi^(-1) kappa with kappa = (sigma amp)^(-1/3), so that

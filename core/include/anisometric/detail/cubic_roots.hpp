@@ -12,55 +12,98 @@
 
 namespace anisometric::detail {
 
-inline double poly_eval(const double* c, int deg, double x) {
-  double v = c[deg];
-  for (int i = deg - 1; i >= 0; --i) v = v * x + c[i];
+// Fixed-degree kernels (unrolled by the compiler); the runtime-degree entry points dispatch once.
+template <int D>
+inline double poly_eval_t(const double* c, double x) {
+  double v = c[D];
+  for (int i = D - 1; i >= 0; --i) v = v * x + c[i];
   return v;
+}
+template <int D>
+inline void poly_eval2_t(const double* c, double x, double& v, double& dv) {
+  v = c[D];
+  dv = 0;
+  for (int i = D - 1; i >= 0; --i) {
+    dv = dv * x + v;
+    v = v * x + c[i];
+  }
+}
+template <int D>
+inline double poly_scale_t(const double* c, double x) {
+  const double ax = std::fabs(x);
+  double v = std::fabs(c[D]);
+  for (int i = D - 1; i >= 0; --i) v = v * ax + std::fabs(c[i]);
+  return v;
+}
+
+inline double poly_eval(const double* c, int deg, double x) {
+  switch (deg) {
+    case 4: return poly_eval_t<4>(c, x);
+    case 3: return poly_eval_t<3>(c, x);
+    case 2: return poly_eval_t<2>(c, x);
+    case 1: return poly_eval_t<1>(c, x);
+    default: return c[0];
+  }
 }
 
 // value and derivative
 inline void poly_eval2(const double* c, int deg, double x, double& v, double& dv) {
-  v = c[deg];
-  dv = 0;
-  for (int i = deg - 1; i >= 0; --i) {
-    dv = dv * x + v;
-    v = v * x + c[i];
+  switch (deg) {
+    case 4: return poly_eval2_t<4>(c, x, v, dv);
+    case 3: return poly_eval2_t<3>(c, x, v, dv);
+    case 2: return poly_eval2_t<2>(c, x, v, dv);
+    case 1: return poly_eval2_t<1>(c, x, v, dv);
+    default: v = c[0], dv = 0;
   }
 }
 
 // rounding scale of P at x: sum |c_i| |x|^i
 inline double poly_scale(const double* c, int deg, double x) {
-  const double ax = std::fabs(x);
-  double v = std::fabs(c[deg]);
-  for (int i = deg - 1; i >= 0; --i) v = v * ax + std::fabs(c[i]);
-  return v;
+  switch (deg) {
+    case 4: return poly_scale_t<4>(c, x);
+    case 3: return poly_scale_t<3>(c, x);
+    case 2: return poly_scale_t<2>(c, x);
+    case 1: return poly_scale_t<1>(c, x);
+    default: return std::fabs(c[0]);
+  }
 }
 
 // The unique root of P in [a, b] given P(a) P(b) <= 0 and P monotone there: Newton from the
 // secant (regula falsi) point, kept inside a shrinking bracket (bisection when it leaves it).
 // Stops when the Newton step is below 1e-14 relative (the step taken then makes the error
 // negligible) or when |P| is at its rounding level.
-inline double poly_bracketed_root(const double* c, int deg, double a, double b, double fa) {
+template <int D>
+inline double poly_bracketed_root_t(const double* c, double a, double b, double fa, double rel_tol) {
   double lo = a, hi = b;  // invariant: sign(P(lo)) == sign(fa)
-  const double fb = poly_eval(c, deg, b);
+  const double fb = poly_eval_t<D>(c, b);
   double x = (fa != fb) ? a - fa * (b - a) / (fb - fa) : 0.5 * (a + b);
   if (!(x > a && x < b)) x = 0.5 * (a + b);
   for (int it = 0; it < 100; ++it) {
     double f, df;
-    poly_eval2(c, deg, x, f, df);
-    if (std::fabs(f) <= 4e-16 * poly_scale(c, deg, x)) return x;  // rounding level reached
+    poly_eval2_t<D>(c, x, f, df);
+    if (std::fabs(f) <= 4e-16 * poly_scale_t<D>(c, x)) return x;  // rounding level reached
     if ((f > 0) == (fa > 0))
       lo = x;
     else
       hi = x;
     double nx = (df != 0) ? x - f / df : 0.5 * (lo + hi);
-    const bool inside = (nx > std::fmin(lo, hi)) && (nx < std::fmax(lo, hi));
+    const double bmin = lo < hi ? lo : hi, bmax = lo < hi ? hi : lo;
+    const bool inside = (nx > bmin) && (nx < bmax);
     if (!inside) nx = 0.5 * (lo + hi);
-    if (std::fabs(nx - x) <= 1e-14 * std::fabs(x) || lo == hi) return nx;
+    if (std::fabs(nx - x) <= rel_tol * std::fabs(x) || lo == hi) return nx;
     x = nx;
-    if (std::fabs(hi - lo) <= 1e-15 * std::fmax(std::fabs(lo), std::fabs(hi))) return x;
+    if (std::fabs(hi - lo) <= 1e-15 * (std::fabs(lo) + std::fabs(hi))) return x;
   }
   return x;
+}
+
+inline double poly_bracketed_root(const double* c, int deg, double a, double b, double fa, double rel_tol = 1e-14) {
+  switch (deg) {
+    case 4: return poly_bracketed_root_t<4>(c, a, b, fa, rel_tol);
+    case 3: return poly_bracketed_root_t<3>(c, a, b, fa, rel_tol);
+    case 2: return poly_bracketed_root_t<2>(c, a, b, fa, rel_tol);
+    default: return poly_bracketed_root_t<1>(c, a, b, fa, rel_tol);
+  }
 }
 
 // All real roots of P = sum_{i<=deg} c[i] x^i in [lo, hi], ascending; returns their number (<= deg).
@@ -114,7 +157,8 @@ inline int poly_roots_in(const double* c, int deg, double lo, double hi, double*
 // The largest (rightmost = true) or smallest root of P in [lo, hi] (deg <= 4), with the same
 // double-root rule as poly_roots_in. Lazy isolation: starting from the far end, only the critical
 // points needed to reach the first sign change are computed (recursively, the same way).
-inline bool poly_extreme_root(const double* c, int deg, double lo, double hi, bool rightmost, double& root) {
+inline bool poly_extreme_root(const double* c, int deg, double lo, double hi, bool rightmost, double& root,
+                              double rel_tol = 1e-14) {
   while (deg > 0 && c[deg] == 0) --deg;
   if (deg <= 0 || !(lo <= hi)) return false;
   if (deg == 1) {
@@ -135,14 +179,16 @@ inline bool poly_extreme_root(const double* c, int deg, double lo, double hi, bo
   }
   for (int guard = 0; guard < 8; ++guard) {
     // the critical point nearest to b inside the unexplored part, excluding b itself
-    const double w = 1e-15 * std::fmax(std::fabs(b), 1e-300);
+    const double w = 1e-15 * std::fabs(b) + 1e-300;
     double cp = 0;
-    const bool have = rightmost ? (b - w > lo && poly_extreme_root(dc, deg - 1, lo, b - w, true, cp))
-                                : (b + w < hi && poly_extreme_root(dc, deg - 1, b + w, hi, false, cp));
+    // (critical points only split the interval and locate touching roots: P is flat there, so
+    // 1e-9 relative accuracy is plenty)
+    const bool have = rightmost ? (b - w > lo && poly_extreme_root(dc, deg - 1, lo, b - w, true, cp, 1e-9))
+                                : (b + w < hi && poly_extreme_root(dc, deg - 1, b + w, hi, false, cp, 1e-9));
     const double a = have ? cp : (rightmost ? lo : hi);
     const double fa = poly_eval(c, deg, a);
     if ((fa > 0) != (fb > 0) && fa != 0) {
-      root = rightmost ? poly_bracketed_root(c, deg, a, b, fa) : poly_bracketed_root(c, deg, b, a, fb);
+      root = rightmost ? poly_bracketed_root(c, deg, a, b, fa, rel_tol) : poly_bracketed_root(c, deg, b, a, fb, rel_tol);
       return true;
     }
     if (fa == 0 || (have && std::fabs(fa) <= 1e-13 * poly_scale(c, deg, a))) {
