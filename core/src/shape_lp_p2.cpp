@@ -338,7 +338,11 @@ detail::P2Result canonical_constrained(double C, double D, double al) {
       if (pass == 0) {
         if (fam.kind == -1) {
           if (detail::poly_extreme_root(c, deg, 0, kCbrt2, true, roots[nr])) ++nr;
-          if (detail::poly_extreme_root(c, deg, kCbrt2, 2, false, roots[nr])) ++nr;
+          // right side [2^(1/3), 2] (there 1 <= k <= 2^(1/3)), skipped when an interval bound
+          // shows det(H - al Id) < 0 on all of it (no admissible lambda there)
+          const double tmax = 2 * g - al * n1;
+          const bool skip_right = (tmax <= 0 ? tmax : kCbrt2 * tmax) - al * kCbrt2 * n2 + al * al < 0;
+          if (!skip_right && detail::poly_extreme_root(c, deg, kCbrt2, 2, false, roots[nr])) ++nr;
         } else if (detail::poly_extreme_root(c, deg, 0, hi, true, roots[nr])) {
           ++nr;
         }

@@ -217,6 +217,30 @@ double brute_min_det(const Cubic& pi, double alpha, double mu, const Sym2& guess
   return result;
 }
 
+// Regimes 2 and 3 have lambda_min(H) = alpha: a 1-D search over the orientation, l2 = alpha.
+double brute_1d(const Cubic& pi, double alpha) {
+  const Brute fine(pi, alpha, 4000);
+  const int n = 720;
+  std::vector<double> v(n);
+  for (int i = 0; i < n; ++i) v[i] = fine.det(M_PI * i / n, alpha);
+  double result = HUGE_VAL;
+  const double vmin = *std::min_element(v.begin(), v.end());
+  for (int i = 0; i < n; ++i) {  // refine every grid local minimum near the best value
+    if (!(v[i] <= v[(i + 1) % n] && v[i] <= v[(i + n - 1) % n]) || v[i] > 1.05 * vmin) continue;
+    double a = M_PI * (i - 1) / n, b = M_PI * (i + 1) / n;
+    const double gr = 0.5 * (std::sqrt(5.0) - 1);
+    for (int it = 0; it < 50; ++it) {  // on the continuous constraint: the minimum is a kink
+      const double x1 = b - gr * (b - a), x2 = a + gr * (b - a);
+      if (fine.det_exact(x1, alpha) < fine.det_exact(x2, alpha))
+        b = x2;
+      else
+        a = x1;
+    }
+    result = std::fmin(result, fine.det_exact(0.5 * (a + b), alpha));
+  }
+  return result;
+}
+
 double mu_of(const Cubic& pi) { return largest_inscribed_disc(pi); }
 
 // alpha_pi by bisection on the regime (2 above, 3 or 4 below)
@@ -358,6 +382,29 @@ TEST_CASE("shape_lp_p2(pi, alpha): the four regimes against brute force") {
     }
   }
   CHECK(seen[3] >= 5);
+}
+
+TEST_CASE("shape_lp_p2(pi, alpha): regime 3 (quadri-tangent family) against a 1-D search") {
+  // many regime-3 cases of both signs of disc, so that every branch of the family is exercised
+  // (for disc < 0 the optimum lies on either side of lambda = 2^(1/3); for disc > 0 any V wins)
+  int tested = 0;
+  for (int i = 0; i < 50; ++i) {
+    const Cubic pi = random_cubic_with_disc((i % 2) ? 1 : -1);
+    const double mu = mu_of(pi);
+    const double beta = eigen(shape_lp_p2(pi)).l2;
+    const double apl = alpha_pi_of(pi, mu, beta);
+    if (apl - beta < 1e-6 * mu) continue;
+    const double alpha = beta + uniform(0.02, 0.98) * (apl - beta);
+    const detail::P2Result r = detail::shape_lp_p2_detail(pi, alpha);
+    REQUIRE(r.regime == 3);
+    check_constrained_properties(pi, alpha, r.h);
+    const double brute = brute_1d(pi, alpha);
+    INFO("alpha ", alpha, " det ", r.h.det(), " brute ", brute, " mu ", mu, " beta ", beta, " alpha_pi ", apl);
+    CHECK(r.h.det() <= brute * (1 + 1e-8));
+    CHECK(brute <= r.h.det() * (1 + 1e-6));
+    ++tested;
+  }
+  CHECK(tested >= 35);
 }
 
 TEST_CASE("shape_lp_p2(pi, alpha): random alphas, inclusion, contact, H >= alpha Id, rotations") {
