@@ -54,6 +54,8 @@ int run_study_command(int argc, char** argv) {
   app.add_option("--tolerance", o.tolerance, "relative tolerance on the adapted triangle count")->capture_default_str();
   app.add_option("--quadrature", o.quadrature.subdivisions, "error quadrature: sub-triangles per side")->capture_default_str();
   app.add_flag("--no-uniform", no_uniform, "skip the uniform meshes");
+  app.add_option("--hmax-factor", o.hmax_factor,
+                 "largest edge = factor * sqrt(area / N), the uniform edge scale (0: domain size)")->capture_default_str();
   app.add_option("--out,-o", out, "output folder (study.csv, study.png, slopes.txt)")->capture_default_str();
   app.add_flag("--quiet,-q", quiet, "no progress output");
   app.footer(

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "anisometric/adapt/adaptation_loop.hpp"
+#include "anisometric/adapt/gmsh_metric_fix.hpp"
 #include "anisometric/adapt/pde_cases.hpp"
 #include "anisometric/adapt/remesher.hpp"
 
@@ -64,6 +65,9 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
   problem.exact = pde.exact;
   problem.solve = [solver](const TriangleMesh& mesh, int degree) { return solver->solve(mesh, degree); };
   std::unique_ptr<Remesher> remesher = make_gmsh_bamg_remesher();
+  // (referencing gmsh_fix also links the rotated-metric fix into every program using this)
+  if (log && gmsh_fix::compiled_in() && !gmsh_fix::active())
+    *log << "  WARNING: the gmsh < 4.9 rotated-metric fix is NOT active (link the program with -rdynamic)\n";
   const BoundingBox& box = problem.domain.bounds();
 
   for (double target : options.targets) {
@@ -74,6 +78,8 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
     ao.metric.spec.alpha = options.alpha;
     ao.metric.target_triangles = target;
     ao.metric.hmax = std::max(box.width(), box.height());
+    if (options.hmax_factor > 0)
+      ao.metric.hmax = std::min(ao.metric.hmax, options.hmax_factor * std::sqrt(problem.domain.area() / target));
     ao.iterations = options.iterations;
     ao.target_tolerance = options.tolerance;
     ao.compute_errors = false;  // interpolation errors are not wanted here; true errors below

@@ -22,6 +22,12 @@ struct StudyOptions {
   int iterations = 4;             // adaptation passes per target
   double tolerance = 0.05;        // relative tolerance on the adapted triangle count
   bool uniform = true;            // also uniform meshes of the same counts
+  // Largest edge length = hmax_factor * sqrt(|domain| / N) (the edge scale of a uniform mesh
+  // of N triangles); 0: the domain's size. Needed for the L2 rate of FE solutions: by the
+  // Aubin-Nitsche duality ||u - u_h||_L2 <~ |u - u_h|_H1 * (size of the elements where the
+  // dual solution curves), and where u is flat the metric alone would keep elements of the
+  // domain's size at every N, capping the L2 slope at the H1 one.
+  double hmax_factor = 10;
   QuadratureOptions quadrature;   // for the true errors
 };
 
