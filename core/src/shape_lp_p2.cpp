@@ -11,6 +11,20 @@
 //     whose dehomogenisation t^3 + 3C t + D is a depressed cubic (roots by the trigonometric
 //     form or Cardano, with root differences computed without cancellation);
 //  4. solve in the canonical frame, rotate back and rescale (all steps are exact symmetries).
+//
+// Method per regime of Proposition family3 (canonical frame, mu_p = 1):
+//  1 (alpha >= mu):          alpha Id, exact.
+//  4 (alpha <= beta):        h_p: closed form of the remark after propEllipseMax (disc > 0),
+//                            2^(1/3) Psi^T Psi from the roots (disc < 0); beta = lambda_min(h_p).
+//  2 (alpha_pi <= alpha):    diag(1, alpha); admissibility decided exactly: (x^2 + alpha y^2)^3 -
+//                            p^2 = y^2 Phi with Phi a quartic form, Phi >= 0 tested at the roots of
+//                            its derivative (closed-form cubic).
+//  3 (beta <= alpha <= alpha_pi): quadri-tangent family pulled back by phi_p, lambda the root of
+//                            the quartic det(H_lambda - alpha Id) = 0 (a cubic for x^2 y) nearest
+//                            the unconstrained optimum, by lazy root isolation + safeguarded Newton
+//                            (exact to rounding; no optimisation loop).
+// Near disc = 0 the family is evaluated from root differences computed without cancellation, so
+// x^2 y-like and x^3-like polynomials give bounded answers continuous with the exact ones.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -84,14 +98,19 @@ CanonicalFrame canonical_frame(const Cubic& pi_in) {
   const double p = 3 * c1 - 3 * b1 * b1;
   const double q = 2 * b1 * b1 * b1 - 3 * b1 * c1 + d1;
   const detail::DepressedCubicRoots roots = detail::solve_depressed_cubic(p, q);
-  double best_val = -1, zx = 1, zy = 0;
+  // the critical direction of largest |pi| (compared without normalising: pi^2 / |z|^6) ...
+  double best_val = -1, x = 1, y = 0;
   for (int k = 0; k < roots.n; ++k) {
     const double t = roots.r[k] - b1;
-    // direction R_w (t, 1), normalised
-    double x = wx * t - wy, y = wy * t + wx;
-    const double nrm = std::sqrt(x * x + y * y);
-    x /= nrm, y /= nrm;
-    // one Newton step on the angle for g(z(theta)) = 0: d/dtheta g(z) = x g_y - y g_x
+    const double xk = wx * t - wy, yk = wy * t + wx;  // direction R_w (t, 1)
+    const double n2 = xk * xk + yk * yk, pv = pi(xk, yk);
+    const double v = pv * pv / (n2 * n2 * n2);
+    if (v > best_val) best_val = v, x = xk, y = yk;
+  }
+  // ... normalised, then one Newton step on the angle for g(z(theta)) = 0, d/dtheta g = x g_y - y g_x
+  const double nrm = std::sqrt(x * x + y * y);
+  x /= nrm, y /= nrm;
+  {
     const double gx = 3 * (g.a * x * x + 2 * g.b * x * y + g.c * y * y);
     const double gy = 3 * (g.b * x * x + 2 * g.c * x * y + g.d * y * y);
     const double dg = x * gy - y * gx;
@@ -100,9 +119,8 @@ CanonicalFrame canonical_frame(const Cubic& pi_in) {
       const double nx = x - dt * y, ny = y + dt * x, nn = std::sqrt(nx * nx + ny * ny);
       x = nx / nn, y = ny / nn;
     }
-    const double v = std::fabs(pi(x, y));
-    if (v > best_val) best_val = v, zx = x, zy = y;
   }
+  const double zx = x, zy = y;
   f.cs = zx, f.sn = zy;
   const Cubic pr = rotate_cubic(pi, f.cs, f.sn);  // pr.b = 0 up to rounding (z_pi is critical)
   const double A = pr.a;
@@ -277,7 +295,7 @@ detail::P2Result canonical_constrained(double C, double D, double al) {
   }
   if (fam.kind == 2 || h2_ok) return {h2, 2};
   // Regime 3 (part 3): quadri-tangent family, lambda from det(H_lambda - alpha Id) = 0, a quartic
-  // (a cubic for x^2 y) solved by recursive root isolation + safeguarded Newton. The reference
+  // (a cubic for x^2 y) solved by (lazy) root isolation + safeguarded Newton. The reference
   // ellipses (Proposition propEllipseMax's proof: k(h) is the x-coefficient, h the y-one) are
   // diag((4 -+ l^3) / (3 l^2), l) for x(x^2 -+ 3y^2) and diag(l, 4 / (27 l^2)) for x^2 y. Every root
   // where H_lambda - alpha Id is PSD is an admissible ellipse; the optimum is the one of least
