@@ -48,7 +48,10 @@ int run_study_command(int argc, char** argv) {
   app.add_option("--case,-c", case_name, "PDE case ('list' to print them)")->capture_default_str();
   app.add_option("--norm,-n", norm, "error norm of the metric: L2 or H1")->capture_default_str()->check(CLI::IsMember({"L2", "H1", "l2", "h1"}));
   app.add_option("--degree,-k", o.degree, "finite element degree 1 or 2")->capture_default_str()->check(CLI::IsMember({1, 2}));
-  app.add_option("--alpha", o.alpha, "anisotropy limit of the metric: cond(h) <= alpha^2 (0: none)")->capture_default_str();
+  double alpha = -1;
+  app.add_option("--alpha", alpha,
+                 "anisotropy limit of the metric: cond(h) <= alpha^2 (0: none; default 10 for P1, none for P2: "
+                 "on more stretched P1 meshes the Galerkin L2 error and the recovered Hessians of u_h degrade)");
   app.add_option("--targets,-t", targets, "comma-separated triangle counts")->capture_default_str();
   app.add_option("--iterations,-i", o.iterations, "adaptation passes per target")->capture_default_str();
   app.add_option("--tolerance", o.tolerance, "relative tolerance on the adapted triangle count")->capture_default_str();
@@ -76,6 +79,7 @@ int run_study_command(int argc, char** argv) {
     o.norm = (norm == "L2" || norm == "l2") ? Norm::Lp : Norm::W1p;
     o.targets = parse_targets(targets);
     o.uniform = !no_uniform;
+    o.alpha = alpha >= 0 ? alpha : (o.degree == 1 ? 10.0 : 0.0);
     if (!(o.alpha == 0 || o.alpha >= 1)) throw std::invalid_argument("--alpha must be 0 or >= 1");
     (void)fem::pde_case(case_name);  // unknown names fail before any work
     namespace fs = std::filesystem;
