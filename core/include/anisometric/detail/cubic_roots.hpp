@@ -154,53 +154,6 @@ inline int poly_roots_in(const double* c, int deg, double lo, double hi, double*
   return n;
 }
 
-// The largest (rightmost = true) or smallest root of P in [lo, hi] (deg <= 4), with the same
-// double-root rule as poly_roots_in. Lazy isolation: starting from the far end, only the critical
-// points needed to reach the first sign change are computed (recursively, the same way).
-inline bool poly_extreme_root(const double* c, int deg, double lo, double hi, bool rightmost, double& root,
-                              double rel_tol = 1e-14) {
-  while (deg > 0 && c[deg] == 0) --deg;
-  if (deg <= 0 || !(lo <= hi)) return false;
-  if (deg == 1) {
-    const double x = -c[0] / c[1];
-    if (x >= lo && x <= hi) {
-      root = x;
-      return true;
-    }
-    return false;
-  }
-  double dc[4];
-  for (int i = 1; i <= deg; ++i) dc[i - 1] = i * c[i];
-  double b = rightmost ? hi : lo;  // current end of the unexplored part
-  double fb = poly_eval(c, deg, b);
-  if (fb == 0) {
-    root = b;
-    return true;
-  }
-  for (int guard = 0; guard < 8; ++guard) {
-    // the critical point nearest to b inside the unexplored part, excluding b itself
-    const double w = 1e-15 * std::fabs(b) + 1e-300;
-    double cp = 0;
-    // (critical points only split the interval and locate touching roots: P is flat there, so
-    // 1e-9 relative accuracy is plenty)
-    const bool have = rightmost ? (b - w > lo && poly_extreme_root(dc, deg - 1, lo, b - w, true, cp, 1e-9))
-                                : (b + w < hi && poly_extreme_root(dc, deg - 1, b + w, hi, false, cp, 1e-9));
-    const double a = have ? cp : (rightmost ? lo : hi);
-    const double fa = poly_eval(c, deg, a);
-    if ((fa > 0) != (fb > 0) && fa != 0) {
-      root = rightmost ? poly_bracketed_root(c, deg, a, b, fa, rel_tol) : poly_bracketed_root(c, deg, b, a, fb, rel_tol);
-      return true;
-    }
-    if (fa == 0 || (have && std::fabs(fa) <= 1e-13 * poly_scale(c, deg, a))) {
-      root = a;
-      return true;
-    }
-    if (!have) return false;
-    b = a, fb = fa;
-  }
-  return false;
-}
-
 // Depressed cubic t^3 + p t + q. Returns 3 (three real roots r[0] >= r[1] >= r[2]) or 1 (one
 // real root r[0] and the complex pair u +- i v, v >= 0). Accurate differences are provided
 // separately by the callers through the trigonometric / Cardano parametrisations.
@@ -258,6 +211,98 @@ inline DepressedCubicRoots solve_depressed_cubic(double p, double q) {
   const double den = A * A + A * B + B * B;
   s.v = (den > 0) ? std::sqrt(3.0) * sd / den : 0.0;
   return s;
+}
+
+// Critical points of a quartic in (lo, hi) by the closed-form cubic, when that is safe: leading
+// coefficient not negligible and the cubic's discriminant far from 0 (no pair of nearly equal
+// critical points, where the closed form would lose accuracy). Returns false otherwise.
+inline bool quartic_critical_points(const double* dc, double lo, double hi, double* crit, int& nc) {
+  const double m = std::fabs(dc[0]) + std::fabs(dc[1]) + std::fabs(dc[2]);
+  if (!(std::fabs(dc[3]) > 1e-3 * m)) return false;
+  const double b1 = dc[2] / (3 * dc[3]), c1 = dc[1] / dc[3], d1 = dc[0] / dc[3];
+  const double p = c1 - 3 * b1 * b1, q = 2 * b1 * b1 * b1 - b1 * c1 + d1;
+  const double p3 = p / 3, q2 = q / 2, delta = q2 * q2 + p3 * p3 * p3;
+  if (std::fabs(delta) <= 1e-6 * (q2 * q2 + std::fabs(p3 * p3 * p3))) return false;
+  const DepressedCubicRoots r = solve_depressed_cubic(p, q);
+  nc = 0;
+  for (int k = r.n - 1; k >= 0; --k) {  // ascending
+    double x = r.r[k] - b1;
+    for (int it = 0; it < 2; ++it) {
+      double v, dv;
+      poly_eval2_t<3>(dc, x, v, dv);
+      if (dv != 0) x -= v / dv;
+    }
+    if (x > lo && x < hi && (nc == 0 || x > crit[nc - 1])) crit[nc++] = x;
+  }
+  return true;
+}
+
+// The largest (rightmost = true) or smallest root of P in [lo, hi] (deg <= 4), with the same
+// double-root rule as poly_roots_in. Lazy isolation: starting from the far end, only the critical
+// points needed to reach the first sign change are computed (recursively, the same way).
+inline bool poly_extreme_root(const double* c, int deg, double lo, double hi, bool rightmost, double& root,
+                              double rel_tol = 1e-14) {
+  while (deg > 0 && c[deg] == 0) --deg;
+  if (deg <= 0 || !(lo <= hi)) return false;
+  if (deg == 1) {
+    const double x = -c[0] / c[1];
+    if (x >= lo && x <= hi) {
+      root = x;
+      return true;
+    }
+    return false;
+  }
+  double dc[4];
+  for (int i = 1; i <= deg; ++i) dc[i - 1] = i * c[i];
+  double b = rightmost ? hi : lo;  // current end of the unexplored part
+  double fb = poly_eval(c, deg, b);
+  if (fb == 0) {
+    root = b;
+    return true;
+  }
+  double crit[3];
+  int nc = 0;
+  if (deg == 4 && quartic_critical_points(dc, lo, hi, crit, nc)) {
+    // all monotone pieces at once; scan them from the far end
+    for (int k = 0; k <= nc; ++k) {
+      const int idx = rightmost ? nc - 1 - k : k;  // next critical point in the scan, or the end
+      const double a = (idx >= 0 && idx < nc) ? crit[idx] : (rightmost ? lo : hi);
+      const double fa = poly_eval_t<4>(c, a);
+      if ((fa > 0) != (fb > 0) && fa != 0) {
+        root = rightmost ? poly_bracketed_root_t<4>(c, a, b, fa, rel_tol) : poly_bracketed_root_t<4>(c, b, a, fb, rel_tol);
+        return true;
+      }
+      const bool interior = idx >= 0 && idx < nc;
+      if (fa == 0 || (interior && std::fabs(fa) <= 1e-13 * poly_scale_t<4>(c, a))) {
+        root = a;
+        return true;
+      }
+      b = a, fb = fa;
+    }
+    return false;
+  }
+  for (int guard = 0; guard < 8; ++guard) {
+    // the critical point nearest to b inside the unexplored part, excluding b itself
+    const double w = 1e-15 * std::fabs(b) + 1e-300;
+    double cp = 0;
+    // (critical points only split the interval and locate touching roots: P is flat there, so
+    // 1e-9 relative accuracy is plenty)
+    const bool have = rightmost ? (b - w > lo && poly_extreme_root(dc, deg - 1, lo, b - w, true, cp, 1e-9))
+                                : (b + w < hi && poly_extreme_root(dc, deg - 1, b + w, hi, false, cp, 1e-9));
+    const double a = have ? cp : (rightmost ? lo : hi);
+    const double fa = poly_eval(c, deg, a);
+    if ((fa > 0) != (fb > 0) && fa != 0) {
+      root = rightmost ? poly_bracketed_root(c, deg, a, b, fa, rel_tol) : poly_bracketed_root(c, deg, b, a, fb, rel_tol);
+      return true;
+    }
+    if (fa == 0 || (have && std::fabs(fa) <= 1e-13 * poly_scale(c, deg, a))) {
+      root = a;
+      return true;
+    }
+    if (!have) return false;
+    b = a, fb = fa;
+  }
+  return false;
 }
 
 }  // namespace anisometric::detail
