@@ -76,12 +76,14 @@ Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> v) {
   }
   const Cubic pi = Cubic::from_derivatives(v[0], v[1], v[2], v[3]);
   if (spec.norm == Norm::Lp) {
-    if (alpha == 0) return shape_lp_p2(pi);
     // h_{pi, floor} of Proposition family3 with floor = mu_pi / alpha^2 (the largest inscribed
     // disc's eigenvalue over alpha^2), then the cap so that cond <= alpha^2 always holds.
-    const double floor = largest_inscribed_disc(pi) / (alpha * alpha);
+    // alpha = 0 ("no limit") still needs the constrained family, because the raw optimum
+    // does not exist for cubics with a double root (x^2 y): it uses the safety net kMaxAnisotropy.
+    const double a = alpha == 0 ? kMaxAnisotropy : alpha;
+    const double floor = largest_inscribed_disc(pi) / (a * a);
     if (floor == 0) return {};
-    return cap_anisotropy(shape_lp_p2(pi, floor), alpha);
+    return cap_anisotropy(shape_lp_p2(pi, floor), a);
   }
   const Sym2 m = shape_w1p_p2(pi);
   return alpha == 0 ? m : cap_anisotropy(m, alpha);

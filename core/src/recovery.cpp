@@ -114,7 +114,9 @@ class Fitter {
   // Fits a polynomial of degree q to the nodes and writes d^m f / dx^(m-i) dy^i (i = 0..m)
   // at the centre to out. Returns false when the rank test fails (out untouched), unless
   // `force`, in which case the basic least-squares solution is used.
-  bool fit(const std::vector<Node>& nodes, int q, int m, const RecoveryOptions& opt, bool force, double* out) {
+  // value_scale: the largest |value| of the patch, for the rounding-noise floor.
+  bool fit(const std::vector<Node>& nodes, double value_scale, int q, int m, const RecoveryOptions& opt, bool force,
+           double* out) {
     const int n = std::min(static_cast<int>(nodes.size()), kMaxRows);
     const int p = dim_poly(q);
     if (n == 0) {
@@ -168,6 +170,13 @@ class Fitter {
     double dg[4] = {0, 0, 0, 0};
     if (m <= q)
       for (int j = 0; j <= m; ++j) dg[j] = fact[m - j] * fact[j] * sol_(dim_poly(m - 1) + j);
+    // Rounding-noise floor: in whitened coordinates the patch has unit size, so dg is the
+    // m-th variation of the data across the patch; below noise_floor * max|value| it is the
+    // rounding of the nodal values (e.g. the third derivatives of a quadratic), not a signal
+    // that a metric should be scaled from.
+    double dg_max = 0;
+    for (int j = 0; j <= m; ++j) dg_max = std::max(dg_max, std::fabs(dg[j]));
+    if (dg_max <= opt.noise_floor * value_scale) std::fill(dg, dg + 4, 0.0);
     // pull back by A: d^m f(d)[u..] = d^m g(A d)[A u, ..]
     if (m == 2) {
       const Sym2 h = congruence(Sym2{dg[0], dg[1], dg[2]}, Mat2{a.a, a.b, a.b, a.c});
@@ -243,11 +252,13 @@ class PatchBuilder {
     nodes_.clear();
     const Vec2 c = data_.mesh.vertices[centre_];
     const double fc = data_.vertex_values[centre_];
+    scale_ = std::fabs(fc);
     const int end = ring_end_[std::min<std::size_t>(k, ring_end_.size() - 1)];
     for (int i = 0; i < end; ++i) {
       const int u = verts_[i];
       const Vec2 p = data_.mesh.vertices[u];
       nodes_.push_back({p.x - c.x, p.y - c.y, data_.vertex_values[u] - fc});
+      scale_ = std::max(scale_, std::fabs(data_.vertex_values[u]));
     }
     if (data_.edges)
       for (int i = 0; i < end; ++i) {
@@ -258,10 +269,13 @@ class PatchBuilder {
           if (w < u || mark_[w] != centre_ || depth_[w] > k) continue;  // each inside edge once
           const Vec2 p = data_.mesh.vertices[u], r = data_.mesh.vertices[w];
           nodes_.push_back({0.5 * (p.x + r.x) - c.x, 0.5 * (p.y + r.y) - c.y, data_.edge_values[e] - fc});
+          scale_ = std::max(scale_, std::fabs(data_.edge_values[e]));
         }
       }
     return nodes_;
   }
+  // Largest |value| among the nodes of the last gather().
+  double value_scale() const { return scale_; }
 
  private:
   const Data& data_;
@@ -270,6 +284,7 @@ class PatchBuilder {
   std::vector<int> verts_, ring_end_;
   std::vector<Node> nodes_;
   int centre_ = -1;
+  double scale_ = 0;
 };
 
 DerivativeField recover(const Data& data, int order, const RecoveryOptions& opt, RecoveryReport* report) {
@@ -312,7 +327,7 @@ DerivativeField recover(const Data& data, int order, const RecoveryOptions& opt,
           if (static_cast<int>(nodes.size()) < p) continue;
           if (k < opt.max_rings && patch.grow_to(k + 1)) continue;
         }
-        if (fitter.fit(nodes, q, order, opt, false, out)) {
+        if (fitter.fit(nodes, patch.value_scale(), q, order, opt, false, out)) {
           done = true;
           rep.rings[std::min<std::size_t>(k, rep.rings.size() - 1)]++;
           if (q < order + opt.extra_degree) rep.reduced_degree++;
@@ -320,7 +335,8 @@ DerivativeField recover(const Data& data, int order, const RecoveryOptions& opt,
       }
     }
     if (!done) {  // rank-deficient even at the lowest degree: basic solution, finite
-      fitter.fit(patch.gather(last_ring), order, order, opt, true, out);
+      const std::vector<Node>& nodes = patch.gather(last_ring);
+      fitter.fit(nodes, patch.value_scale(), order, order, opt, true, out);
       rep.degenerate++;
       rep.rings[std::min<std::size_t>(last_ring, rep.rings.size() - 1)]++;
     }

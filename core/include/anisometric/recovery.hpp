@@ -58,6 +58,10 @@ struct RecoveryOptions {
   // neighbours: damps noise of rough data (e.g. a PDE solution), at the price of exactness
   // for polynomials of degree > m and of an O(h^2) smoothing bias. 0 = off (default).
   int smoothing_sweeps = 0;
+  // m-th derivatives whose variation across the (whitened, unit-size) patch is below
+  // noise_floor * max|nodal value| are rounding noise of the data and are set to 0, so that
+  // e.g. the third derivatives of a quadratic do not get scaled up into a metric.
+  double noise_floor = 1e-12;
 
   // Preset for rough data such as a P1/P2 PDE solution (nodal errors ~ h^(k+1)): the lower
   // fit degree amplifies noise less and two sweeps damp it (bench_recovery, "noisy": rms

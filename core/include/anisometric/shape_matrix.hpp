@@ -17,9 +17,9 @@ Sym2 shape_lp_p1(const Quadratic& pi, double alpha);
 
 // ---- L^p, P2 (m = 3) ------------------------------------------------------------------
 // h_pi of Proposition propEllipseMax parts 2 and 3 (disc != 0), by the change of variables
-// phi_pi of Lemma lemmaChgVar. For disc = 0 there is no bounded optimum; the function then
-// returns the limit along the constrained family, which may be degenerate: use
-// shape_lp_p2(pi, alpha) for metrics.
+// phi_pi of Lemma lemmaChgVar. For disc = 0: pi = (ux+vy)^3 gives the bounded, degenerate
+// limit mu_pi z z^T; a double root (x^2 y type) has no bounded optimum and throws
+// std::domain_error; pi = 0 gives 0. Metrics use shape_lp_p2(pi, alpha).
 Sym2 shape_lp_p2(const Cubic& pi);
 // h_{pi,alpha}: the diameter-constrained optimum of eq. hConstrained (Proposition family3,
 // four regimes). Bounded, SPD (>= alpha Id) and continuous in pi for every alpha > 0.
