@@ -275,7 +275,8 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
       request = std::clamp(next, predicted / 4, predicted * 4);
     }
     mesh = std::move(best_mesh);
-    if (options.optimize_edges && problem.exact) {
+    // only the final mesh is optimised: earlier ones merely carry the metric to the next pass
+    if (last && options.optimize_edges && problem.exact) {
       const auto t1 = Clock::now();
       EdgeSwapOptions eo;
       eo.degree = spec.degree;
@@ -345,7 +346,6 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
     previous_own = pass.has_errors ? own_error(pass.errors, spec) : NAN;
 
     if (observer) observer(pass);
-    const bool count_ok = std::fabs(static_cast<double>(pass.triangles) / target - 1) <= options.target_tolerance;
     if (!from_field && !problem.solve && options.source == DerivativeSource::Exact && options.background_refinement > 0 && k < iterations) {
       // a finer background for the next pass, with exact derivatives on it (timed as derivatives)
       const auto t1 = Clock::now();
@@ -361,11 +361,7 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
     result.passes.push_back(std::move(pass));
     if (last) break;
     if (settled) {
-      if (count_ok) {
-        result.converged = true;
-        break;
-      }
-      force_last = true;  // one more pass that meets the count, then stop
+      force_last = true;  // one more pass (count met, mesh optimised), then stop
       result.converged = true;
     }
   }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -180,12 +181,14 @@ int run(const Settings& s, std::ostream& log) {
   options.initial_resolution = s.initial_resolution;
   options.background_refinement = s.background_refinement;
   options.compute_errors = !s.no_errors;
-  // error-driven optimisation: 'auto' = on up to 50k triangles (its cost grows faster than BAMG's)
-  const bool optimize = s.optimize == "on" || (s.optimize == "auto" && s.target <= 50000);
+  // error-driven optimisation: 'auto' = on up to 10k triangles (its cost grows faster than BAMG's)
+  const bool optimize = s.optimize == "on" || (s.optimize == "auto" && s.target <= 10000);
   options.optimize_edges = optimize && !s.no_swaps;
   options.relocate_vertices = optimize && !s.no_moves;
   if (s.quadrature_subdivisions > 0) options.quadrature.subdivisions = s.quadrature_subdivisions;
-  else if (s.target > 50000) options.quadrature.subdivisions = 2;  // small triangles: a lighter rule is exact enough
+  // small triangles: a lighter composite rule is exact enough (core interpolation_error.cpp:
+  // s = 2 -> 4 changes the errors by < 1e-5 relative once the layer is resolved)
+  else if (s.target >= 10000) options.quadrature.subdivisions = 2;
   if (!problem.input_mesh && !problem.solve && problem.exact) {
     // the function must be finite on the first background (catches log(x) on x < 0, ...)
     const TriangleMesh bg = initial_background(problem.domain, s.target, s.initial_resolution);
@@ -267,6 +270,7 @@ int run(const Settings& s, std::ostream& log) {
   std::map<std::string, std::vector<double>> fields;
   if (!last.field.empty()) fields[problem.input_mesh ? s.field_name : "field"] = last.field;
   write_msh(out / "final.msh", last.mesh, fields);
+  const double msh_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   std::vector<double> colour;
   PictureOptions po;
   std::string by = s.colour_by;
@@ -290,13 +294,17 @@ int run(const Settings& s, std::ostream& log) {
   }
   po.title = fmt::format("{} P{} metric, {} triangles (pass {})", info.norm, s.degree, last.triangles, last.index);
   write_mesh_png(out / "final.png", last.mesh, colour, po);
+  if (std::getenv("ANISOMETRIC_TIMING"))
+    std::cerr << fmt::format("final outputs: msh {:.3f} s, png {:.3f} s\n", msh_seconds,
+                             std::chrono::duration<double>(Clock::now() - t0).count() - msh_seconds);
   // stale passes of an earlier, longer run in the same folder
   for (int k = static_cast<int>(result.passes.size()) + 1; k < 1000; ++k) {
     const fs::path stale = out / fmt::format("iter_{:03d}.vtu", k);
     if (!fs::exists(stale)) break;
     fs::remove(stale, ec);
   }
-  done.back().seconds.output += std::chrono::duration<double>(Clock::now() - t0).count();
+  // final.msh and the picture belong to the run, not to a pass: reported apart
+  info.final_output_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   write_summary(out / "summary.json", info, done);
   if (!s.quiet)
     log << fmt::format("wrote {}/: iter_001..{:03d}.vtu, adapt.pvd, final.msh, final.png, summary.json{}\n", s.out,
@@ -336,9 +344,9 @@ int run_adapt_command(int argc, char** argv) {
   app.add_option("--initial-resolution", s.initial_resolution, "squares per side of the first background grid (0: auto)");
   app.add_option("--background-refinement", s.background_refinement,
                  "exact derivatives: the next pass' background is the mesh split 4^R times")->capture_default_str();
-  app.add_option("--quadrature", s.quadrature_subdivisions, "error quadrature: sub-triangles per side (default 4; 2 above 50k)");
+  app.add_option("--quadrature", s.quadrature_subdivisions, "error quadrature: sub-triangles per side (default 4; 2 from 10k triangles)");
   app.add_option("--optimize", s.optimize,
-                 "error-driven mesh optimisation after each remeshing (exact function only): auto (on up to 50k "
+                 "error-driven mesh optimisation after each remeshing (exact function only): auto (on up to 10k "
                  "triangles), on, off")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "on", "off"}));

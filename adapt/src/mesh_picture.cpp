@@ -39,7 +39,7 @@ void write_mesh_png(const std::filesystem::path& path, const TriangleMesh& mesh,
   const double scale = draw_w / std::max(x1 - x0, 1e-300);
   const double draw_h = std::min((y1 - y0) * scale, 4.0 * draw_w);
   const int width = options.width, height = static_cast<int>(top + draw_h + margin + bar);
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height);
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
   cairo_t* cr = cairo_create(surface);
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
@@ -68,6 +68,7 @@ void write_mesh_png(const std::filesystem::path& path, const TriangleMesh& mesh,
   const bool edges = options.draw_edges && px_per_triangle > 6;
   const double lw = std::clamp(0.08 * std::sqrt(px_per_triangle), 0.25, 1.0);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  if (mesh.num_triangles() > 20000) cairo_set_antialias(cr, CAIRO_ANTIALIAS_FAST);
   for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
     const auto& tri = mesh.triangles[t];
     for (int k = 0; k < 3; ++k) {
@@ -78,9 +79,16 @@ void write_mesh_png(const std::filesystem::path& path, const TriangleMesh& mesh,
     const auto c = v.empty() ? std::array<double, 3>{0.80, 0.86, 0.95} : colour(normalised(v[t]));
     cairo_set_source_rgb(cr, c[0], c[1], c[2]);
     if (edges) {
+      // thin edges, fainter where triangles are thin on screen so dense layers stay readable
+      const Vec2 a = mesh.vertices[static_cast<std::size_t>(tri[0])], b = mesh.vertices[static_cast<std::size_t>(tri[1])],
+                 c = mesh.vertices[static_cast<std::size_t>(tri[2])];
+      const double longest = std::max({std::hypot(b.x - a.x, b.y - a.y), std::hypot(c.x - b.x, c.y - b.y),
+                                       std::hypot(a.x - c.x, a.y - c.y)}) * scale;
+      const double altitude = 2 * mesh.area(t) * scale * scale / std::max(longest, 1e-300);
+      const double alpha = std::clamp(altitude / 6.0, 0.12, 0.7);
       cairo_fill_preserve(cr);
-      cairo_set_source_rgba(cr, 0.05, 0.05, 0.08, 0.75);
-      cairo_set_line_width(cr, lw);
+      cairo_set_source_rgba(cr, 0.02, 0.02, 0.06, alpha);
+      cairo_set_line_width(cr, std::clamp(altitude / 10.0, 0.3, lw));
       cairo_stroke(cr);
     } else {
       // hairline of the same colour hides the seams between filled triangles

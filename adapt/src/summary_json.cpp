@@ -31,6 +31,7 @@ std::string summary_json(const RunInfo& info, const std::vector<PassResult>& pas
   j["remesher"] = info.remesher;
   j["gmsh_rotated_metric_fix"] = info.gmsh_fix;
   j["converged"] = info.converged;
+  j["final_output_seconds"] = info.final_output_seconds;
   nlohmann::json arr = nlohmann::json::array();
   for (const PassResult& p : passes) {
     nlohmann::json q;

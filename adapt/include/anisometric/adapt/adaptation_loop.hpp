@@ -36,8 +36,8 @@ struct AdaptOptions {
   // uniformly this many times (each triangle into 4): the metric is sampled exactly on a
   // finer set than the mesh it came from, so BAMG's linear interpolation of it is sharper.
   int background_refinement = 2;
-  // Error-driven edge swaps after each remeshing when the exact function is known
-  // (edge_optimizer.hpp); timed as part of "remesh".
+  // Error-driven edge swaps (and vertex moves) on the final pass' mesh when the exact
+  // function is known (edge_optimizer.hpp); timed as part of "remesh".
   bool optimize_edges = true;
   bool relocate_vertices = true;     // and error-driven vertex moves (interior vertices)
   bool compute_errors = true;        // the four interpolation errors (needs the exact function)

@@ -18,6 +18,7 @@ struct RunInfo {
   std::string function, domain, derivatives, remesher;
   bool gmsh_fix = false;
   bool converged = false;
+  double final_output_seconds = 0;  // final.msh + final.png (after the last pass)
 };
 
 std::string summary_json(const RunInfo& info, const std::vector<PassResult>& passes);
