@@ -228,7 +228,7 @@ void write_study_png(const std::filesystem::path& path, const StudyResult& r) {
         if (vertical) cairo_move_to(cr, X(v), top), cairo_line_to(cr, X(v), top + ph);
         else cairo_move_to(cr, left, Y(v)), cairo_line_to(cr, left + pw, Y(v));
         cairo_stroke(cr);
-        if (m == 1 || (hi - lo < 1.6 && (m == 2 || m == 5))) {
+        if (m == 1 || (hi - lo < 2.6 && (m == 2 || m == 5))) {
           const std::string label = m == 1 ? fmt::format("1e{}", d) : fmt::format("{}e{}", m, d);
           cairo_set_source_rgb(cr, 0, 0, 0);
           cairo_set_font_size(cr, 15);

@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
         ao.metric.spec.norm = Norm::W1p;
         ao.metric.spec.p = 2;
         ao.metric.spec.degree = degree;
-        ao.metric.spec.alpha = degree == 1 ? 100 : 0;
+        ao.metric.spec.alpha = degree == 1 ? 10 : 0;  // the study defaults
         ao.metric.target_triangles = target;
         ao.metric.hmax = std::max(problem.domain.bounds().width(), problem.domain.bounds().height());
         ao.iterations = 2;
