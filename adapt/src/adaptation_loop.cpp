@@ -276,7 +276,8 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
     }
     mesh = std::move(best_mesh);
     // only the final mesh is optimised: earlier ones merely carry the metric to the next pass
-    if (last && options.optimize_edges && problem.exact) {
+    // (not for PDE cases: the solver's mesh must not use the exact solution)
+    if (last && options.optimize_edges && problem.exact && !problem.solve) {
       const auto t1 = Clock::now();
       EdgeSwapOptions eo;
       eo.degree = spec.degree;

@@ -138,6 +138,7 @@ TEST_CASE("bad input: clear message, non-zero exit, earlier outputs intact") {
   fs::create_directories(tmp_root);
   { std::ofstream(tmp_root / "junk.msh") << "this is not a mesh\n"; }
   { std::ofstream(tmp_root / "empty.vtu") << ""; }
+  { std::ofstream(tmp_root / "bad.geo") << "Point(1) = {0, 0, 0\n"; }
   const Bad cases[] = {
       {"adapt --function 'tanh((2*x - sin(5*y)/0.1)' --target 500", "malformed --function"},
       {"adapt --function 'x +* y' --target 500", "position"},
@@ -148,6 +149,7 @@ TEST_CASE("bad input: clear message, non-zero exit, earlier outputs intact") {
       {"adapt --mesh " + (tmp_root / "empty.vtu").string() + " --field u", "cannot read mesh"},
       {"adapt --function 'x^2' --domain missing.geo", "does not exist"},
       {"adapt --function 'x^2' --frobnicate 3", "frobnicate"},
+      {"adapt --function 'x^2' --domain " + (tmp_root / "bad.geo").string(), "gmsh"},
       {"adapt --case nosuchcase", "unknown case"},
       {"adapt --function 'x^2' --norm L7", "unknown norm"},
       {"adapt --function 'x^2' --target -5", "--target"},

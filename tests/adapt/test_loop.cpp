@@ -3,6 +3,9 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
 
 #include "anisometric/adapt/adaptation_loop.hpp"
 #include "anisometric/adapt/test_case.hpp"
@@ -83,4 +86,24 @@ TEST_CASE("uniform refinement splits each triangle into four") {
     area += r.area(t);
   }
   CHECK(area == doctest::Approx(1));
+}
+
+TEST_CASE("a .geo file domain (a disk through OpenCASCADE)") {
+  const std::filesystem::path geo = std::filesystem::temp_directory_path() / "anisometric_test_disk.geo";
+  { std::ofstream(geo) << "SetFactory(\"OpenCASCADE\");\nDisk(1) = {0, 0, 0, 1, 0.5};\n"; }
+  const Domain d = Domain::geo_file(geo.string());
+  CHECK(d.bounds().x0 == doctest::Approx(-1).epsilon(1e-6));
+  CHECK(d.bounds().y1 == doctest::Approx(0.5).epsilon(1e-6));
+  auto remesher = make_gmsh_bamg_remesher();
+  AdaptProblem problem{d, reference_function(), {}, {}, {}};
+  AdaptOptions o = small_options(500, Norm::Lp, 1);
+  o.optimize_edges = false;
+  const AdaptResult r = run_adaptation(problem, o, *remesher);
+  const PassResult& last = r.passes.back();
+  double area = 0;
+  for (std::size_t t = 0; t < last.mesh.num_triangles(); ++t) area += last.mesh.area(t);
+  // a polygon inscribed in the ellipse, coarse where the function is flat
+  CHECK(area <= std::numbers::pi * 0.5);
+  CHECK(area > 0.9 * std::numbers::pi * 0.5);
+  CHECK(std::fabs(static_cast<double>(last.triangles) / 500 - 1) <= 0.03);
 }
