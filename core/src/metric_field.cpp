@@ -81,9 +81,7 @@ Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> v) {
     // alpha = 0 ("no limit") still needs the constrained family, because the raw optimum
     // does not exist for cubics with a double root (x^2 y): it uses the safety net kMaxAnisotropy.
     const double a = alpha == 0 ? kMaxAnisotropy : alpha;
-    const double floor = largest_inscribed_disc(pi) / (a * a);
-    if (floor == 0) return {};
-    return cap_anisotropy(shape_lp_p2(pi, floor), a);
+    return cap_anisotropy(shape_lp_p2_relative(pi, 1 / (a * a)), a);
   }
   const Sym2 m = shape_w1p_p2(pi);
   return alpha == 0 ? m : cap_anisotropy(m, alpha);

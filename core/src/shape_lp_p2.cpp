@@ -421,6 +421,26 @@ P2Result shape_lp_p2_detail(const Cubic& pi, double alpha) {
 
 Sym2 shape_lp_p2(const Cubic& pi, double alpha) { return detail::shape_lp_p2_detail(pi, alpha).h; }
 
+// In the canonical frame mu = 1, so the floor mu_pi * ratio is the canonical alpha itself.
+Sym2 shape_lp_p2_relative(const Cubic& pi, double ratio) {
+  check_finite(pi, "shape_lp_p2_relative");
+  if (!(ratio > 0) || !(ratio <= 1))
+    throw std::invalid_argument(fmt::format("shape_lp_p2_relative: ratio must be in (0, 1], got {}", ratio));
+  const CanonicalFrame f = canonical_frame(pi);
+  if (f.zero) return {};
+  const double mu = mu_of(f);
+  const detail::P2Result r = canonical_constrained(f.C, f.D, ratio);
+  if (r.regime == 1) return Sym2::identity(mu * ratio);
+  return to_original(r.h, f, mu);
+}
+
+// mu_pi = |pi(z_pi)|^(2/3) at the critical direction of largest |pi| found by canonical_frame.
+double largest_inscribed_disc(const Cubic& pi) {
+  check_finite(pi, "largest_inscribed_disc");
+  const CanonicalFrame f = canonical_frame(pi);
+  return f.zero ? 0.0 : mu_of(f);
+}
+
 // Unconstrained h_pi. disc != 0: Proposition propEllipseMax (closed form for disc > 0,
 // 2^(1/3) (phi^-1)^T phi^-1 for disc < 0). disc = 0 (detected exactly, after normalisation):
 //  - pi = lambda (ux + vy)^3: the limit of h_{pi,alpha} as alpha -> 0, mu_pi z z^T (z the unit

@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "anisometric/real_roots.hpp"
-
 namespace anisometric {
 
 // Proposition propEllipseMax, part 1: h_pi = |[pi]|.
@@ -34,22 +32,6 @@ Sym2 cap_anisotropy(const Sym2& m, double alpha) {
   const double floor = e.l1 / (alpha * alpha);
   if (e.l2 >= floor) return m;
   return from_eigen(e.l1, floor, e.cs, e.sn);
-}
-
-// max over the unit circle of |pi(z)|: at a maximum grad pi(z) is parallel to z, i.e.
-// x pi_y - y pi_x = 3 [b x^3 + (2c - a) x^2 y + (d - 2b) x y^2 - c y^3] = 0, a cubic in t = y/x.
-// Its real roots (closed form, real_roots.hpp) plus the two axes are the candidates; the
-// value is insensitive to first-order errors in a root (critical point), so this is exact.
-double largest_inscribed_disc(const Cubic& pi) {
-  auto on_circle = [&](double x, double y) {
-    const double r = std::hypot(x, y);
-    return std::fabs(pi(x / r, y / r));
-  };
-  double best = std::fmax(std::fabs(pi.a), std::fabs(pi.d));  // directions (1,0), (0,1)
-  double roots[3];
-  const int n = real_roots_cubic(-pi.c, pi.d - 2 * pi.b, 2 * pi.c - pi.a, pi.b, roots);
-  for (int i = 0; i < n; ++i) best = std::fmax(best, on_circle(1.0, roots[i]));
-  return std::cbrt(best * best);
 }
 
 }  // namespace anisometric

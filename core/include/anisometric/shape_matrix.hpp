@@ -24,6 +24,9 @@ Sym2 shape_lp_p2(const Cubic& pi);
 // h_{pi,alpha}: the diameter-constrained optimum of eq. hConstrained (Proposition family3,
 // four regimes). Bounded, SPD (>= alpha Id) and continuous in pi for every alpha > 0.
 Sym2 shape_lp_p2(const Cubic& pi, double alpha);
+// h_{pi, ratio * mu_pi}: the same with the floor relative to the largest inscribed disc
+// (ratio in (0, 1]; 1/ratio = anisotropy^2), homogeneous in pi; pi = 0 gives 0.
+Sym2 shape_lp_p2_relative(const Cubic& pi, double ratio);
 
 // The change of variables of Lemma lemmaChgVar: pi o phi = x(x^2 - 3y^2) (disc > 0) or
 // x(x^2 + 3y^2) (disc < 0). Precondition: disc(pi) != 0.
