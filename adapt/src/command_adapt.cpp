@@ -53,7 +53,7 @@ struct Settings {
   double gradation = -1;
   int smoothing = -1;
   int initial_resolution = 0;
-  int background_refinement = 2;
+  int background_refinement = -1;
   bool no_errors = false;
   bool no_swaps = false;
   bool no_moves = false;
@@ -179,7 +179,9 @@ int run(const Settings& s, std::ostream& log) {
   options.max_count_retries = s.retries;
   options.source = s.recover ? DerivativeSource::Recovered : DerivativeSource::Exact;
   options.initial_resolution = s.initial_resolution;
-  options.background_refinement = s.background_refinement;
+  // auto: one split below 50k triangles; above, the mesh itself is fine enough and a finer
+  // background only slows gmsh down (notes/gmsh-4.8-bamg.md)
+  options.background_refinement = s.background_refinement >= 0 ? s.background_refinement : (s.target < 50000 ? 1 : 0);
   options.compute_errors = !s.no_errors;
   // error-driven optimisation: 'auto' = on up to 10k triangles (its cost grows faster than BAMG's)
   const bool optimize = s.optimize == "on" || (s.optimize == "auto" && s.target <= 10000);
@@ -343,7 +345,8 @@ int run_adapt_command(int argc, char** argv) {
   app.add_option("--smoothing", s.smoothing, "gmsh Mesh.Smoothing passes (default 1)");
   app.add_option("--initial-resolution", s.initial_resolution, "squares per side of the first background grid (0: auto)");
   app.add_option("--background-refinement", s.background_refinement,
-                 "exact derivatives: the next pass' background is the mesh split 4^R times")->capture_default_str();
+                 "exact derivatives: the next pass' background is the mesh split 4^R times (-1: auto, 1 below 50k, else 0)")
+      ->capture_default_str();
   app.add_option("--quadrature", s.quadrature_subdivisions, "error quadrature: sub-triangles per side (default 4; 2 from 10k triangles)");
   app.add_option("--optimize", s.optimize,
                  "error-driven mesh optimisation after each remeshing (exact function only): auto (on up to 10k "

@@ -35,7 +35,7 @@ struct AdaptOptions {
   // With exact derivatives, the background of pass k >= 2 is the previous mesh split
   // uniformly this many times (each triangle into 4): the metric is sampled exactly on a
   // finer set than the mesh it came from, so BAMG's linear interpolation of it is sharper.
-  int background_refinement = 2;
+  int background_refinement = 1;
   // Error-driven edge swaps (and vertex moves) on the final pass' mesh when the exact
   // function is known (edge_optimizer.hpp); timed as part of "remesh".
   bool optimize_edges = true;
