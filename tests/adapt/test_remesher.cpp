@@ -112,3 +112,26 @@ TEST_CASE("remesher refuses bad metrics and reports gmsh errors") {
   metric[2] = {1, 2, 1};
   CHECK_THROWS_AS(r->remesh(d, bg, metric), std::invalid_argument);
 }
+
+TEST_CASE("ffbamg backend (cross-check): rotated constant metric, L-shape") {
+  if (!ffbamg_available()) return;
+  const double th = std::numbers::pi / 6;
+  const Sym2 m = from_eigen(1e4, 25, std::cos(th), std::sin(th));
+  const TriangleMesh bg = structured_rectangle(0, 1, 0, 1, 16, 16);
+  std::vector<Sym2> metric(bg.num_vertices(), m);
+  auto ff = make_ffbamg_remesher();
+  const TriangleMesh out = ff->remesh(Domain::rectangle(0, 1, 0, 1), bg, metric);
+  const double predicted = 4 / std::sqrt(3.0) * std::sqrt(m.det());
+  MESSAGE("ffbamg: " << out.num_triangles() << " triangles, predicted " << predicted);
+  CHECK(out.num_triangles() > 0.7 * predicted);
+  CHECK(out.num_triangles() < 1.4 * predicted);
+  double conc = 0;
+  CHECK(mean_long_edge_angle(out, &conc) * 180 / std::numbers::pi == doctest::Approx(120).epsilon(0.03));
+  // non-conforming background (bounding-box grid of an L-shape): gmsh provides one first
+  const TriangleMesh grid = structured_rectangle(-1, 1, -1, 1, 8, 8);
+  std::vector<Sym2> iso(grid.num_vertices(), Sym2::identity(400));
+  const TriangleMesh l = ff->remesh(Domain::l_shape(), grid, iso);
+  double area = 0;
+  for (std::size_t t = 0; t < l.num_triangles(); ++t) area += l.area(t);
+  CHECK(area == doctest::Approx(3).epsilon(1e-9));
+}
