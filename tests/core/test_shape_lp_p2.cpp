@@ -346,7 +346,7 @@ TEST_CASE("shape_lp_p2: unconstrained inclusion with contact and maximal area") 
     REQUIRE(eigen(h).l2 > floor);
     const double brute = brute_min_det(pi, floor, mu, h);
     CHECK(h.det() <= brute * (1 + 1e-8));  // nothing admissible has a larger area
-    CHECK(brute <= h.det() * (1 + 1e-6));  // and the search does find it
+    CHECK(brute <= h.det() * (1 + 1e-5));  // and the search finds it (its own convergence: 1e-5)
   }
 }
 
