@@ -47,6 +47,7 @@ struct Settings {
   int iterations = 3;
   double hmin = 1e-6, hmax = 0;
   std::string out = "adapt_out";
+  std::string output_mesh;
   bool recover = false;
   double tolerance = 0.03;
   int retries = 6;
@@ -209,6 +210,12 @@ int run(const Settings& s, std::ostream& log) {
   else if (s.remesher == "ffbamg") remesher = make_ffbamg_remesher(ro);
   else throw BadInput(fmt::format("unknown --remesher '{}' (gmsh or ffbamg)", s.remesher));
 
+  if (!s.output_mesh.empty()) {
+    const std::string ext = fs::path(s.output_mesh).extension().string();
+    if (ext != ".msh" && ext != ".vtu") throw BadInput(fmt::format("--output-mesh '{}': use a .msh or .vtu name", s.output_mesh));
+    const fs::path parent = fs::absolute(s.output_mesh).parent_path();
+    if (!fs::is_directory(parent)) throw BadInput(fmt::format("--output-mesh '{}': folder '{}' does not exist", s.output_mesh, parent.string()));
+  }
   const fs::path out = s.out;
   if (fs::exists(out) && !fs::is_directory(out)) throw BadInput(fmt::format("--out '{}' exists and is not a folder", s.out));
   std::error_code ec;
@@ -272,6 +279,10 @@ int run(const Settings& s, std::ostream& log) {
   std::map<std::string, std::vector<double>> fields;
   if (!last.field.empty()) fields[problem.input_mesh ? s.field_name : "field"] = last.field;
   write_msh(out / "final.msh", last.mesh, fields);
+  if (!s.output_mesh.empty()) {
+    if (s.output_mesh.ends_with(".msh")) write_msh(s.output_mesh, last.mesh, fields);
+    else write_vtu(s.output_mesh, last.mesh, point_arrays(last, order), cell_arrays(last));
+  }
   const double msh_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   std::vector<double> colour;
   PictureOptions po;
@@ -338,6 +349,7 @@ int run_adapt_command(int argc, char** argv) {
   app.add_option("--hmin", s.hmin, "smallest edge length")->capture_default_str();
   app.add_option("--hmax", s.hmax, "largest edge length (default: the domain's size)");
   app.add_option("--out,-o", s.out, "output folder")->capture_default_str();
+  app.add_option("--output-mesh", s.output_mesh, "also write the adapted mesh (and field) to this .msh or .vtu file");
   app.add_flag("--recover", s.recover, "recover derivatives from the interpolant even when the function is known");
   app.add_option("--tolerance", s.tolerance, "relative tolerance on the final triangle count")->capture_default_str();
   app.add_option("--retries", s.retries, "extra remeshings of the last pass to meet the count")->capture_default_str();

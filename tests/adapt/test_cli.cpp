@@ -185,10 +185,14 @@ TEST_CASE("adapt --mesh FILE --field NAME adapts a user's mesh (msh and vtu in)"
   // the same from the .vtu the first run wrote (field "field" there)
   const fs::path d2 = tmp_root / "user_out2";
   fs::remove_all(d2);
-  const Run r2 = run("adapt --mesh " + (d / "iter_001.vtu").string() + " --field field --norm L2 --target 500 -q --out " + d2.string());
+  const Run r2 = run("adapt --mesh " + (d / "iter_001.vtu").string() + " --field field --norm L2 --target 500 -q --out " +
+                     d2.string() + " --output-mesh " + (tmp_root / "adapted.vtu").string());
   INFO(r2.out << r2.err);
   CHECK(r2.status == 0);
   CHECK(fs::exists(d2 / "final.msh"));
+  const MeshData adapted = read_mesh(tmp_root / "adapted.vtu");
+  CHECK(std::fabs(static_cast<double>(adapted.mesh.num_triangles()) / 500 - 1) <= 0.03);
+  CHECK(adapted.point_fields.count("field") == 1);
   // a missing field is named
   const Run r3 = run("adapt --mesh " + (tmp_root / "user.msh").string() + " --field nope --out " + d2.string());
   CHECK(r3.status != 0);
