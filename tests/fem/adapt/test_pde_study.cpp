@@ -63,7 +63,7 @@ TEST_CASE("a small study: adapted meshes beat uniform ones, outputs written") {
   o.norm = Norm::W1p;
   o.degree = 1;
   o.alpha = 10;
-  o.targets = {400, 800};
+  o.targets = {800, 1600};
   o.iterations = 1;
   o.tolerance = 0.1;
   const StudyResult r = run_study(o);
@@ -72,8 +72,8 @@ TEST_CASE("a small study: adapted meshes beat uniform ones, outputs written") {
     CHECK(r.rows[i].mesh == "adapted");
     CHECK(r.rows[i + 1].mesh == "uniform");
     CHECK(std::fabs(static_cast<double>(r.rows[i].triangles) / r.rows[i].target - 1) < 0.25);
-    CHECK(r.rows[i].h1 * 2 < r.rows[i + 1].h1);  // layer: adaptation pays already at 400 triangles
-    CHECK(r.rows[i].l2 * 2 < r.rows[i + 1].l2);
+    CHECK(r.rows[i].h1 * 2 < r.rows[i + 1].h1);  // layer: adaptation pays already at 800 triangles
+    CHECK(r.rows[i].l2 * 4 < r.rows[i + 1].l2);
   }
   CHECK(r.optimal_h1 == -0.5);
   CHECK(r.adapted_h1.points == 2);
