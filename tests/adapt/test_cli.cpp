@@ -18,6 +18,7 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "anisometric/adapt/mesh_io.hpp"
 #include "anisometric/adapt/test_case.hpp"
@@ -28,7 +29,8 @@ using namespace anisometric;
 #ifdef ANISOMETRIC_EXE
 namespace {
 
-const fs::path tmp_root = ANISOMETRIC_TEST_TMP;
+// One folder per process: CTest runs the test cases of this file in parallel processes.
+const fs::path tmp_root = fs::path(ANISOMETRIC_TEST_TMP) / ("cli-" + std::to_string(::getpid()));
 
 struct Run {
   int status = 0;
