@@ -1,6 +1,10 @@
 // Throughput of the metric generators on 10^6 random derivative tuples (one core).
 // Usage: bench_metric [count]   (build with CMAKE_BUILD_TYPE=Release)
-#include <chrono>
+// Times are this thread's CPU time (best of 3), so a loaded machine does not skew them much.
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
@@ -22,9 +26,11 @@ double time_per_call(std::size_t n, F&& f) {
   // best of 3 runs
   double best = 1e300;
   for (int rep = 0; rep < 3; ++rep) {
-    const auto t0 = std::chrono::steady_clock::now();
+    timespec t0{}, t1{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
     f();
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
+    const double s = static_cast<double>(t1.tv_sec - t0.tv_sec) + 1e-9 * static_cast<double>(t1.tv_nsec - t0.tv_nsec);
     best = std::min(best, s);
   }
   return n / best / 1e6;  // million per second
