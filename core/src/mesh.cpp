@@ -70,6 +70,20 @@ EdgeTable build_edges(const TriangleMesh& mesh) {
   return table;
 }
 
+VertexEdges vertex_edges(const EdgeTable& edges, std::size_t num_vertices) {
+  VertexEdges g;
+  g.start.assign(num_vertices + 1, 0);
+  for (const auto& e : edges.edges) ++g.start[e[0] + 1], ++g.start[e[1] + 1];
+  for (std::size_t v = 0; v < num_vertices; ++v) g.start[v + 1] += g.start[v];
+  g.items.resize(g.start[num_vertices]);
+  std::vector<int> fill(g.start.begin(), g.start.end() - 1);
+  for (std::size_t e = 0; e < edges.edges.size(); ++e) {
+    g.items[fill[edges.edges[e][0]]++] = static_cast<int>(e);
+    g.items[fill[edges.edges[e][1]]++] = static_cast<int>(e);
+  }
+  return g;
+}
+
 TriangleMesh structured_rectangle(double x0, double x1, double y0, double y1, int nx, int ny) {
   if (nx < 1 || ny < 1 || !(x1 > x0) || !(y1 > y0)) throw std::invalid_argument("structured_rectangle: empty or inverted rectangle");
   TriangleMesh mesh;

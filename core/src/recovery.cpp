@@ -79,22 +79,6 @@ std::vector<std::uint8_t> boundary_vertices(const TriangleMesh& mesh, const Csr&
   return b;
 }
 
-Csr vertex_edges(const EdgeTable& edges, std::size_t nv) {
-  Csr g;
-  g.start.assign(nv + 1, 0);
-  for (const auto& e : edges.edges) {
-    ++g.start[e[0] + 1];
-    ++g.start[e[1] + 1];
-  }
-  for (std::size_t v = 0; v < nv; ++v) g.start[v + 1] += g.start[v];
-  g.items.resize(g.start[nv]);
-  std::vector<int> fill(g.start.begin(), g.start.end() - 1);
-  for (std::size_t e = 0; e < edges.edges.size(); ++e) {
-    g.items[fill[edges.edges[e][0]]++] = static_cast<int>(e);
-    g.items[fill[edges.edges[e][1]]++] = static_cast<int>(e);
-  }
-  return g;
-}
 
 // ---- one local fit ------------------------------------------------------------------------
 constexpr int kMaxRows = 256;
@@ -212,7 +196,7 @@ struct Data {
   const TriangleMesh& mesh;
   std::span<const double> vertex_values;
   const EdgeTable* edges = nullptr;  // P2 only
-  const Csr* vedges = nullptr;       // vertex -> edges (P2 only)
+  const VertexEdges* vedges = nullptr;  // vertex -> edges (P2 only)
   std::span<const double> edge_values;
 };
 
@@ -408,7 +392,7 @@ DerivativeField recover_derivatives_p2(const TriangleMesh& mesh, const EdgeTable
     if (e[0] < 0 || e[1] < 0 || static_cast<std::size_t>(e[0]) >= mesh.num_vertices() ||
         static_cast<std::size_t>(e[1]) >= mesh.num_vertices())
       throw std::invalid_argument("recover_derivatives_p2: the edge table does not belong to this mesh");
-  const Csr vedges = vertex_edges(edges, mesh.num_vertices());
+  const VertexEdges vedges = vertex_edges(edges, mesh.num_vertices());
   const Data data{mesh, vertex_values, &edges, &vedges, edge_values};
   return recover(data, order, options, report);
 }

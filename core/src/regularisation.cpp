@@ -14,25 +14,6 @@ namespace anisometric {
 
 namespace {
 
-// Vertex -> incident edges, compressed.
-struct Adjacency {
-  std::vector<int> start, edge;
-};
-
-Adjacency build_adjacency(std::size_t nv, const EdgeTable& edges) {
-  Adjacency adj;
-  adj.start.assign(nv + 1, 0);
-  for (const auto& e : edges.edges) ++adj.start[e[0] + 1], ++adj.start[e[1] + 1];
-  for (std::size_t v = 0; v < nv; ++v) adj.start[v + 1] += adj.start[v];
-  adj.edge.resize(adj.start[nv]);
-  std::vector<int> fill(adj.start.begin(), adj.start.end() - 1);
-  for (std::size_t e = 0; e < edges.edges.size(); ++e) {
-    adj.edge[fill[edges.edges[e][0]]++] = static_cast<int>(e);
-    adj.edge[fill[edges.edges[e][1]]++] = static_cast<int>(e);
-  }
-  return adj;
-}
-
 void check_input(const TriangleMesh& mesh, const std::vector<Sym2>& metric, double strength, const char* what) {
   if (metric.size() != mesh.num_vertices())
     throw std::invalid_argument(fmt::format("{}: metric has {} entries, mesh {} vertices", what, metric.size(),
@@ -54,7 +35,7 @@ template <class Constraint>
 RegularisationReport propagate(const TriangleMesh& mesh, const EdgeTable& edges, std::vector<Sym2>& metric,
                                int max_sweeps, Constraint constraint) {
   const std::size_t nv = mesh.num_vertices();
-  const Adjacency adj = build_adjacency(nv, edges);
+  const VertexEdges adj = vertex_edges(edges, nv);
   RegularisationReport report;
   std::vector<std::uint8_t> queued(nv, 1);
   std::deque<int> work;
@@ -69,8 +50,8 @@ RegularisationReport propagate(const TriangleMesh& mesh, const EdgeTable& edges,
     const int i = work.front();
     work.pop_front();
     queued[i] = 0;
-    for (int k = adj.start[i]; k < adj.start[i + 1]; ++k) {
-      const auto& e = edges.edges[adj.edge[k]];
+    for (int edge : adj.row(i)) {
+      const auto& e = edges.edges[edge];
       const int j = e[0] == i ? e[1] : e[0];
       const Sym2 bound = constraint(metric[i], diff(mesh.vertices[i], mesh.vertices[j]));
       // Is metric[j] >= bound already (to rounding)? lambda_min(H_j^-1/2 bound H_j^-1/2) <= 1

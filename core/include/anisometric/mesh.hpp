@@ -3,6 +3,7 @@
 // P2 data lives on the vertices plus one node per edge (see edges()).
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "anisometric/sym2.hpp"
@@ -35,6 +36,15 @@ struct EdgeTable {
   std::vector<std::uint8_t> vertex_on_boundary;       // per vertex
 };
 EdgeTable build_edges(const TriangleMesh& mesh);
+
+// Vertex -> incident edges (indices into EdgeTable::edges), in compressed rows.
+struct VertexEdges {
+  std::vector<int> start, items;  // edges of v: items[start[v] .. start[v+1])
+  std::span<const int> row(int v) const {
+    return {items.data() + start[v], static_cast<std::size_t>(start[v + 1] - start[v])};
+  }
+};
+VertexEdges vertex_edges(const EdgeTable& edges, std::size_t num_vertices);
 
 // Uniform structured mesh of [x0,x1]x[y0,y1] with nx*ny squares cut into two triangles each.
 TriangleMesh structured_rectangle(double x0, double x1, double y0, double y1, int nx, int ny);
