@@ -11,10 +11,14 @@ void usage(std::FILE* out) {
                "anisometric %s: optimal anisotropic metrics and triangle meshes (J.-M. Mirebeau's thesis)\n"
                "usage: anisometric <command> [options]   (anisometric <command> --help for details)\n"
                "commands:\n"
-               "  metric   compute the optimal metric of a function on a mesh\n"
+               "  metric   the shape matrix of the optimal metric at one point, from its derivatives (JSON)\n"
                "  adapt    adapt a mesh to a function, a test case, or a user's mesh and nodal field\n"
-               "  study    convergence studies over several triangle counts\n"
-               "  --help, --version\n",
+               "  study    convergence studies of PDE solutions over several triangle counts\n"
+               "  --help, --version\n"
+               "examples:\n"
+               "  anisometric metric --norm L2 --degree 2 --derivatives 6,0,-6,0\n"
+               "  anisometric adapt --case reference --norm H1 --degree 2 --target 2000 --out out\n"
+               "  anisometric study --case interior_layer --norm H1 --degree 1 --targets 1000,4000,16000\n",
                ANISOMETRIC_VERSION);
 }
 }  // namespace
@@ -34,22 +38,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (cmd == "adapt") return anisometric::cli::run_adapt_command(argc - 1, argv + 1);
-#ifdef ANISOMETRIC_HAVE_METRIC_COMMAND
   if (cmd == "metric") return anisometric::cli::run_metric_command(argc - 1, argv + 1);
-#else
-  if (cmd == "metric") {
-    std::fprintf(stderr, "anisometric: metric: not built\n");
-    return 2;
-  }
-#endif
-#ifdef ANISOMETRIC_HAVE_STUDY_COMMAND
   if (cmd == "study") return anisometric::cli::run_study_command(argc - 1, argv + 1);
-#else
-  if (cmd == "study") {
-    std::fprintf(stderr, "anisometric: study: not built\n");
-    return 2;
-  }
-#endif
   std::fprintf(stderr, "anisometric: unknown command '%s'\n", cmd.c_str());
   usage(stderr);
   return 2;
