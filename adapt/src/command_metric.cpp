@@ -63,7 +63,8 @@ int run_metric_command(int argc, char** argv) {
                  "(m = degree + 1: 3 values for P1, 4 for P2)")
       ->required();
   app.add_option("--alpha", alpha,
-                 "anisotropy limit, cond(h) <= alpha^2 (0 = none): W1p uses M^(alpha) (eq. defMAlpha);\n"
+                 "anisotropy limit, cond(h) <= alpha^2 (0 = none beyond the safety net cond <= 1e12 that\n"
+                 "L2-P2 needs for cubics with a double root): W1p uses M^(alpha) (eq. defMAlpha);\n"
                  "Lp uses the diameter-constrained matrix with floor lambda_max/alpha^2 (P1) or\n"
                  "mu_pi/alpha^2 (P2), then the same cap")
       ->capture_default_str();

@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include "anisometric/adapt/mesh_io.hpp"
+#include "cli_runner.hpp"
 #include "anisometric/adapt/test_case.hpp"
 
 namespace fs = std::filesystem;
@@ -29,32 +30,10 @@ using namespace anisometric;
 #ifdef ANISOMETRIC_EXE
 namespace {
 
-// One folder per process: CTest runs the test cases of this file in parallel processes.
-const fs::path tmp_root = fs::path(ANISOMETRIC_TEST_TMP) / ("cli-" + std::to_string(::getpid()));
-
-struct Run {
-  int status = 0;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Run run(const std::string& args) {
-  fs::create_directories(tmp_root);
-  const fs::path o = tmp_root / "stdout.txt", e = tmp_root / "stderr.txt";
-  const std::string cmd = std::string(ANISOMETRIC_EXE) + " " + args + " > " + o.string() + " 2> " + e.string();
-  const int raw = std::system(cmd.c_str());
-  Run r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = slurp(o);
-  r.err = slurp(e);
-  return r;
-}
+const fs::path tmp_root = anisometric::test::process_tmp("cli");
+using anisometric::test::Run;
+using anisometric::test::slurp;
+Run run(const std::string& args) { return anisometric::test::run_anisometric(args, tmp_root); }
 
 std::map<std::string, std::string> snapshot(const fs::path& dir) {
   std::map<std::string, std::string> m;

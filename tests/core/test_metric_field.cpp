@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 
 #include "anisometric/metric_field.hpp"
@@ -149,4 +150,25 @@ TEST_CASE("bad input is refused with an exception, not a NaN") {
   opt.spec.p = 2;
   opt.spec.alpha = 0.5;
   CHECK_THROWS_AS(build_metric_field(mesh, constant_field(mesh, {1, 0, 1}), opt), std::invalid_argument);
+}
+
+TEST_CASE("shape_matrix with alpha: cond <= alpha^2 for all four generators, degenerate input included") {
+  std::mt19937 rng(99);
+  std::normal_distribution<double> normal;
+  for (int degree : {1, 2})
+    for (Norm norm : {Norm::Lp, Norm::W1p})
+      for (double alpha : {1.0, 10.0, 100.0}) {
+        const MetricSpec spec{norm, 2, degree, alpha};
+        for (int i = 0; i < 300; ++i) {
+          std::vector<double> v(degree + 2);
+          for (double& x : v) x = normal(rng);
+          if (i % 10 == 0) std::fill(v.begin() + 1, v.end(), 0.0);  // x^m: rank one / disc = 0
+          if (i % 10 == 1 && degree == 2) v = {0, 2, 0, 0};          // x^2 y
+          const Eigen2 e = eigen(shape_matrix(spec, v));
+          CAPTURE(norm_name(norm, 2));
+          CAPTURE(degree);
+          CHECK(e.l2 > 0);
+          CHECK(e.l1 / e.l2 <= alpha * alpha * (1 + 1e-9));
+        }
+      }
 }

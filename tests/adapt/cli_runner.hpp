@@ -1,0 +1,43 @@
+#pragma once
+// Runs the `anisometric` executable from tests: exit status, stdout and stderr.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace anisometric::test {
+
+struct Run {
+  int status = 0;
+  std::string out, err;
+};
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// One folder per process: CTest runs the test cases in parallel processes.
+inline std::filesystem::path process_tmp(const std::string& prefix) {
+  return std::filesystem::path(ANISOMETRIC_TEST_TMP) / (prefix + "-" + std::to_string(::getpid()));
+}
+
+inline Run run_anisometric(const std::string& args, const std::filesystem::path& tmp) {
+  std::filesystem::create_directories(tmp);
+  const std::filesystem::path o = tmp / "stdout.txt", e = tmp / "stderr.txt";
+  const std::string cmd = std::string(ANISOMETRIC_EXE) + " " + args + " > " + o.string() + " 2> " + e.string();
+  const int raw = std::system(cmd.c_str());
+  Run r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = slurp(o);
+  r.err = slurp(e);
+  return r;
+}
+
+}  // namespace anisometric::test
