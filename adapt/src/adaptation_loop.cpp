@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "anisometric/recovery.hpp"
+#include "anisometric/regularisation.hpp"
 
 namespace anisometric {
 
@@ -194,6 +195,11 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
   if (options.iterations < 1) throw std::invalid_argument("iterations must be >= 1");
   if (!(options.metric.target_triangles >= 2)) throw std::invalid_argument("target must be at least 2 triangles");
   if (!(options.target_tolerance > 0)) throw std::invalid_argument("target tolerance must be positive");
+  if (!(options.grading >= 0) || !std::isfinite(options.grading))
+    throw std::invalid_argument(fmt::format("grading must be >= 0 (0 = off), got {}", options.grading));
+  if (!(options.lipschitz >= 0) || !std::isfinite(options.lipschitz))
+    throw std::invalid_argument(fmt::format("lipschitz must be >= 0 (0 = off), got {}", options.lipschitz));
+  const bool regularise = options.grading > 0 || options.lipschitz > 0;
   const bool from_field = problem.input_mesh.has_value();
   const int iterations = from_field ? 1 : options.iterations;
   const double target = options.metric.target_triangles;
@@ -245,9 +251,23 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
       auto t0 = Clock::now();
       mo.target_triangles = request;
       // the metric on `current` was already built at the end of the previous pass
-      const MetricFieldResult field = attempt == 0 && cached ? std::move(*cached) : build_metric_field(current, data.derivatives, mo);
+      MetricFieldResult field = attempt == 0 && cached ? std::move(*cached) : build_metric_field(current, data.derivatives, mo);
       cached.reset();
       pass.seconds.metric += since(t0);
+      if (regularise) {
+        // graded / quasi-acute (thesis Part III) on the background, then back to the request,
+        // so the count correction below keeps working on the regularised field
+        t0 = Clock::now();
+        RegularisationOptions ro;
+        ro.grading = options.grading;
+        ro.lipschitz = options.lipschitz;
+        ro.target_triangles = mo.target_triangles;
+        ro.hmin = mo.hmin;
+        ro.hmax = mo.hmax;
+        regularise_metric(current, field.metric, ro);
+        field.predicted_triangles = predicted_triangle_count(current, field.metric);
+        pass.seconds.regularise += since(t0);
+      }
       t0 = Clock::now();
       mesh = remesher.remesh(problem.domain, current, field.metric);
       pass.seconds.remesh += since(t0);

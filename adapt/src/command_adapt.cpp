@@ -64,7 +64,14 @@ struct Settings {
   std::string colour_by = "auto";
   std::string remesher = "gmsh";
   int quadrature_subdivisions = 0;
+  double grading = std::numeric_limits<double>::quiet_NaN();    // NaN: the default for the metric
+  double lipschitz = std::numeric_limits<double>::quiet_NaN();
 };
+
+// Defaults of the metric regularisation (issue 7), chosen from the measurements in
+// examples/regularisation_study.md.
+double default_grading(const MetricSpec&) { return 0; }
+double default_lipschitz(const MetricSpec&) { return 0; }
 
 std::vector<DataArray> point_arrays(const PassResult& p, int order) {
   std::vector<DataArray> a;
@@ -98,9 +105,9 @@ std::string format_pass(const PassResult& p, double target, bool has_exact) {
     s += fmt::format("\n  errors  L2-P1 {:.4g}  H1-P1 {:.4g}  L2-P2 {:.4g}  H1-P2 {:.4g}", p.errors.L2_P1, p.errors.H1_P1,
                      p.errors.L2_P2, p.errors.H1_P2);
   s += fmt::format("\n  quality S {:.3f}  rho {:.3f}  sigma {:.3f}", p.quality.S, p.quality.rho, p.quality.sigma);
-  s += fmt::format("\n  time    {:.2f} s: derivatives {:.3f}, metric {:.3f}, remesh {:.3f}, errors {:.3f}, output {:.3f}",
-                   p.seconds.total(), p.seconds.derivatives, p.seconds.metric, p.seconds.remesh, p.seconds.errors,
-                   p.seconds.output);
+  s += fmt::format("\n  time    {:.2f} s: derivatives {:.3f}, metric {:.3f}, regularise {:.3f}, remesh {:.3f}, errors {:.3f}, output {:.3f}",
+                   p.seconds.total(), p.seconds.derivatives, p.seconds.metric, p.seconds.regularise, p.seconds.remesh,
+                   p.seconds.errors, p.seconds.output);
   return s;
 }
 
@@ -188,6 +195,10 @@ int run(const Settings& s, std::ostream& log) {
   const bool optimize = s.optimize == "on" || (s.optimize == "auto" && s.target <= 10000);
   options.optimize_edges = optimize && !s.no_swaps;
   options.relocate_vertices = optimize && !s.no_moves;
+  for (auto [name, v] : {std::pair{"--grading", s.grading}, std::pair{"--lipschitz", s.lipschitz}})
+    if (!std::isnan(v) && !(v >= 0 && std::isfinite(v))) throw BadInput(fmt::format("{} must be >= 0 (0 = off), got {}", name, v));
+  options.grading = std::isnan(s.grading) ? default_grading(options.metric.spec) : s.grading;
+  options.lipschitz = std::isnan(s.lipschitz) ? default_lipschitz(options.metric.spec) : s.lipschitz;
   if (s.quadrature_subdivisions > 0) options.quadrature.subdivisions = s.quadrature_subdivisions;
   // small triangles: a lighter composite rule is exact enough (core interpolation_error.cpp:
   // s = 2 -> 4 changes the errors by < 1e-5 relative once the layer is resolved)
@@ -230,6 +241,9 @@ int run(const Settings& s, std::ostream& log) {
   info.alpha = s.alpha;
   info.hmin = options.metric.hmin;
   info.hmax = options.metric.hmax;
+  info.grading = options.grading;
+  info.lipschitz = options.lipschitz;
+  info.optimize = options.optimize_edges || options.relocate_vertices ? "on" : "off";
   info.function = function_label;
   info.domain = problem.domain.describe();
   info.derivatives = problem.input_mesh || problem.solve || s.recover ? "recovered" : "exact";
@@ -241,7 +255,10 @@ int run(const Settings& s, std::ostream& log) {
                        info.domain, info.norm == "Lp" || info.norm == "W1p" ? fmt::format("{} p={}", info.norm, info.p) : info.norm,
                        s.degree, s.alpha > 0 ? fmt::format(" alpha={}", s.alpha) : "", s.target,
                        problem.input_mesh ? 1 : s.iterations);
-    log << fmt::format("  derivatives {}, remesher {}{}\n", info.derivatives, remesher->name(),
+    log << fmt::format("  derivatives {}, remesher {}, regularisation {}{}\n", info.derivatives, remesher->name(),
+                       options.grading > 0 || options.lipschitz > 0
+                           ? fmt::format("grading {} lipschitz {}", options.grading, options.lipschitz)
+                           : std::string("off"),
                        gmsh_fix::compiled_in() ? (info.gmsh_fix ? " (rotated-metric fix for gmsh < 4.9 active)"
                                                                 : " (WARNING: gmsh < 4.9 fix NOT active: link with -rdynamic)")
                                                : "");
@@ -365,6 +382,12 @@ int run_adapt_command(int argc, char** argv) {
                  "triangles), on, off")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "on", "off"}));
+  app.add_option("--grading", s.grading,
+                 "grade the metric before remeshing (thesis Part III, eq. eqLipMult: d(H(z),H(z')) <= G d_H(z,z')), "
+                 "then rescale to the count; 0: off (default: see examples/regularisation_study.md)");
+  app.add_option("--lipschitz", s.lipschitz,
+                 "quasi-acute size bound before remeshing (eq. eqLipAdd: |H^-1/2(z) - H^-1/2(z')| <= L |z - z'|), "
+                 "then rescale to the count; 0: off (default: see examples/regularisation_study.md)");
   app.add_flag("--no-swaps", s.no_swaps, "no error-driven edge swaps after remeshing (exact function only)");
   app.add_flag("--no-moves", s.no_moves, "no error-driven vertex relocation after remeshing (exact function only)");
   app.add_flag("--no-errors", s.no_errors, "skip the interpolation errors");

@@ -25,6 +25,9 @@ std::string summary_json(const RunInfo& info, const std::vector<PassResult>& pas
   j["alpha"] = info.alpha;
   j["hmin"] = info.hmin;
   j["hmax"] = info.hmax;
+  j["grading"] = info.grading;
+  j["lipschitz"] = info.lipschitz;
+  if (!info.optimize.empty()) j["optimize"] = info.optimize;
   j["function"] = info.function;
   j["domain"] = info.domain;
   j["derivatives"] = info.derivatives;
@@ -46,7 +49,8 @@ std::string summary_json(const RunInfo& info, const std::vector<PassResult>& pas
     else
       q["errors"] = nullptr;
     q["quality"] = {{"S", number(p.quality.S)}, {"rho", number(p.quality.rho)}, {"sigma", number(p.quality.sigma)}};
-    q["seconds"] = {{"derivatives", p.seconds.derivatives}, {"metric", p.seconds.metric}, {"remesh", p.seconds.remesh},
+    q["seconds"] = {{"derivatives", p.seconds.derivatives}, {"metric", p.seconds.metric},
+                    {"regularise", p.seconds.regularise}, {"remesh", p.seconds.remesh},
                     {"errors", p.seconds.errors}, {"output", p.seconds.output}};
     q["edge_swaps"] = p.edge_swaps;
     q["vertex_moves"] = p.vertex_moves;

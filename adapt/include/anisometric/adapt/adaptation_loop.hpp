@@ -41,6 +41,13 @@ struct AdaptOptions {
   bool optimize_edges = true;
   bool relocate_vertices = true;     // and error-driven vertex moves (interior vertices)
   bool compute_errors = true;        // the four interpolation errors (needs the exact function)
+  // Metrics that meshers can realise (thesis Part III, issue 7): before each remeshing the
+  // metric on the background is graded (eq. eqLipMult, strength `grading`) and/or its size
+  // tensor H^(-1/2) made Lipschitz (quasi-acute bound, eq. eqLipAdd, constant `lipschitz`),
+  // then rescaled to the pass' request (core regularise_metric). 0 = off. The measures of a
+  // pass (S, rho, sigma) stay relative to the unregularised (error-optimal) metric.
+  double grading = 0;
+  double lipschitz = 0;
   QuadratureOptions quadrature;      // for the errors
 };
 
@@ -56,8 +63,8 @@ struct AdaptProblem {
 };
 
 struct StageSeconds {
-  double derivatives = 0, metric = 0, remesh = 0, errors = 0, output = 0;
-  double total() const { return derivatives + metric + remesh + errors + output; }
+  double derivatives = 0, metric = 0, regularise = 0, remesh = 0, errors = 0, output = 0;
+  double total() const { return derivatives + metric + regularise + remesh + errors + output; }
 };
 
 // One pass: the mesh it produced and everything measured on it.

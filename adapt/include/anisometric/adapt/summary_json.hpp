@@ -15,6 +15,8 @@ struct RunInfo {
   int degree = 1;
   double target = 2000;
   double alpha = 0, hmin = 0, hmax = 0;
+  double grading = 0, lipschitz = 0;  // metric regularisation (issue 7; 0 = off)
+  std::string optimize;               // error-driven post-processing: on / off
   std::string function, domain, derivatives, remesher;
   bool gmsh_fix = false;
   bool converged = false;

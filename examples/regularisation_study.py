@@ -1,0 +1,145 @@
+#!/usr/bin/env python3
+"""Issue 7 study: what graded / quasi-acute regularisation of the metric (thesis Part III,
+`anisometric adapt --grading G --lipschitz L`) does to the meshes BAMG realises, on the
+thesis' reference function at ~2000 triangles, WITHOUT the error-driven optimiser
+(`--optimize off`): the metric alone.
+
+Each configuration is run at 5 nearby targets (1900..2100) and the median of each quantity
+is reported (the scatter of one configuration is +-2-4%, notes/reference-experiment.md).
+
+Usage:
+  examples/regularisation_study.py [--exe build/adapt/anisometric] [--out DIR] [--jobs 2]
+      [--part h1p1|all4|pde|all] [--remeshers gmsh,ffbamg] [--markdown FILE]
+Runs already present in --out (summary.json) are reused, so the study can be resumed.
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+TARGETS = [1900, 1950, 2000, 2050, 2100]
+REG = [("none", 0, 0), ("G0.5", 0.5, 0), ("G1", 1, 0), ("G2", 2, 0),
+       ("L0.25", 0, 0.25), ("L0.5", 0, 0.5), ("L1", 0, 1), ("G1+L0.5", 1, 0.5)]
+METRICS = {  # as in examples/reference_experiment.py
+    "H1-P1": ["--norm", "H1", "--degree", "1"],
+    "H1-P2": ["--norm", "H1", "--degree", "2", "--gradation", "0", "--smoothing", "0"],
+    "L2-P1": ["--norm", "L2", "--degree", "1", "--gradation", "0", "--smoothing", "0"],
+    "L2-P2": ["--norm", "L2", "--degree", "2", "--gradation", "0", "--smoothing", "0"],
+}
+OWN = {"H1-P1": ("H1_P1", 1.0), "H1-P2": ("H1_P2", 10.0), "L2-P1": ("L2_P1", 100.0), "L2-P2": ("L2_P2", 1e4)}
+THESIS = {"H1-P1": 1.35, "H1-P2": 1.17, "L2-P1": 0.759, "L2-P2": 3.17}
+
+
+def find_exe():
+    for b in ("build", "build-reg", "build-adapt", "build-release"):
+        p = os.path.join(ROOT, b, "adapt", "anisometric")
+        if os.path.exists(p):
+            return p
+    return "anisometric"
+
+
+def run(exe, out, args):
+    summary = os.path.join(out, "summary.json")
+    if not os.path.exists(summary):
+        cmd = [exe, "adapt", "--out", out, "--quiet", "--optimize", "off"] + args
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            return {"failed": r.stderr.strip()[-300:]}
+    with open(summary) as f:
+        j = json.load(f)
+    last = j["passes"][-1]
+    sec = sum(sum(p["seconds"].values()) for p in j["passes"])
+    reg = sum(p["seconds"].get("regularise", 0) for p in j["passes"])
+    return {"triangles": last["triangles"], "errors": last.get("errors"), "quality": last["quality"],
+            "seconds": sec, "regularise": reg}
+
+
+def configurations(part, remeshers):
+    """(label, metric, remesher, reg label, adapt options) of the runs in `part`."""
+    out = []
+    for rm in remeshers:
+        if part in ("h1p1", "all"):
+            for alpha in (10, 30, 100):
+                for rl, g, l in REG:
+                    out.append((f"reference H1-P1 alpha={alpha}", "H1-P1", rm, rl,
+                                ["--case", "reference", "--alpha", str(alpha)] + METRICS["H1-P1"] +
+                                ["--grading", str(g), "--lipschitz", str(l), "--remesher", rm]))
+        if part in ("all4", "all"):
+            for m in ("H1-P2", "L2-P1", "L2-P2"):
+                for rl, g, l in REG:
+                    if rl not in ("none", "G1", "L0.5", "G1+L0.5"):
+                        continue
+                    out.append((f"reference {m}", m, rm, rl, ["--case", "reference"] + METRICS[m] +
+                                ["--grading", str(g), "--lipschitz", str(l), "--remesher", rm]))
+        if part in ("pde", "all"):
+            for m in ("H1-P1", "L2-P1"):
+                for rl, g, l in REG:
+                    if rl not in ("none", "G1", "L0.5", "G1+L0.5"):
+                        continue
+                    out.append((f"interior_layer {m} alpha=10", m, rm, rl,
+                                ["--case", "interior_layer", "--alpha", "10"] + METRICS[m][:4] +
+                                ["--grading", str(g), "--lipschitz", str(l), "--remesher", rm]))
+    return out
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--exe", default=find_exe())
+    ap.add_argument("--out", default="regularisation_study_out")
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--part", default="all", choices=["h1p1", "all4", "pde", "all"])
+    ap.add_argument("--remeshers", default="gmsh,ffbamg")
+    ap.add_argument("--iterations", type=int, default=3)
+    ap.add_argument("--markdown", help="also write the table to this file")
+    a = ap.parse_args()
+
+    confs = configurations(a.part, a.remeshers.split(","))
+    jobs = []
+    for c in confs:
+        label, metric, rm, rl, opts = c
+        for t in TARGETS:
+            d = os.path.join(a.out, f"{label}_{rm}_{rl}_{t}".replace(" ", "_").replace("=", ""))
+            jobs.append((c, t, d, opts + ["--target", str(t), "--iterations", str(a.iterations)]))
+    with ThreadPoolExecutor(max_workers=a.jobs) as pool:
+        results = list(pool.map(lambda j: run(a.exe, j[2], j[3]), jobs))
+
+    rows = []
+    by_conf = {}
+    for (c, t, d, _), r in zip(jobs, results):
+        by_conf.setdefault(c[:4], []).append(r)
+    head = ("| case | remesher | regularisation | own error (median) | H1-P1 | 10 H1-P2 | 100 L2-P1 | 1e4 L2-P2 "
+            "| S | rho | sigma | triangles | reg. s / run s |")
+    rows.append(head)
+    rows.append("|" + "|".join(["---"] * (head.count("|") - 1)) + "|")
+    for key, rs in by_conf.items():
+        label, metric, rm, rl = key
+        ok = [r for r in rs if "failed" not in r]
+        if not ok:
+            rows.append(f"| {label} | {rm} | {rl} | failed: {rs[0]['failed']} |")
+            continue
+        med = lambda f: statistics.median(f(r) for r in ok)
+        cell = lambda k, s: f"{med(lambda r: s * r['errors'][k]):.3f}" if ok[0]["errors"] else "-"
+        own_key, own_scale = OWN[metric]
+        lo = min(own_scale * r["errors"][own_key] for r in ok) if ok[0]["errors"] else float("nan")
+        hi = max(own_scale * r["errors"][own_key] for r in ok) if ok[0]["errors"] else float("nan")
+        rows.append(f"| {label} | {rm} | {rl} | **{cell(own_key, own_scale)}** ({lo:.3f}-{hi:.3f}) | "
+                    f"{cell('H1_P1', 1)} | {cell('H1_P2', 10)} | {cell('L2_P1', 100)} | {cell('L2_P2', 1e4)} | "
+                    f"{med(lambda r: r['quality']['S']):.2f} | {med(lambda r: r['quality']['rho']):.2f} | "
+                    f"{med(lambda r: r['quality']['sigma']):.2f} | {int(med(lambda r: r['triangles']))} | "
+                    f"{med(lambda r: r['regularise']):.2f} / {med(lambda r: r['seconds']):.1f} |"
+                    + ("" if len(ok) == len(rs) else f" ({len(rs) - len(ok)} failed)"))
+    text = "\n".join(rows)
+    print(text)
+    if a.markdown:
+        with open(a.markdown, "w") as f:
+            f.write(text + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
