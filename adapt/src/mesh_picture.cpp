@@ -124,6 +124,8 @@ void write_mesh_png(const std::filesystem::path& path, const TriangleMesh& mesh,
     cairo_show_text(cr, hi.c_str());
     cairo_move_to(cr, bx + bw + 16, by + 14);
     cairo_show_text(cr, options.value_label.c_str());
+    cairo_move_to(cr, bx + bw + 16, by + 34);
+    cairo_show_text(cr, "(scale: 1st to 99th percentile)");
   }
   cairo_destroy(cr);
   cairo_surface_flush(surface);
