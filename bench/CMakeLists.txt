@@ -11,6 +11,8 @@ if(TARGET anisometric_adapt)
   foreach(src ${ANISOMETRIC_ADAPT_BENCHES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
+    # -rdynamic: the gmsh < 4.9 rotated-metric fix must interpose libgmsh's symbol
+    set_target_properties(${name} PROPERTIES ENABLE_EXPORTS ON)
     target_link_libraries(${name} PRIVATE anisometric_adapt anisometric_warnings)
   endforeach()
 endif()

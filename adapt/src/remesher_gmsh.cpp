@@ -4,6 +4,7 @@
 #include <gmsh.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <stdexcept>
 
@@ -156,6 +157,11 @@ class GmshBamgRemesher final : public Remesher {
 }  // namespace
 
 std::unique_ptr<Remesher> make_gmsh_bamg_remesher(const RemeshOptions& options) {
+  // Referencing the fix here links its object file (and so the interposed intersection) into
+  // every program that remeshes with gmsh, not only into those that ask whether it is active.
+  if (gmsh_fix::compiled_in() && !gmsh_fix::active())
+    std::fprintf(stderr, "anisometric: warning: gmsh < 4.9 and the rotated-metric fix is not active "
+                         "(link the program with -rdynamic / ENABLE_EXPORTS)\n");
   return std::make_unique<GmshBamgRemesher>(options);
 }
 
