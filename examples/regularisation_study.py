@@ -45,7 +45,7 @@ def find_exe():
 
 def run(exe, out, args):
     summary = os.path.join(out, "summary.json")
-    if not os.path.exists(summary):
+    if not os.path.exists(os.path.join(out, "final.png")):  # written last: the run completed
         cmd = [exe, "adapt", "--out", out, "--quiet", "--optimize", "off"] + args
         r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
@@ -59,26 +59,41 @@ def run(exe, out, args):
             "seconds": sec, "regularise": reg}
 
 
-def configurations(part, remeshers):
+def configurations(part, remeshers, alphas=(10, 30, 100), regs=None):
     """(label, metric, remesher, reg label, adapt options) of the runs in `part`."""
     out = []
+    REG_ = [r for r in REG if regs is None or r[0] in regs]
     for rm in remeshers:
         if part in ("h1p1", "all"):
-            for alpha in (10, 30, 100):
-                for rl, g, l in REG:
+            for alpha in alphas:
+                for rl, g, l in REG_:
                     out.append((f"reference H1-P1 alpha={alpha}", "H1-P1", rm, rl,
                                 ["--case", "reference", "--alpha", str(alpha)] + METRICS["H1-P1"] +
                                 ["--grading", str(g), "--lipschitz", str(l), "--remesher", rm]))
         if part in ("all4", "all"):
             for m in ("H1-P2", "L2-P1", "L2-P2"):
-                for rl, g, l in REG:
+                for rl, g, l in REG_:
                     if rl not in ("none", "G1", "L0.5", "G1+L0.5"):
                         continue
                     out.append((f"reference {m}", m, rm, rl, ["--case", "reference"] + METRICS[m] +
                                 ["--grading", str(g), "--lipschitz", str(l), "--remesher", rm]))
+        if part == "tune":  # the H1-P1 check: finer lipschitz values, alpha 30/50/100, BAMG gradation off
+            for alpha in (30, 50, 100):
+                for l in (0.35, 0.5, 0.75):
+                    for extra, el in (([], ""), (["--gradation", "0", "--smoothing", "0"], " grad0")):
+                        out.append((f"reference H1-P1 alpha={alpha}", "H1-P1", rm, f"L{l}{el}",
+                                    ["--case", "reference", "--alpha", str(alpha)] + METRICS["H1-P1"] +
+                                    ["--grading", "0", "--lipschitz", str(l), "--remesher", rm] + extra))
+        if part == "tune2":  # around the best of "tune": alpha 20/30, L 0.4-0.6, with grading, BAMG gradation off
+            g0 = ["--gradation", "0", "--smoothing", "0"]
+            for alpha, g, l in ((30, 0, 0.4), (30, 0, 0.6), (30, 1, 0.5), (30, 2, 0.5), (20, 0, 0.5), (20, 0, 0.75),
+                                (100, 0, 0.5), (100, 0, 0.75)):
+                out.append((f"reference H1-P1 alpha={alpha}", "H1-P1", rm, (f"G{g}+" if g else "") + f"L{l} grad0",
+                            ["--case", "reference", "--alpha", str(alpha)] + METRICS["H1-P1"] +
+                            ["--grading", str(g), "--lipschitz", str(l), "--remesher", rm] + g0))
         if part in ("pde", "all"):
             for m in ("H1-P1", "L2-P1"):
-                for rl, g, l in REG:
+                for rl, g, l in REG_:
                     if rl not in ("none", "G1", "L0.5", "G1+L0.5"):
                         continue
                     out.append((f"interior_layer {m} alpha=10", m, rm, rl,
@@ -92,13 +107,17 @@ def main():
     ap.add_argument("--exe", default=find_exe())
     ap.add_argument("--out", default="regularisation_study_out")
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--part", default="all", choices=["h1p1", "all4", "pde", "all"])
+    ap.add_argument("--part", default="all", choices=["h1p1", "all4", "pde", "tune", "tune2", "all"])
     ap.add_argument("--remeshers", default="gmsh,ffbamg")
     ap.add_argument("--iterations", type=int, default=3)
+    ap.add_argument("--alphas", default="10,30,100", help="alpha values of the H1-P1 part")
+    ap.add_argument("--regs", help="comma-separated regularisation labels to run (default: all of "
+                    + ", ".join(r[0] for r in REG) + ")")
     ap.add_argument("--markdown", help="also write the table to this file")
     a = ap.parse_args()
 
-    confs = configurations(a.part, a.remeshers.split(","))
+    confs = configurations(a.part, a.remeshers.split(","), [int(x) for x in a.alphas.split(",")],
+                           a.regs.split(",") if a.regs else None)
     jobs = []
     for c in confs:
         label, metric, rm, rl, opts = c

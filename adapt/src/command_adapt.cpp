@@ -69,9 +69,14 @@ struct Settings {
 };
 
 // Defaults of the metric regularisation (issue 7), chosen from the measurements in
-// examples/regularisation_study.md.
-double default_grading(const MetricSpec&) { return 0; }
-double default_lipschitz(const MetricSpec&) { return 0; }
+// examples/regularisation_study.md (median of 5 runs, --optimize off, gmsh BAMG): the
+// quasi-acute bound (lipschitz 0.5) for the very anisotropic W^{1,p} P1 metric (alpha >= 30
+// or none: H1-P1 alpha=100 1.79 -> 1.45, S 6.5 -> 4.8), where BAMG otherwise makes obtuse
+// slivers; it makes the other metrics worse (too isotropic), and at alpha = 10 too. Mild
+// grading (1) elsewhere: within the scatter or slightly better (H1-P2, L2-P1), and cheap.
+bool stretched_w1p_p1(const MetricSpec& s) { return s.norm == Norm::W1p && s.degree == 1 && (s.alpha == 0 || s.alpha >= 30); }
+double default_grading(const MetricSpec& s) { return stretched_w1p_p1(s) ? 0 : 1; }
+double default_lipschitz(const MetricSpec& s) { return stretched_w1p_p1(s) ? 0.5 : 0; }
 
 std::vector<DataArray> point_arrays(const PassResult& p, int order) {
   std::vector<DataArray> a;
@@ -384,10 +389,11 @@ int run_adapt_command(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "on", "off"}));
   app.add_option("--grading", s.grading,
                  "grade the metric before remeshing (thesis Part III, eq. eqLipMult: d(H(z),H(z')) <= G d_H(z,z')), "
-                 "then rescale to the count; 0: off (default: see examples/regularisation_study.md)");
+                 "then rescale to the count; 0: off (default: 1, or 0 where --lipschitz defaults on)");
   app.add_option("--lipschitz", s.lipschitz,
                  "quasi-acute size bound before remeshing (eq. eqLipAdd: |H^-1/2(z) - H^-1/2(z')| <= L |z - z'|), "
-                 "then rescale to the count; 0: off (default: see examples/regularisation_study.md)");
+                 "then rescale to the count; 0: off (default: 0.5 for --norm H1/W1p --degree 1 with alpha 0 or >= 30, "
+                 "else 0; measurements: examples/regularisation_study.md)");
   app.add_flag("--no-swaps", s.no_swaps, "no error-driven edge swaps after remeshing (exact function only)");
   app.add_flag("--no-moves", s.no_moves, "no error-driven vertex relocation after remeshing (exact function only)");
   app.add_flag("--no-errors", s.no_errors, "skip the interpolation errors");
