@@ -18,6 +18,7 @@ import os
 import statistics
 import subprocess
 import sys
+import time
 from concurrent.futures import ThreadPoolExecutor
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -46,8 +47,15 @@ def find_exe():
 def run(exe, out, args):
     summary = os.path.join(out, "summary.json")
     if not os.path.exists(os.path.join(out, "final.png")):  # written last: the run completed
-        cmd = [exe, "adapt", "--out", out, "--quiet", "--optimize", "off"] + args
-        r = subprocess.run(cmd, capture_output=True, text=True)
+        cmd = [exe, "adapt", "--out", out, "--quiet"] + ([] if "--optimize" in args else ["--optimize", "off"]) + args
+        for attempt in range(3):  # the executable may be relinked while a long study runs
+            try:
+                r = subprocess.run(cmd, capture_output=True, text=True)
+                break
+            except OSError:
+                time.sleep(2)
+        else:
+            return {"failed": "cannot start " + exe}
         if r.returncode != 0:
             return {"failed": r.stderr.strip()[-300:]}
     with open(summary) as f:
@@ -62,6 +70,10 @@ def run(exe, out, args):
 def configurations(part, remeshers, alphas=(10, 30, 100), regs=None):
     """(label, metric, remesher, reg label, adapt options) of the runs in `part`."""
     out = []
+    # gmsh's BAMG gradation and smoothing at gmsh's defaults, explicitly (the program turns them
+    # off by default when --lipschitz > 0; the rows labelled "grad0" measure that); ffbamg
+    # always runs with -ratio 0.
+    gmsh_defaults = {"gmsh": ["--gradation", "1.8", "--smoothing", "1"], "ffbamg": []}
     REG_ = [r for r in REG if regs is None or r[0] in regs]
     for rm in remeshers:
         if part in ("h1p1", "all"):
@@ -69,7 +81,7 @@ def configurations(part, remeshers, alphas=(10, 30, 100), regs=None):
                 for rl, g, l in REG_:
                     out.append((f"reference H1-P1 alpha={alpha}", "H1-P1", rm, rl,
                                 ["--case", "reference", "--alpha", str(alpha)] + METRICS["H1-P1"] +
-                                ["--grading", str(g), "--lipschitz", str(l), "--remesher", rm]))
+                                ["--grading", str(g), "--lipschitz", str(l), "--remesher", rm] + gmsh_defaults[rm]))
         if part in ("all4", "all"):
             for m in ("H1-P2", "L2-P1", "L2-P2"):
                 for rl, g, l in REG_:
@@ -80,7 +92,7 @@ def configurations(part, remeshers, alphas=(10, 30, 100), regs=None):
         if part == "tune":  # the H1-P1 check: finer lipschitz values, alpha 30/50/100, BAMG gradation off
             for alpha in (30, 50, 100):
                 for l in (0.35, 0.5, 0.75):
-                    for extra, el in (([], ""), (["--gradation", "0", "--smoothing", "0"], " grad0")):
+                    for extra, el in ((gmsh_defaults[rm], ""), (["--gradation", "0", "--smoothing", "0"], " grad0")):
                         out.append((f"reference H1-P1 alpha={alpha}", "H1-P1", rm, f"L{l}{el}",
                                     ["--case", "reference", "--alpha", str(alpha)] + METRICS["H1-P1"] +
                                     ["--grading", "0", "--lipschitz", str(l), "--remesher", rm] + extra))
@@ -91,6 +103,13 @@ def configurations(part, remeshers, alphas=(10, 30, 100), regs=None):
                 out.append((f"reference H1-P1 alpha={alpha}", "H1-P1", rm, (f"G{g}+" if g else "") + f"L{l} grad0",
                             ["--case", "reference", "--alpha", str(alpha)] + METRICS["H1-P1"] +
                             ["--grading", str(g), "--lipschitz", str(l), "--remesher", rm] + g0))
+        if part in ("defaults", "all"):  # the program's defaults against no regularisation, both with the optimiser
+            for m in METRICS:
+                base = ["--case", "reference"] + METRICS[m] + (["--alpha", "100"] if m == "H1-P1" else [])
+                for opt in ("off", "auto"):
+                    none = ["--grading", "0", "--lipschitz", "0"] + (gmsh_defaults[rm] if m == "H1-P1" else [])
+                    out.append((f"reference {m} optimize={opt}", m, rm, "none", base + none + ["--optimize", opt, "--remesher", rm]))
+                    out.append((f"reference {m} optimize={opt}", m, rm, "default", base + ["--optimize", opt, "--remesher", rm]))
         if part in ("pde", "all"):
             for m in ("H1-P1", "L2-P1"):
                 for rl, g, l in REG_:
@@ -98,7 +117,7 @@ def configurations(part, remeshers, alphas=(10, 30, 100), regs=None):
                         continue
                     out.append((f"interior_layer {m} alpha=10", m, rm, rl,
                                 ["--case", "interior_layer", "--alpha", "10"] + METRICS[m][:4] +
-                                ["--grading", str(g), "--lipschitz", str(l), "--remesher", rm]))
+                                ["--grading", str(g), "--lipschitz", str(l), "--remesher", rm] + gmsh_defaults[rm]))
     return out
 
 
@@ -107,7 +126,7 @@ def main():
     ap.add_argument("--exe", default=find_exe())
     ap.add_argument("--out", default="regularisation_study_out")
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--part", default="all", choices=["h1p1", "all4", "pde", "tune", "tune2", "all"])
+    ap.add_argument("--part", default="all", choices=["h1p1", "all4", "pde", "tune", "tune2", "defaults", "all"])
     ap.add_argument("--remeshers", default="gmsh,ffbamg")
     ap.add_argument("--iterations", type=int, default=3)
     ap.add_argument("--alphas", default="10,30,100", help="alpha values of the H1-P1 part")

@@ -220,6 +220,11 @@ int run(const Settings& s, std::ostream& log) {
   RemeshOptions ro;
   ro.gradation = s.gradation;
   ro.smoothing = s.smoothing;
+  // a Lipschitz-bounded metric is already graded: BAMG's own isotropic gradation and gmsh's
+  // smoothing then only spoil it (H1-P1 alpha=100, lipschitz 0.5: 1.45 -> 1.35, median of 5;
+  // ffbamg's default is already "-ratio 0"), so they are off unless asked for
+  if (options.lipschitz > 0 && s.gradation < 0) ro.gradation = 0;
+  if (options.lipschitz > 0 && s.smoothing < 0) ro.smoothing = 0;
   ro.verbosity = s.gmsh_verbosity;
   std::unique_ptr<Remesher> remesher;
   if (s.remesher == "gmsh") remesher = make_gmsh_bamg_remesher(ro);
@@ -375,8 +380,8 @@ int run_adapt_command(int argc, char** argv) {
   app.add_flag("--recover", s.recover, "recover derivatives from the interpolant even when the function is known");
   app.add_option("--tolerance", s.tolerance, "relative tolerance on the final triangle count")->capture_default_str();
   app.add_option("--retries", s.retries, "extra remeshings of the last pass to meet the count")->capture_default_str();
-  app.add_option("--gradation", s.gradation, "BAMG gradation (gmsh Mesh.SmoothRatio; < 1.1 disables; default 1.8)");
-  app.add_option("--smoothing", s.smoothing, "gmsh Mesh.Smoothing passes (default 1)");
+  app.add_option("--gradation", s.gradation, "BAMG gradation (gmsh Mesh.SmoothRatio; < 1.1 disables; default 1.8, 0 with --lipschitz)");
+  app.add_option("--smoothing", s.smoothing, "gmsh Mesh.Smoothing passes (default 1, 0 with --lipschitz)");
   app.add_option("--initial-resolution", s.initial_resolution, "squares per side of the first background grid (0: auto)");
   app.add_option("--background-refinement", s.background_refinement,
                  "exact derivatives: the next pass' background is the mesh split 4^R times (-1: auto, 1 below 50k, else 0)")
@@ -393,7 +398,8 @@ int run_adapt_command(int argc, char** argv) {
   app.add_option("--lipschitz", s.lipschitz,
                  "quasi-acute size bound before remeshing (eq. eqLipAdd: |H^-1/2(z) - H^-1/2(z')| <= L |z - z'|), "
                  "then rescale to the count; 0: off (default: 0.5 for --norm H1/W1p --degree 1 with alpha 0 or >= 30, "
-                 "else 0; measurements: examples/regularisation_study.md)");
+                 "else 0; measurements: examples/regularisation_study.md). When > 0, --gradation and --smoothing "
+                 "default to 0");
   app.add_flag("--no-swaps", s.no_swaps, "no error-driven edge swaps after remeshing (exact function only)");
   app.add_flag("--no-moves", s.no_moves, "no error-driven vertex relocation after remeshing (exact function only)");
   app.add_flag("--no-errors", s.no_errors, "skip the interpolation errors");
