@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -264,9 +266,13 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
         ro.target_triangles = mo.target_triangles;
         ro.hmin = mo.hmin;
         ro.hmax = mo.hmax;
-        regularise_metric(current, field.metric, ro);
+        ro.rounds = options.regularisation_rounds;
+        const RegularisationReport rep = regularise_metric(current, field.metric, ro);
         field.predicted_triangles = predicted_triangle_count(current, field.metric);
         pass.seconds.regularise += since(t0);
+        if (std::getenv("ANISOMETRIC_TIMING"))
+          std::fprintf(stderr, "regularise: %zu vertices, %d sweeps, %zu updates, %.3f s\n", current.num_vertices(), rep.sweeps,
+                       rep.updates, since(t0));
       }
       t0 = Clock::now();
       mesh = remesher.remesh(problem.domain, current, field.metric);

@@ -48,6 +48,8 @@ struct AdaptOptions {
   // pass (S, rho, sigma) stay relative to the unregularised (error-optimal) metric.
   double grading = 0;
   double lipschitz = 0;
+  int regularisation_rounds = 8;     // regularise-then-rescale rounds (core RegularisationOptions::rounds;
+                                     // 2 or 4 halve the cost on a fresh grid but raise S by 0.4-1)
   QuadratureOptions quadrature;      // for the errors
 };
 
