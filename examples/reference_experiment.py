@@ -51,7 +51,8 @@ def run_all(a, variant, extra):
     """Run the four metrics; `extra` options for every run; results keyed by metric name."""
     results = {}
     for name, opts in METRICS:
-        out = os.path.join(a.out, variant, name)
+        # the default runs where the README says (out/<metric>), the metric-only ones beside them
+        out = os.path.join(a.out, name) if variant == "default" else os.path.join(a.out, variant, name)
         cmd = [a.exe, "adapt", "--case", "reference", "--target", str(a.target), "--iterations",
                str(a.iterations), "--out", out, "--quiet"] + opts + extra + a.extra
         print("$ " + " ".join(cmd), flush=True)
