@@ -9,4 +9,4 @@ tools/install-deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j "$(nproc)" --target anisometric
 python3 examples/reference_experiment.py --exe build/adapt/anisometric --out out/reference "$@"
-echo "VTK output (open adapt.pvd in ParaView): out/reference/{H1-P1,H1-P2,L2-P1,L2-P2}/"
+echo "VTK output (open adapt.pvd in ParaView): out/reference/{H1-P1,H1-P2,L2-P1,L2-P2}/ and out/reference/metric_only/"
