@@ -1,6 +1,7 @@
 #include "anisometric/fem/quadrature.hpp"
 
 #include <cmath>
+#include <utility>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -16,30 +17,25 @@ LineRule make_gauss_legendre(int n) {
   LineRule rule;
   rule.points.resize(n);
   rule.weights.resize(n);
+  // P_n(x) and P_n'(x) by the three-term recurrence
+  auto legendre = [n](double x) {
+    double p0 = 1, p1 = x;
+    for (int k = 2; k <= n; ++k) {
+      const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+      p0 = p1;
+      p1 = p2;
+    }
+    return std::pair{p1, n * (x * p1 - p0) / (x * x - 1)};
+  };
   for (int i = 0; i < n; ++i) {
     double x = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5));
-    double dp = 0;
     for (int it = 0; it < 100; ++it) {
-      double p0 = 1, p1 = x;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (x * p1 - p0) / (x * x - 1);
-      const double dx = p1 / dp;
+      const auto [pn, dpn] = legendre(x);
+      const double dx = pn / dpn;
       x -= dx;
       if (std::fabs(dx) < 1e-16) break;
     }
-    {  // final derivative at the converged node
-      double p0 = 1, p1 = x;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (x * p1 - p0) / (x * x - 1);
-    }
+    const double dp = legendre(x).second;  // derivative at the converged node
     // map to [0,1]: node (1 - x)/2 (ascending), weight 2/((1-x^2) P_n'(x)^2) / 2
     rule.points[i] = 0.5 * (1 - x);
     rule.weights[i] = 1.0 / ((1 - x * x) * dp * dp);
