@@ -309,7 +309,7 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
       eo.degree = spec.degree;
       eo.gradient = spec.norm == Norm::W1p;
       eo.p = spec.p;
-      const MeshOptimizationReport rep = optimize_mesh(mesh, *problem.exact, eo, options.relocate_vertices);
+      const MeshOptimizationReport rep = optimize_mesh(mesh, *problem.exact, eo, options.relocate_vertices, options.sliverness_weight);
       pass.edge_swaps = rep.swaps;
       pass.vertex_moves = rep.moves;
       pass.swap_seconds = since(t1);

@@ -59,6 +59,7 @@ struct Settings {
   bool no_swaps = false;
   bool no_moves = false;
   std::string optimize = "auto";
+  double sliverness_weight = std::numeric_limits<double>::quiet_NaN();  // NaN: the default for the metric
   bool quiet = false;
   int gmsh_verbosity = 0;
   std::string colour_by = "auto";
@@ -77,6 +78,11 @@ struct Settings {
 bool stretched_w1p_p1(const MetricSpec& s) { return s.norm == Norm::W1p && s.degree == 1 && (s.alpha == 0 || s.alpha >= 30); }
 double default_grading(const MetricSpec& s) { return stretched_w1p_p1(s) ? 0 : 1; }
 double default_lipschitz(const MetricSpec& s) { return stretched_w1p_p1(s) ? 0.5 : 0; }
+// Sliverness penalty of the error-driven optimiser (examples/regularisation_study.md, median of
+// 5 runs at 2000 triangles): the error alone makes slivers (S 12 for H1-P1 alpha=100, 28 for
+// L2-P1); weight 0.01 keeps the H1-P1 error (1.075 -> 1.114) with S 2.5 (W^{1,p} needs bounded
+// S, Proposition propSTan); 0.003 leaves the other three errors within the scatter with S <= 3.3.
+double default_sliverness_weight(const MetricSpec& s) { return s.norm == Norm::W1p && s.degree == 1 ? 0.01 : 0.003; }
 
 std::vector<DataArray> point_arrays(const PassResult& p, int order) {
   std::vector<DataArray> a;
@@ -200,6 +206,10 @@ int run(const Settings& s, std::ostream& log) {
   const bool optimize = s.optimize == "on" || (s.optimize == "auto" && s.target <= 10000);
   options.optimize_edges = optimize && !s.no_swaps;
   options.relocate_vertices = optimize && !s.no_moves;
+  if (!std::isnan(s.sliverness_weight) && !(s.sliverness_weight >= 0 && std::isfinite(s.sliverness_weight)))
+    throw BadInput(fmt::format("--sliverness-weight must be >= 0 (0 = the error alone), got {}", s.sliverness_weight));
+  options.sliverness_weight =
+      std::isnan(s.sliverness_weight) ? default_sliverness_weight(options.metric.spec) : s.sliverness_weight;
   for (auto [name, v] : {std::pair{"--grading", s.grading}, std::pair{"--lipschitz", s.lipschitz}})
     if (!std::isnan(v) && !(v >= 0 && std::isfinite(v))) throw BadInput(fmt::format("{} must be >= 0 (0 = off), got {}", name, v));
   options.grading = std::isnan(s.grading) ? default_grading(options.metric.spec) : s.grading;
@@ -254,6 +264,7 @@ int run(const Settings& s, std::ostream& log) {
   info.grading = options.grading;
   info.lipschitz = options.lipschitz;
   info.optimize = options.optimize_edges || options.relocate_vertices ? "on" : "off";
+  info.sliverness_weight = info.optimize == "on" ? options.sliverness_weight : 0;
   info.function = function_label;
   info.domain = problem.domain.describe();
   info.derivatives = problem.input_mesh || problem.solve || s.recover ? "recovered" : "exact";
@@ -272,6 +283,8 @@ int run(const Settings& s, std::ostream& log) {
                        gmsh_fix::compiled_in() ? (info.gmsh_fix ? " (rotated-metric fix for gmsh < 4.9 active)"
                                                                 : " (WARNING: gmsh < 4.9 fix NOT active: link with -rdynamic)")
                                                : "");
+    if (info.optimize == "on")
+      log << fmt::format("  error-driven optimiser on the final mesh, sliverness weight {}\n", options.sliverness_weight);
     log.flush();
   }
 
@@ -392,6 +405,9 @@ int run_adapt_command(int argc, char** argv) {
                  "triangles), on, off")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "on", "off"}));
+  app.add_option("--sliverness-weight", s.sliverness_weight,
+                 "optimiser objective per triangle: error + W * (mean error per triangle) * S(T)^2, S the sliverness "
+                 "(0: the error alone; default 0.01 for --norm H1/W1p --degree 1, else 0.003)");
   app.add_option("--grading", s.grading,
                  "grade the metric before remeshing (thesis Part III, eq. eqLipMult: d(H(z),H(z')) <= G d_H(z,z')), "
                  "then rescale to the count; 0: off (default: 1, or 0 where --lipschitz defaults on)");
@@ -419,6 +435,13 @@ int run_adapt_command(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
+  // NaN marks "not given" (the per-metric default): a NaN typed by the user is an error
+  for (auto [name, v] : {std::pair{"--grading", s.grading}, std::pair{"--lipschitz", s.lipschitz},
+                         std::pair{"--sliverness-weight", s.sliverness_weight}})
+    if (app.count(name) > 0 && std::isnan(v)) {
+      std::cerr << "anisometric adapt: " << name << " must be >= 0, got nan\n";
+      return 2;
+    }
   if (s.case_name == "list") {
     for (const TestCase& c : test_cases().all())
       std::cout << fmt::format("  {:18s} {}{}\n", c.name, c.description, c.solve ? " [PDE]" : "");

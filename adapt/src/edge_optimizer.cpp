@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "anisometric/quadrature.hpp"
+#include "anisometric/quality.hpp"
 
 namespace anisometric {
 
@@ -96,13 +97,34 @@ class LocalError {
 
 double orient2d(Vec2 a, Vec2 b, Vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
 
+// The objective of one triangle: its local error plus w S(T)^2 (w = 0: the error alone).
+class TriangleCost {
+ public:
+  TriangleCost(const SmoothFunction& f, const EdgeSwapOptions& o) : error_(f, o), weight_(o.sliverness_penalty) {}
+  double operator()(Vec2 a, Vec2 b, Vec2 c) const {
+    const double e = error_(a, b, c);
+    if (weight_ <= 0) return e;
+    const double s = sliverness(a, b, c);
+    return e + weight_ * s * s;
+  }
+
+ private:
+  LocalError error_;
+  double weight_;
+};
+
+EdgeSwapOptions finite_p(const EdgeSwapOptions& options) {
+  EdgeSwapOptions o = options;
+  if (!std::isfinite(o.p)) o.p = 8;  // a large finite p stands in for the max
+  return o;
+}
+
 }  // namespace
 
 EdgeSwapReport optimize_edges(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options) {
   if (options.degree != 1 && options.degree != 2) throw std::invalid_argument("optimize_edges: degree 1 or 2");
-  EdgeSwapOptions o = options;
-  if (!std::isfinite(o.p)) o.p = 8;  // a large finite p stands in for the max
-  const LocalError local(f, o);
+  const EdgeSwapOptions o = finite_p(options);
+  const TriangleCost local(f, o);
   EdgeSwapReport rep;
   std::vector<double> err(mesh.num_triangles());
   auto tri_err = [&](const std::array<int, 3>& t) {
@@ -163,9 +185,8 @@ EdgeSwapReport optimize_edges(TriangleMesh& mesh, const SmoothFunction& f, const
 
 std::size_t relocate_vertices(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options, int rounds,
                               double step) {
-  EdgeSwapOptions o = options;
-  if (!std::isfinite(o.p)) o.p = 8;
-  const LocalError local(f, o);
+  const EdgeSwapOptions o = finite_p(options);
+  const TriangleCost local(f, o);
   const EdgeTable edges = build_edges(mesh);
   const std::size_t nv = mesh.num_vertices();
   std::vector<std::vector<int>> star(nv), nbr(nv);
@@ -230,13 +251,23 @@ std::size_t relocate_vertices(TriangleMesh& mesh, const SmoothFunction& f, const
 }
 
 MeshOptimizationReport optimize_mesh(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options,
-                                     bool relocate) {
+                                     bool relocate, double sliverness_weight) {
   MeshOptimizationReport r;
   mesh.orient();
-  r.swaps += optimize_edges(mesh, f, options).swaps;
+  EdgeSwapOptions o = finite_p(options);
+  if (sliverness_weight > 0) {
+    // w = weight * (mean local error per triangle): the penalty in the error's own units
+    const LocalError local(f, o);
+    double sum = 0;
+    for (const auto& t : mesh.triangles)
+      sum += local(mesh.vertices[static_cast<std::size_t>(t[0])], mesh.vertices[static_cast<std::size_t>(t[1])],
+                   mesh.vertices[static_cast<std::size_t>(t[2])]);
+    o.sliverness_penalty = sliverness_weight * sum / static_cast<double>(std::max<std::size_t>(1, mesh.num_triangles()));
+  }
+  r.swaps += optimize_edges(mesh, f, o).swaps;
   if (relocate) {
-    r.moves += relocate_vertices(mesh, f, options);
-    r.swaps += optimize_edges(mesh, f, options).swaps;
+    r.moves += relocate_vertices(mesh, f, o);
+    r.swaps += optimize_edges(mesh, f, o).swaps;
   }
   return r;
 }

@@ -27,6 +27,7 @@ std::string summary_json(const RunInfo& info, const std::vector<PassResult>& pas
   j["hmax"] = info.hmax;
   j["grading"] = info.grading;
   j["lipschitz"] = info.lipschitz;
+  j["sliverness_weight"] = info.sliverness_weight;
   if (!info.optimize.empty()) j["optimize"] = info.optimize;
   j["function"] = info.function;
   j["domain"] = info.domain;

@@ -2,10 +2,13 @@
 // error never increases.
 #include <doctest/doctest.h>
 
+#include <cmath>
+
 #include "anisometric/adapt/edge_optimizer.hpp"
 #include "anisometric/adapt/test_case.hpp"
 #include "anisometric/interpolation_error.hpp"
 #include "anisometric/jet.hpp"
+#include "anisometric/quality.hpp"
 
 using namespace anisometric;
 
@@ -49,4 +52,48 @@ TEST_CASE("swaps and moves lower the H1 error of the reference function") {
   double area = 0;
   for (std::size_t t = 0; t < m.num_triangles(); ++t) area += m.area(t);
   CHECK(area == doctest::Approx(4).epsilon(1e-12));
+}
+
+namespace {
+double rms_sliverness(const TriangleMesh& m) {
+  double s2 = 0;
+  for (const auto& t : m.triangles) {
+    const double s = sliverness(m.vertices[static_cast<std::size_t>(t[0])], m.vertices[static_cast<std::size_t>(t[1])],
+                                m.vertices[static_cast<std::size_t>(t[2])]);
+    s2 += s * s;
+  }
+  return std::sqrt(s2 / static_cast<double>(m.num_triangles()));
+}
+}  // namespace
+
+TEST_CASE("the sliverness penalty keeps the optimised mesh free of slivers at a small cost in error") {
+  // Issue 7: the error alone drives the optimiser to obtuse slivers (the H1 error of the exact
+  // function tolerates them along level lines); error + w S(T)^2 keeps S bounded (thesis
+  // Proposition propSTan: W^{1,p} needs bounded sliverness). A perturbed grid starts with S > 1.
+  const auto f = reference_function();
+  TriangleMesh start = structured_rectangle(-1, 1, -1, 1, 16, 16);
+  for (std::size_t v = 0; v < start.num_vertices(); ++v) {
+    Vec2& p = start.vertices[v];
+    if (std::fabs(std::fabs(p.x) - 1) > 1e-12 && std::fabs(std::fabs(p.y) - 1) > 1e-12)
+      p = {p.x + 0.03 * std::sin(7.0 * static_cast<double>(v)), p.y + 0.03 * std::cos(11.0 * static_cast<double>(v))};
+  }
+  EdgeSwapOptions o;
+  o.gradient = true;
+  const double e0 = interpolation_errors(start, *f).H1_P1, s0 = rms_sliverness(start);
+  double e[3], s[3];
+  const double weights[3] = {0, 0.01, 1};
+  for (int i = 0; i < 3; ++i) {
+    TriangleMesh m = start;
+    optimize_mesh(m, *f, o, true, weights[i]);
+    CHECK_NOTHROW(m.validate());
+    CHECK(m.num_triangles() == start.num_triangles());
+    e[i] = interpolation_errors(m, *f).H1_P1, s[i] = rms_sliverness(m);
+    MESSAGE("weight " << weights[i] << ": H1-P1 " << e0 << " -> " << e[i] << ", S " << s0 << " -> " << s[i]);
+  }
+  CHECK(e[0] < 0.95 * e0);   // the error alone: lower error ...
+  CHECK(s[0] > s0);          // ... and more slivers
+  CHECK(s[1] < 0.8 * s[0]);  // a small weight removes most of them
+  CHECK(e[1] < e0);          // and still improves on the start
+  CHECK(s[2] <= s[1]);       // a large weight: quality first
+  CHECK(s[2] < s0);
 }

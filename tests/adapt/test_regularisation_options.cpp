@@ -93,4 +93,26 @@ TEST_CASE("adapt --grading/--lipschitz: recorded in summary.json with a 'regular
   }
   fs::remove_all(tmp_root);
 }
+
+TEST_CASE("adapt --sliverness-weight: per-metric default recorded in summary.json, explicit value kept, negative refused") {
+  std::string err;
+  const auto weight_of = [&](const std::string& args) {
+    const fs::path d = tmp_root / "sw";
+    fs::remove_all(d);
+    REQUIRE(run("adapt --case reference --target 300 -i 1 --no-errors " + args + " --out " + d.string(), err) == 0);
+    std::ifstream in(d / "summary.json");
+    return nlohmann::json::parse(in)["sliverness_weight"].get<double>();
+  };
+  CHECK(weight_of("--norm H1 --degree 1 --alpha 100") == 0.01);
+  CHECK(weight_of("--norm L2 --degree 2") == 0.003);
+  CHECK(weight_of("--norm L2 --degree 1 --sliverness-weight 0.5") == 0.5);
+  CHECK(weight_of("--norm L2 --degree 1 --optimize off") == 0.0);  // no optimiser, no penalty
+  for (const std::string bad : {"--sliverness-weight -1", "--sliverness-weight nan"}) {
+    const int status = run("adapt --case reference --target 300 -i 1 " + bad + " --out " + (tmp_root / "bad").string(), err);
+    INFO(bad << ": " << err);
+    CHECK(status == 2);
+    CHECK(err.find("--sliverness-weight must be >= 0") != std::string::npos);
+  }
+  fs::remove_all(tmp_root);
+}
 #endif

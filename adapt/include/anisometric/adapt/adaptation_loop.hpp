@@ -40,6 +40,8 @@ struct AdaptOptions {
   // function is known (edge_optimizer.hpp); timed as part of "remesh".
   bool optimize_edges = true;
   bool relocate_vertices = true;     // and error-driven vertex moves (interior vertices)
+  // > 0: the optimiser's objective is error + weight * mean error * S(T)^2 per triangle.
+  double sliverness_weight = 0;
   bool compute_errors = true;        // the four interpolation errors (needs the exact function)
   // Metrics that meshers can realise (thesis Part III, issue 7): before each remeshing the
   // metric on the background is graded (eq. eqLipMult, strength `grading`) and/or its size

@@ -20,6 +20,9 @@ struct EdgeSwapOptions {
   int max_sweeps = 8;
   double min_gain = 1e-6;    // relative decrease required to swap
   int subdivisions = 2;      // local composite quadrature (sub-triangles per side)
+  // The objective per triangle is error(T) + sliverness_penalty * S(T)^2 (S: quality.hpp);
+  // 0 = the error alone.
+  double sliverness_penalty = 0;
 };
 
 struct EdgeSwapReport {
@@ -41,7 +44,10 @@ std::size_t relocate_vertices(TriangleMesh& mesh, const SmoothFunction& f, const
 struct MeshOptimizationReport {
   std::size_t swaps = 0, moves = 0;
 };
+// sliverness_weight > 0 penalises S(T)^2 with the weight (sliverness_weight * mean local error
+// per triangle of the input mesh): the trade between the error and the sliverness S of
+// thesis Proposition propSTan (W^{1,p} needs bounded S).
 MeshOptimizationReport optimize_mesh(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options,
-                                     bool relocate = true);
+                                     bool relocate = true, double sliverness_weight = 0);
 
 }  // namespace anisometric

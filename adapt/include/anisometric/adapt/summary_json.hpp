@@ -16,6 +16,7 @@ struct RunInfo {
   double target = 2000;
   double alpha = 0, hmin = 0, hmax = 0;
   double grading = 0, lipschitz = 0;  // metric regularisation (issue 7; 0 = off)
+  double sliverness_weight = 0;       // the optimiser's S(T)^2 penalty (0 = off or no optimiser)
   std::string optimize;               // error-driven post-processing: on / off
   std::string function, domain, derivatives, remesher;
   bool gmsh_fix = false;
