@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <regex>
 
 #include <fmt/format.h>
@@ -107,13 +109,16 @@ std::vector<DataArray> cell_arrays(const PassResult& p) {
   return a;
 }
 
-std::string format_pass(const PassResult& p, double target, bool has_exact) {
+std::string format_pass(const PassResult& p, double target, bool has_exact, int degree) {
   std::string s = fmt::format("pass {}: {} triangles ({:+.1f}% of {}), {} vertices", p.index, p.triangles,
                               100.0 * (static_cast<double>(p.triangles) / target - 1), target, p.vertices);
   if (p.remeshings > 1) s += fmt::format(" [{} remeshings]", p.remeshings);
   if (p.edge_swaps + p.vertex_moves > 0) s += fmt::format(", {} edge swaps, {} vertex moves", p.edge_swaps, p.vertex_moves);
+  if (p.has_solution_errors)
+    s += fmt::format("\n  solution (P{} finite elements): ||u - u_h||_L2 {:.4g}  |u - u_h|_H1 {:.4g}", degree, p.solution_l2,
+                     p.solution_h1);
   if (has_exact && p.has_errors)
-    s += fmt::format("\n  errors  L2-P1 {:.4g}  H1-P1 {:.4g}  L2-P2 {:.4g}  H1-P2 {:.4g}", p.errors.L2_P1, p.errors.H1_P1,
+    s += fmt::format("\n  interpolation errors  L2-P1 {:.4g}  H1-P1 {:.4g}  L2-P2 {:.4g}  H1-P2 {:.4g}", p.errors.L2_P1, p.errors.H1_P1,
                      p.errors.L2_P2, p.errors.H1_P2);
   s += fmt::format("\n  quality S {:.3f}  rho {:.3f}  sigma {:.3f}", p.quality.S, p.quality.rho, p.quality.sigma);
   s += fmt::format("\n  time    {:.2f} s: derivatives {:.3f}, metric {:.3f}, regularise {:.3f}, remesh {:.3f}, errors {:.3f}, output {:.3f}",
@@ -130,6 +135,8 @@ int run(const Settings& s, std::ostream& log) {
   // ---- everything is validated before the output folder is touched -----------------
   AdaptProblem problem;
   std::string function_label;
+  // PDE cases: the true errors of u_h on a mesh (empty otherwise)
+  std::function<std::optional<SolutionErrors>(const TriangleMesh&, const QuadratureOptions&)> solution_errors;
   const int chosen = !s.function.empty() + !s.case_name.empty() + !s.mesh_file.empty();
   if (chosen != 1) throw BadInput("give exactly one of --function EXPR, --case NAME or --mesh FILE --field NAME");
   if (!s.mesh_file.empty() && s.field_name.empty()) throw BadInput("--mesh needs --field NAME (a nodal field of the mesh)");
@@ -151,6 +158,7 @@ int run(const Settings& s, std::ostream& log) {
     }
     problem.exact = c->exact;
     problem.solve = c->solve;
+    solution_errors = c->solution_errors;
     problem.domain = s.domain_text.empty() ? c->domain() : Domain::parse(s.domain_text);
     function_label = "case " + c->name + ": " + c->description;
   } else {
@@ -292,6 +300,14 @@ int run(const Settings& s, std::ostream& log) {
   std::vector<PvdEntry> series;
   const int order = options.metric.spec.order();
   auto observer = [&](PassResult& p) {
+    if (solution_errors) {  // PDE case: the true error of the pass' u_h (timed as "errors")
+      const auto t1 = Clock::now();
+      if (const auto e = solution_errors(p.mesh, options.quadrature)) {
+        p.has_solution_errors = true;
+        p.solution_l2 = e->l2, p.solution_h1 = e->h1;
+      }
+      p.seconds.errors += std::chrono::duration<double>(Clock::now() - t1).count();
+    }
     const auto t0 = Clock::now();
     const std::string name = fmt::format("iter_{:03d}.vtu", p.index);
     write_vtu(out / name, p.mesh, point_arrays(p, order), cell_arrays(p));
@@ -300,6 +316,7 @@ int run(const Settings& s, std::ostream& log) {
     PassResult light;
     light.index = p.index, light.triangles = p.triangles, light.vertices = p.vertices, light.requested = p.requested;
     light.remeshings = p.remeshings, light.has_errors = p.has_errors, light.errors = p.errors, light.quality = p.quality;
+    light.has_solution_errors = p.has_solution_errors, light.solution_l2 = p.solution_l2, light.solution_h1 = p.solution_h1;
     light.remesh_timings = p.remesh_timings;
     light.edge_swaps = p.edge_swaps, light.swap_seconds = p.swap_seconds, light.vertex_moves = p.vertex_moves;
     light.seconds = p.seconds;
@@ -308,7 +325,7 @@ int run(const Settings& s, std::ostream& log) {
     write_summary(out / "summary.json", info, done);
     p.seconds.output += std::chrono::duration<double>(Clock::now() - t0).count();
     done.back().seconds.output = p.seconds.output;
-    if (!s.quiet) log << format_pass(p, s.target, static_cast<bool>(problem.exact)) << "\n" << std::flush;
+    if (!s.quiet) log << format_pass(p, s.target, static_cast<bool>(problem.exact), s.degree) << "\n" << std::flush;
   };
   AdaptResult result = run_adaptation(problem, options, *remesher, observer);
   info.converged = result.converged;

@@ -100,6 +100,12 @@ TestCase make_pde_test_case(std::shared_ptr<PdeCaseSolver> solver) {
   t.domain = [domain = c.domain] { return Domain::polygons({Loop(domain.begin(), domain.end())}); };
   t.exact = c.exact;
   t.solve = [solver](const TriangleMesh& mesh, int degree) { return solver->solve(mesh, degree); };
+  t.solution_errors = [solver](const TriangleMesh& mesh, const QuadratureOptions& q) -> std::optional<SolutionErrors> {
+    const auto& rec = solver->last();
+    if (!rec || rec->vertices != mesh.num_vertices() || rec->triangles != mesh.num_triangles()) return std::nullopt;
+    const TrueErrors e = solver->errors(mesh, rec->u, q);
+    return SolutionErrors{e.l2, e.h1};
+  };
   return t;
 }
 

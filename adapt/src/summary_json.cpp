@@ -49,6 +49,8 @@ std::string summary_json(const RunInfo& info, const std::vector<PassResult>& pas
                      {"L2_P2", number(p.errors.L2_P2)}, {"H1_P2", number(p.errors.H1_P2)}};
     else
       q["errors"] = nullptr;
+    if (p.has_solution_errors)  // PDE cases: the finite element solution's true errors
+      q["solution_errors"] = {{"L2", number(p.solution_l2)}, {"H1", number(p.solution_h1)}};
     q["quality"] = {{"S", number(p.quality.S)}, {"rho", number(p.quality.rho)}, {"sigma", number(p.quality.sigma)}};
     q["seconds"] = {{"derivatives", p.seconds.derivatives}, {"metric", p.seconds.metric},
                     {"regularise", p.seconds.regularise}, {"remesh", p.seconds.remesh},

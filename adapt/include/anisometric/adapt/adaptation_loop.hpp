@@ -85,6 +85,10 @@ struct PassResult {
   std::vector<Sym2> metric;          // the metric (same scaling) at the vertices of `mesh`
   bool has_errors = false;
   InterpolationErrors errors;
+  // PDE cases (filled by the caller, e.g. `anisometric adapt`): the true errors of the
+  // discrete solution u_h of the pass' mesh, ||u - u_h||_L2 and |u - u_h|_H1
+  bool has_solution_errors = false;
+  double solution_l2 = 0, solution_h1 = 0;
   std::vector<double> local_error;   // per triangle, in the metric's own norm and degree
   TriangleQuality triangle_quality;
   MeshQuality quality;

@@ -10,6 +10,7 @@
 // (compile definition ANISOMETRIC_HAVE_PDE_CASES) and the registry calls it once.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,12 @@
 
 namespace anisometric {
 
+// True errors of the discrete solution against the exact one (p = 2).
+struct SolutionErrors {
+  double l2 = 0;  // ||u - u_h||_L2
+  double h1 = 0;  // |u - u_h|_H1
+};
+
 struct TestCase {
   std::string name;
   std::string description;
@@ -28,6 +35,9 @@ struct TestCase {
   // Optional: the discrete solution of degree `degree` on `mesh` (P1: vertex values; P2:
   // vertex then edge-midpoint values in build_edges(mesh) order). Empty for analytic cases.
   std::function<FeFunction(const TriangleMesh& mesh, int degree)> solve;
+  // Optional (PDE cases): the true errors of the last `solve` when it was on `mesh` (same
+  // vertex and triangle counts), else nullopt.
+  std::function<std::optional<SolutionErrors>(const TriangleMesh& mesh, const QuadratureOptions& q)> solution_errors;
 };
 
 class TestCaseRegistry {
