@@ -302,14 +302,25 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
     }
     mesh = std::move(best_mesh);
     // only the final mesh is optimised: earlier ones merely carry the metric to the next pass
-    // (not for PDE cases: the solver's mesh must not use the exact solution)
-    if (last && options.optimize_edges && problem.exact && !problem.solve) {
+    // (PDE cases: never with the exact solution, which the solver's mesh must not see)
+    // Without the exact function (PDE cases, a user's field) the optimiser may use the local
+    // models of the derivatives of `current`, interpolated to the new vertices.
+    const bool exact_objective = problem.exact && !problem.solve;
+    if (last && options.optimize_edges && (exact_objective || options.optimize_from_derivatives)) {
       const auto t1 = Clock::now();
       EdgeSwapOptions eo;
       eo.degree = spec.degree;
       eo.gradient = spec.norm == Norm::W1p;
       eo.p = spec.p;
-      const MeshOptimizationReport rep = optimize_mesh(mesh, *problem.exact, eo, options.relocate_vertices, options.sliverness_weight);
+      MeshOptimizationReport rep;
+      if (exact_objective) {
+        rep = optimize_mesh(mesh, *problem.exact, eo, options.relocate_vertices, options.sliverness_weight);
+      } else {
+        DerivativeField model;
+        model.order = spec.order();
+        model.values = transfer(current, data.derivatives.values, spec.order() + 1, mesh);
+        rep = optimize_mesh(mesh, model, eo, options.relocate_vertices, options.sliverness_weight);
+      }
       pass.edge_swaps = rep.swaps;
       pass.vertex_moves = rep.moves;
       pass.swap_seconds = since(t1);

@@ -214,6 +214,11 @@ int run(const Settings& s, std::ostream& log) {
   const bool optimize = s.optimize == "on" || (s.optimize == "auto" && s.target <= 10000);
   options.optimize_edges = optimize && !s.no_swaps;
   options.relocate_vertices = optimize && !s.no_moves;
+  // without a usable exact function (PDE cases, --mesh) the objective is the local models of the
+  // recovered derivatives: measured on the PDE cases at 2000 triangles (median of 5, true errors
+  // of u_h): interior_layer H1-P1 |u - u_h|_H1 -11% (alpha 10) / -9% (alpha 100), L2-P1
+  // ||u - u_h||_L2 -23%, H1-P2 -10%, boundary_layer H1-P1 -13% (examples/regularisation_study.md)
+  options.optimize_from_derivatives = optimize;
   if (!std::isnan(s.sliverness_weight) && !(s.sliverness_weight >= 0 && std::isfinite(s.sliverness_weight)))
     throw BadInput(fmt::format("--sliverness-weight must be >= 0 (0 = the error alone), got {}", s.sliverness_weight));
   options.sliverness_weight =
@@ -418,8 +423,9 @@ int run_adapt_command(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--quadrature", s.quadrature_subdivisions, "error quadrature: sub-triangles per side (default 4; 2 from 10k triangles)");
   app.add_option("--optimize", s.optimize,
-                 "error-driven mesh optimisation after each remeshing (exact function only): auto (on up to 10k "
-                 "triangles), on, off")
+                 "error-driven optimisation of the final mesh (edge swaps, vertex moves; objective: the local "
+                 "interpolation errors of the exact function, or for PDE cases and --mesh of the recovered "
+                 "derivatives' local models, plus the sliverness penalty): auto (on up to 10k triangles), on, off")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "on", "off"}));
   app.add_option("--sliverness-weight", s.sliverness_weight,

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "anisometric/quadrature.hpp"
 #include "anisometric/quality.hpp"
 
@@ -42,15 +44,15 @@ LocalRule make_rule(int subdivisions) {
 
 class LocalError {
  public:
-  LocalError(const SmoothFunction& f, const EdgeSwapOptions& o) : f_(f), o_(o), rule_(make_rule(o.subdivisions)) {}
+  explicit LocalError(const EdgeSwapOptions& o) : o_(o), rule_(make_rule(o.subdivisions)) {}
 
-  // sum over the triangle of |e|^p (or |grad e|^p) for the interpolant of degree k
-  double operator()(Vec2 a, Vec2 b, Vec2 c) const {
+  // sum over the triangle of |e|^p (or |grad e|^p) for the interpolant of degree k of f
+  double operator()(const SmoothFunction& f_, Vec2 a, Vec2 b, Vec2 c) const {
     const double j00 = b.x - a.x, j01 = c.x - a.x, j10 = b.y - a.y, j11 = c.y - a.y;
     const double det = j00 * j11 - j01 * j10;
     const double area = 0.5 * std::fabs(det);
     const Vec2 v[3] = {a, b, c};
-    double nodal[6];
+    double nodal[6] = {0, 0, 0, 0, 0, 0};
     for (int k = 0; k < 3; ++k) nodal[k] = f_.value(v[k].x, v[k].y);
     if (o_.degree == 2)
       for (int k = 0; k < 3; ++k) {
@@ -90,25 +92,75 @@ class LocalError {
   }
 
  private:
-  const SmoothFunction& f_;
   EdgeSwapOptions o_;
   LocalRule rule_;
 };
 
 double orient2d(Vec2 a, Vec2 b, Vec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
 
-// The objective of one triangle: its local error plus w S(T)^2 (w = 0: the error alone).
+// The homogeneous polynomial pi(z - c) = sum_i C(m,i) d_i (x-cx)^(m-i) (y-cy)^i / m! of the
+// m-th derivatives d (thesis: pi_z = d^m f(z) / m!): the part of the local Taylor model that
+// the degree m-1 interpolant does not reproduce, hence the whole local interpolation error.
+class HomogeneousModel final : public SmoothFunction {
+ public:
+  HomogeneousModel(int m, const double* d, Vec2 c) : m_(m), c_(c) {
+    static constexpr double binom_over_fact[2][4] = {{0.5, 1.0, 0.5, 0}, {1.0 / 6, 0.5, 0.5, 1.0 / 6}};
+    for (int i = 0; i <= m; ++i) coef_[i] = binom_over_fact[m - 2][i] * d[i];
+  }
+  Taylor3 taylor(double x, double y, int order) const override {
+    const double dx = x - c_.x, dy = y - c_.y;
+    Taylor3 t;
+    if (m_ == 2) {
+      t.f = coef_[0] * dx * dx + coef_[1] * dx * dy + coef_[2] * dy * dy;
+      if (order >= 1) t.d1 = {2 * coef_[0] * dx + coef_[1] * dy, coef_[1] * dx + 2 * coef_[2] * dy};
+    } else {
+      t.f = ((coef_[0] * dx + coef_[1] * dy) * dx + coef_[2] * dy * dy) * dx + coef_[3] * dy * dy * dy;
+      if (order >= 1)
+        t.d1 = {3 * coef_[0] * dx * dx + 2 * coef_[1] * dx * dy + coef_[2] * dy * dy,
+                coef_[1] * dx * dx + 2 * coef_[2] * dx * dy + 3 * coef_[3] * dy * dy};
+    }
+    return t;
+  }
+
+ private:
+  int m_;
+  Vec2 c_;
+  double coef_[4] = {0, 0, 0, 0};
+};
+
+// The objective of one triangle: its local error plus w S(T)^2 (w = 0: the error alone). The
+// error is that of the exact function, or, when only derivatives are known, of the
+// triangle's own model: the homogeneous polynomial of the mean of its vertices' m-th
+// derivatives (so each triangle's cost depends on the triangle alone, as swaps require).
 class TriangleCost {
  public:
-  TriangleCost(const SmoothFunction& f, const EdgeSwapOptions& o) : error_(f, o), weight_(o.sliverness_penalty) {}
-  double operator()(Vec2 a, Vec2 b, Vec2 c) const {
-    const double e = error_(a, b, c);
+  TriangleCost(const TriangleMesh& mesh, const SmoothFunction* exact, const DerivativeField* model, const EdgeSwapOptions& o)
+      : mesh_(mesh), exact_(exact), model_(model), error_(o), weight_(o.sliverness_penalty) {}
+  double error(const std::array<int, 3>& t) const {
+    const Vec2 a = mesh_.vertices[static_cast<std::size_t>(t[0])], b = mesh_.vertices[static_cast<std::size_t>(t[1])],
+               c = mesh_.vertices[static_cast<std::size_t>(t[2])];
+    if (exact_) return error_(*exact_, a, b, c);
+    const int m = model_->order;
+    double d[4] = {0, 0, 0, 0};
+    for (int v : t) {
+      const auto dv = model_->at(static_cast<std::size_t>(v));
+      for (int i = 0; i <= m; ++i) d[i] += dv[static_cast<std::size_t>(i)] / 3;
+    }
+    const HomogeneousModel q(m, d, {(a.x + b.x + c.x) / 3, (a.y + b.y + c.y) / 3});
+    return error_(q, a, b, c);
+  }
+  double operator()(const std::array<int, 3>& t) const {
+    const double e = error(t);
     if (weight_ <= 0) return e;
-    const double s = sliverness(a, b, c);
+    const double s = sliverness(mesh_.vertices[static_cast<std::size_t>(t[0])], mesh_.vertices[static_cast<std::size_t>(t[1])],
+                                mesh_.vertices[static_cast<std::size_t>(t[2])]);
     return e + weight_ * s * s;
   }
 
  private:
+  const TriangleMesh& mesh_;
+  const SmoothFunction* exact_;
+  const DerivativeField* model_;
   LocalError error_;
   double weight_;
 };
@@ -121,16 +173,11 @@ EdgeSwapOptions finite_p(const EdgeSwapOptions& options) {
 
 }  // namespace
 
-EdgeSwapReport optimize_edges(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options) {
-  if (options.degree != 1 && options.degree != 2) throw std::invalid_argument("optimize_edges: degree 1 or 2");
-  const EdgeSwapOptions o = finite_p(options);
-  const TriangleCost local(f, o);
+namespace {
+
+EdgeSwapReport swap_edges(TriangleMesh& mesh, const TriangleCost& tri_err, const EdgeSwapOptions& o) {
   EdgeSwapReport rep;
   std::vector<double> err(mesh.num_triangles());
-  auto tri_err = [&](const std::array<int, 3>& t) {
-    return local(mesh.vertices[static_cast<std::size_t>(t[0])], mesh.vertices[static_cast<std::size_t>(t[1])],
-                 mesh.vertices[static_cast<std::size_t>(t[2])]);
-  };
   for (std::size_t t = 0; t < err.size(); ++t) err[t] = tri_err(mesh.triangles[t]), rep.before += err[t];
   rep.after = rep.before;
   std::vector<int> stamp(mesh.num_triangles(), -1);
@@ -183,10 +230,7 @@ EdgeSwapReport optimize_edges(TriangleMesh& mesh, const SmoothFunction& f, const
   return rep;
 }
 
-std::size_t relocate_vertices(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options, int rounds,
-                              double step) {
-  const EdgeSwapOptions o = finite_p(options);
-  const TriangleCost local(f, o);
+std::size_t move_vertices(TriangleMesh& mesh, const TriangleCost& tri_err, const EdgeSwapOptions& o, int rounds, double step) {
   const EdgeTable edges = build_edges(mesh);
   const std::size_t nv = mesh.num_vertices();
   std::vector<std::vector<int>> star(nv), nbr(nv);
@@ -197,10 +241,6 @@ std::size_t relocate_vertices(TriangleMesh& mesh, const SmoothFunction& f, const
     nbr[static_cast<std::size_t>(e[1])].push_back(e[0]);
   }
   std::vector<double> err(mesh.num_triangles());
-  auto tri_err = [&](const std::array<int, 3>& t) {
-    return local(mesh.vertices[static_cast<std::size_t>(t[0])], mesh.vertices[static_cast<std::size_t>(t[1])],
-                 mesh.vertices[static_cast<std::size_t>(t[2])]);
-  };
   for (std::size_t t = 0; t < err.size(); ++t) err[t] = tri_err(mesh.triangles[t]);
   std::size_t moves = 0;
   std::vector<double> trial;
@@ -250,26 +290,69 @@ std::size_t relocate_vertices(TriangleMesh& mesh, const SmoothFunction& f, const
   return moves;
 }
 
-MeshOptimizationReport optimize_mesh(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options,
-                                     bool relocate, double sliverness_weight) {
+void check_degree(const EdgeSwapOptions& o) {
+  if (o.degree != 1 && o.degree != 2) throw std::invalid_argument("mesh optimiser: degree 1 or 2");
+}
+
+void check_model(const TriangleMesh& mesh, const DerivativeField& d, const EdgeSwapOptions& o) {
+  check_degree(o);
+  if (d.order != o.degree + 1)
+    throw std::invalid_argument(fmt::format("mesh optimiser: P{} needs derivatives of order {}, got {}", o.degree, o.degree + 1, d.order));
+  if (d.size() != mesh.num_vertices() || d.values.size() != d.size() * static_cast<std::size_t>(d.order + 1))
+    throw std::invalid_argument(fmt::format("mesh optimiser: {} derivative values for {} vertices", d.values.size(), mesh.num_vertices()));
+  for (double x : d.values)
+    if (!std::isfinite(x)) throw std::invalid_argument("mesh optimiser: non-finite derivatives");
+}
+
+MeshOptimizationReport optimize(TriangleMesh& mesh, const SmoothFunction* exact, const DerivativeField* model,
+                                const EdgeSwapOptions& options, bool relocate, double sliverness_weight) {
+  if (!(sliverness_weight >= 0) || !std::isfinite(sliverness_weight))
+    throw std::invalid_argument(fmt::format("mesh optimiser: sliverness weight must be >= 0, got {}", sliverness_weight));
   MeshOptimizationReport r;
   mesh.orient();
   EdgeSwapOptions o = finite_p(options);
   if (sliverness_weight > 0) {
     // w = weight * (mean local error per triangle): the penalty in the error's own units
-    const LocalError local(f, o);
+    o.sliverness_penalty = 0;
+    const TriangleCost error_only(mesh, exact, model, o);
     double sum = 0;
-    for (const auto& t : mesh.triangles)
-      sum += local(mesh.vertices[static_cast<std::size_t>(t[0])], mesh.vertices[static_cast<std::size_t>(t[1])],
-                   mesh.vertices[static_cast<std::size_t>(t[2])]);
+    for (const auto& t : mesh.triangles) sum += error_only(t);
     o.sliverness_penalty = sliverness_weight * sum / static_cast<double>(std::max<std::size_t>(1, mesh.num_triangles()));
   }
-  r.swaps += optimize_edges(mesh, f, o).swaps;
+  const TriangleCost cost(mesh, exact, model, o);
+  r.swaps += swap_edges(mesh, cost, o).swaps;
   if (relocate) {
-    r.moves += relocate_vertices(mesh, f, o);
-    r.swaps += optimize_edges(mesh, f, o).swaps;
+    r.moves += move_vertices(mesh, cost, o, 3, 0.2);
+    r.swaps += swap_edges(mesh, cost, o).swaps;
   }
   return r;
+}
+
+}  // namespace
+
+EdgeSwapReport optimize_edges(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options) {
+  check_degree(options);
+  const EdgeSwapOptions o = finite_p(options);
+  return swap_edges(mesh, TriangleCost(mesh, &f, nullptr, o), o);
+}
+
+std::size_t relocate_vertices(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options, int rounds,
+                              double step) {
+  check_degree(options);
+  const EdgeSwapOptions o = finite_p(options);
+  return move_vertices(mesh, TriangleCost(mesh, &f, nullptr, o), o, rounds, step);
+}
+
+MeshOptimizationReport optimize_mesh(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options,
+                                     bool relocate, double sliverness_weight) {
+  check_degree(options);
+  return optimize(mesh, &f, nullptr, options, relocate, sliverness_weight);
+}
+
+MeshOptimizationReport optimize_mesh(TriangleMesh& mesh, const DerivativeField& derivatives, const EdgeSwapOptions& options,
+                                     bool relocate, double sliverness_weight) {
+  check_model(mesh, derivatives, options);
+  return optimize(mesh, nullptr, &derivatives, options, relocate, sliverness_weight);
 }
 
 }  // namespace anisometric

@@ -8,6 +8,7 @@
 #include "anisometric/adapt/test_case.hpp"
 #include "anisometric/interpolation_error.hpp"
 #include "anisometric/jet.hpp"
+#include "anisometric/derivative_field.hpp"
 #include "anisometric/quality.hpp"
 
 using namespace anisometric;
@@ -96,4 +97,51 @@ TEST_CASE("the sliverness penalty keeps the optimised mesh free of slivers at a 
   CHECK(e[1] < e0);          // and still improves on the start
   CHECK(s[2] <= s[1]);       // a large weight: quality first
   CHECK(s[2] < s0);
+}
+
+TEST_CASE("without the exact function: the derivative-model objective equals the exact one on a quadratic") {
+  // For a quadratic f the P1 interpolation error is that of its homogeneous quadratic part
+  // (the interpolant reproduces the affine part), so the model built from the exact Hessian
+  // must make the same swaps and moves as the exact function (with the sliverness penalty too).
+  for (double s : {1.0, -1.0}) {
+    auto f = make_analytic([s](auto x, auto y) { return (x - s * y) * (x - s * y) + 0.3 * x - y; });
+    TriangleMesh a = structured_rectangle(0, 1, 0, 1, 6, 6), b = a;
+    DerivativeField d;
+    d.order = 2;
+    for (std::size_t v = 0; v < b.num_vertices(); ++v) d.values.insert(d.values.end(), {2.0, -2.0 * s, 2.0});
+    for (bool gradient : {false, true}) {
+      EdgeSwapOptions o;
+      o.gradient = gradient;
+      TriangleMesh ea = a, mb = b;
+      const MeshOptimizationReport ra = optimize_mesh(ea, *f, o, true, 0.01), rb = optimize_mesh(mb, d, o, true, 0.01);
+      CHECK(ra.swaps == rb.swaps);
+      CHECK(ra.moves == rb.moves);
+      CHECK(ea.triangles == mb.triangles);
+      for (std::size_t v = 0; v < ea.num_vertices(); ++v) {
+        CHECK(ea.vertices[v].x == doctest::Approx(mb.vertices[v].x).epsilon(1e-12));
+        CHECK(ea.vertices[v].y == doctest::Approx(mb.vertices[v].y).epsilon(1e-12));
+      }
+      const double e_exact = interpolation_error(ea, build_edges(ea), *f, 1, gradient ? ErrorNorm::W1p : ErrorNorm::Lp, 2).total;
+      const double e_model = interpolation_error(mb, build_edges(mb), *f, 1, gradient ? ErrorNorm::W1p : ErrorNorm::Lp, 2).total;
+      CHECK(e_model == doctest::Approx(e_exact).epsilon(1e-12));
+    }
+  }
+}
+
+TEST_CASE("the derivative-model optimiser refuses derivatives of the wrong order, size or value") {
+  TriangleMesh m = structured_rectangle(0, 1, 0, 1, 3, 3);
+  EdgeSwapOptions o;  // P1: needs second derivatives
+  DerivativeField d;
+  d.order = 3;
+  d.values.assign(m.num_vertices() * 4, 1.0);
+  CHECK_THROWS_AS(optimize_mesh(m, d, o), std::invalid_argument);
+  d.order = 2;
+  d.values.assign(m.num_vertices() * 3 - 3, 1.0);
+  CHECK_THROWS_AS(optimize_mesh(m, d, o), std::invalid_argument);
+  d.values.assign(m.num_vertices() * 3, 1.0);
+  d.values[4] = NAN;
+  CHECK_THROWS_AS(optimize_mesh(m, d, o), std::invalid_argument);
+  d.values[4] = 1.0;
+  CHECK_THROWS_AS(optimize_mesh(m, d, o, true, -1.0), std::invalid_argument);
+  CHECK_NOTHROW(optimize_mesh(m, d, o));
 }

@@ -42,6 +42,9 @@ struct AdaptOptions {
   bool relocate_vertices = true;     // and error-driven vertex moves (interior vertices)
   // > 0: the optimiser's objective is error + weight * mean error * S(T)^2 per triangle.
   double sliverness_weight = 0;
+  // Also optimise when the exact function is unknown or must not be used (PDE cases, a
+  // user's field): the objective is then each triangle's local-model error (edge_optimizer.hpp).
+  bool optimize_from_derivatives = false;
   bool compute_errors = true;        // the four interpolation errors (needs the exact function)
   // Metrics that meshers can realise (thesis Part III, issue 7): before each remeshing the
   // metric on the background is graded (eq. eqLipMult, strength `grading`) and/or its size

@@ -8,6 +8,7 @@
 // with alpha = 100 they carry most of the H1-P1 error).
 #include <cstddef>
 
+#include "anisometric/derivative_field.hpp"
 #include "anisometric/mesh.hpp"
 #include "anisometric/smooth_function.hpp"
 
@@ -48,6 +49,13 @@ struct MeshOptimizationReport {
 // per triangle of the input mesh): the trade between the error and the sliverness S of
 // thesis Proposition propSTan (W^{1,p} needs bounded S).
 MeshOptimizationReport optimize_mesh(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options,
+                                     bool relocate = true, double sliverness_weight = 0);
+// The same when the function is unknown (PDE solutions, a user's field): each triangle's error
+// is that of its local model, the homogeneous polynomial of the mean of its vertices' m-th
+// derivatives (m = degree + 1, `derivatives` given at the mesh's vertices; thesis pi_z =
+// d^m f(z) / m!). Relocated vertices keep their derivatives (moves are small).
+// Throws std::invalid_argument for a wrong order, size or non-finite derivatives.
+MeshOptimizationReport optimize_mesh(TriangleMesh& mesh, const DerivativeField& derivatives, const EdgeSwapOptions& options,
                                      bool relocate = true, double sliverness_weight = 0);
 
 }  // namespace anisometric
