@@ -9,8 +9,15 @@ is reported (the scatter of one configuration is +-2-4%, notes/reference-experim
 
 Usage:
   examples/regularisation_study.py [--exe build/adapt/anisometric] [--out DIR] [--jobs 2]
-      [--part h1p1|all4|pde|all] [--remeshers gmsh,ffbamg] [--markdown FILE]
+      [--part h1p1|all4|pde|pde-study|all] [--remeshers gmsh,ffbamg] [--markdown FILE]
 Runs already present in --out (summary.json) are reused, so the study can be resumed.
+
+--part pde-study runs `anisometric study` instead (PDE case, the finite element solution u_h
+solved on every pass, derivatives recovered from u_h, TRUE errors |u - u_h|_H1 and
+||u - u_h||_L2 plus the interpolation errors of u on the final mesh), one target per run:
+  examples/regularisation_study.py --part pde-study [--case interior_layer] [--metrics H1-P1,L2-P1]
+      [--alphas 10,30,100] [--remeshers gmsh,ffbamg] [--study-iterations 4]
+Runs with a study.csv in --out are reused.
 """
 import argparse
 import json
@@ -65,6 +72,120 @@ def run(exe, out, args):
     reg = sum(p["seconds"].get("regularise", 0) for p in j["passes"])
     return {"triangles": last["triangles"], "errors": last.get("errors"), "quality": last["quality"],
             "seconds": sec, "regularise": reg}
+
+
+def run_study(exe, out, args):
+    """One `anisometric study` run (a single target, no uniform mesh): its adapted row."""
+    csv_path = os.path.join(out, "study.csv")
+    wall_path = os.path.join(out, "wall_seconds.txt")
+    if not (os.path.exists(csv_path) and os.path.exists(wall_path)):
+        cmd = [exe, "study", "--out", out, "--quiet", "--no-uniform"] + args
+        t0 = time.time()
+        for attempt in range(3):  # the executable may be relinked while a long study runs
+            try:
+                r = subprocess.run(cmd, capture_output=True, text=True)
+                break
+            except OSError:
+                time.sleep(2)
+        else:
+            return {"failed": "cannot start " + exe}
+        if r.returncode != 0:
+            return {"failed": r.stderr.strip()[-300:]}
+        with open(wall_path, "w") as f:
+            f.write(f"{time.time() - t0:.3f}\n")
+    with open(csv_path) as f:
+        lines = f.read().splitlines()
+    head = lines[0].split(",")
+    row = next(dict(zip(head, l.split(","))) for l in lines[1:] if l.split(",")[head.index("mesh")] == "adapted")
+    with open(wall_path) as f:
+        wall = float(f.read())
+    g = lambda k: float(row[k])
+    return {"triangles": int(row["triangles"]), "h1": g("h1_error"), "l2": g("l2_error"), "interp_h1": g("interp_h1"),
+            "interp_l2": g("interp_l2"), "S": g("S"), "rho": g("rho"), "sigma": g("sigma"),
+            "regularise": g("regularise_passes_s"), "seconds": wall}
+
+
+PDE_REG = [("none", 0, 0), ("G1", 1, 0), ("L0.5", 0, 0.5), ("G1+L0.5", 1, 0.5)]
+
+
+def default_reg(metric, alpha):
+    """The label of the PDE_REG row `anisometric study` uses by default (as `anisometric adapt`)."""
+    return "L0.5" if metric == "H1-P1" and (alpha == 0 or alpha >= 30) else "G1"
+
+
+def study_configurations(case, metrics, remeshers, alphas):
+    """(label, metric, remesher, reg label, study options): the 4 regularisations of PDE_REG,
+    on gmsh with gmsh's BAMG gradation 1.8 and smoothing 1 passed explicitly (as the `adapt`
+    tables), plus the study's default where it differs from them (gmsh with the bound: BAMG
+    gradation and smoothing off). On ffbamg (-ratio 0) the default is one of the 4 rows."""
+    gmsh_defaults = {"gmsh": ["--gradation", "1.8", "--smoothing", "1"], "ffbamg": []}
+    out = []
+    for m in metrics:
+        for rm in remeshers:
+            for alpha in alphas:
+                label = f"{case} {m} alpha={alpha}"
+                base = ["--case", case] + METRICS[m][:4] + ["--alpha", str(alpha), "--remesher", rm]
+                for rl, g, l in PDE_REG:
+                    out.append((label, m, rm, rl, base + ["--grading", str(g), "--lipschitz", str(l)] + gmsh_defaults[rm]))
+                if rm == "gmsh" and default_reg(m, alpha).startswith("L"):
+                    out.append((label, m, rm, "default (L0.5 grad0)", base))
+    return out
+
+
+def pde_study(a):
+    metrics = a.metrics.split(",")
+    confs = study_configurations(a.case, metrics, a.remeshers.split(","), [int(x) for x in a.alphas.split(",")])
+    jobs = []
+    for c in confs:
+        label, metric, rm, rl, opts = c
+        for t in TARGETS:
+            d = os.path.join(a.out, "study", f"{label}_{rm}_{rl}_{t}".replace(" ", "_").replace("=", "").replace("(", "")
+                             .replace(")", ""))
+            jobs.append((c, t, d, opts + ["--targets", str(t), "--iterations", str(a.study_iterations)]))
+    done = 0
+
+    def one(j):
+        nonlocal done
+        r = run_study(a.exe, j[2], j[3])
+        done += 1
+        if done % 10 == 0:
+            print(f"  {done}/{len(jobs)} runs", file=sys.stderr, flush=True)
+        return r
+
+    with ThreadPoolExecutor(max_workers=a.jobs) as pool:
+        results = list(pool.map(one, jobs))
+    by_conf = {}
+    for (c, t, d, _), r in zip(jobs, results):
+        by_conf.setdefault(c[:4], []).append(r)
+    head = ("| case | remesher | regularisation | H1 true (min-max) | 100 L2 true (min-max) | H1 interp. | 100 L2 interp. "
+            "| S | rho | sigma | triangles | reg. s / run s |")
+    rows = [head, "|" + "|".join(["---"] * (head.count("|") - 1)) + "|"]
+    for key, rs in by_conf.items():
+        label, metric, rm, rl = key
+        ok = [r for r in rs if "failed" not in r]
+        if not ok:
+            rows.append(f"| {label} | {rm} | {rl} | failed: {rs[0]['failed']} |")
+            continue
+        med = lambda k: statistics.median(r[k] for r in ok)
+        alpha = int(label.split("alpha=")[1])
+        # the study's default is one of the 4 rows except on gmsh with the bound (own row)
+        is_default = rl == default_reg(metric, alpha) and (rm == "ffbamg" or not rl.startswith("L"))
+        shown = rl + " (default)" if is_default else rl
+        own = "h1" if metric.startswith("H1") else "l2"
+        bold = lambda k, s: f"**{s}**" if k == own else s
+        rows.append(f"| {label} | {rm} | {shown} | "
+                    + bold("h1", f"{med('h1'):.3f}") + f" ({min(r['h1'] for r in ok):.3f}-{max(r['h1'] for r in ok):.3f}) | "
+                    + bold("l2", f"{1e2 * med('l2'):.3f}") + f" ({1e2 * min(r['l2'] for r in ok):.3f}-{1e2 * max(r['l2'] for r in ok):.3f}) | "
+                    f"{med('interp_h1'):.3f} | {1e2 * med('interp_l2'):.3f} | "
+                    f"{med('S'):.2f} | {med('rho'):.2f} | {med('sigma'):.2f} | {int(med('triangles'))} | "
+                    f"{med('regularise'):.2f} / {med('seconds'):.1f} |"
+                    + ("" if len(ok) == len(rs) else f" ({len(rs) - len(ok)} failed)"))
+    text = "\n".join(rows)
+    print(text)
+    if a.markdown:
+        with open(a.markdown, "w") as f:
+            f.write(text + "\n")
+    return 0
 
 
 def configurations(part, remeshers, alphas=(10, 30, 100), regs=None):
@@ -126,14 +247,19 @@ def main():
     ap.add_argument("--exe", default=find_exe())
     ap.add_argument("--out", default="regularisation_study_out")
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--part", default="all", choices=["h1p1", "all4", "pde", "tune", "tune2", "defaults", "all"])
+    ap.add_argument("--part", default="all", choices=["h1p1", "all4", "pde", "pde-study", "tune", "tune2", "defaults", "all"])
     ap.add_argument("--remeshers", default="gmsh,ffbamg")
     ap.add_argument("--iterations", type=int, default=3)
     ap.add_argument("--alphas", default="10,30,100", help="alpha values of the H1-P1 part")
     ap.add_argument("--regs", help="comma-separated regularisation labels to run (default: all of "
                     + ", ".join(r[0] for r in REG) + ")")
     ap.add_argument("--markdown", help="also write the table to this file")
+    ap.add_argument("--case", default="interior_layer", help="PDE case of --part pde-study")
+    ap.add_argument("--metrics", default="H1-P1", help="metrics of --part pde-study (H1-P1, L2-P1, ...)")
+    ap.add_argument("--study-iterations", type=int, default=4, help="passes per `anisometric study` run (its default)")
     a = ap.parse_args()
+    if a.part == "pde-study":
+        return pde_study(a)
 
     confs = configurations(a.part, a.remeshers.split(","), [int(x) for x in a.alphas.split(",")],
                            a.regs.split(",") if a.regs else None)

@@ -1,8 +1,10 @@
 // `anisometric study`: convergence studies of the PDE cases (issue 6, item 3).
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -59,12 +61,30 @@ int run_study_command(int argc, char** argv) {
   app.add_flag("--no-uniform", no_uniform, "skip the uniform meshes");
   app.add_option("--hmax-factor", o.hmax_factor,
                  "largest edge = factor * sqrt(area / N), the uniform edge scale (0: domain size)")->capture_default_str();
+  double grading = std::numeric_limits<double>::quiet_NaN(), lipschitz = grading;  // NaN: the metric's default
+  app.add_option("--grading", grading,
+                 "grade the metric before each remeshing (thesis Part III, eq. eqLipMult), then rescale to the count; "
+                 "0: off (default: as `anisometric adapt`, 1, or 0 where --lipschitz defaults on)");
+  app.add_option("--lipschitz", lipschitz,
+                 "quasi-acute size bound before each remeshing (eq. eqLipAdd: |H^-1/2(z) - H^-1/2(z')| <= L |z - z'|), "
+                 "then rescale to the count; 0: off (default: as `anisometric adapt`, 0.5 for --norm H1 --degree 1 "
+                 "with --alpha 0 or >= 30, else 0). When > 0, --gradation and --smoothing default to 0");
+  std::string remesher = "gmsh";
+  app.add_option("--remesher", remesher, "gmsh (BAMG in gmsh) or ffbamg (FreeFem's BAMG)")->capture_default_str();
+  app.add_option("--gradation", o.remesh.gradation,
+                 "BAMG gradation (gmsh Mesh.SmoothRatio, ffbamg -ratio; < 1.1 disables; default: gmsh 1.8, ffbamg off, "
+                 "0 with --lipschitz)");
+  app.add_option("--smoothing", o.remesh.smoothing, "gmsh Mesh.Smoothing passes (default 1, 0 with --lipschitz)");
   app.add_option("--out,-o", out, "output folder (study.csv, study.png, slopes.txt)")->capture_default_str();
   app.add_flag("--quiet,-q", quiet, "no progress output");
   app.footer(
       "Example:\n"
       "  anisometric study --case interior_layer --norm H1 --degree 1 --targets 1000,2000,4000,8000,16000,32000,64000\n"
-      "Prints the least-squares slopes of log(error) against log(triangles) (optimal: L2 -(k+1)/2, H1 -k/2).");
+      "Prints the least-squares slopes of log(error) against log(triangles) (optimal: L2 -(k+1)/2, H1 -k/2).\n"
+      "Regularisation (--grading, --lipschitz, --gradation, --smoothing): the defaults of `anisometric adapt`\n"
+      "(default_regularisation): lipschitz 0.5 with BAMG gradation and smoothing off for --norm H1 --degree 1\n"
+      "with --alpha 0 or >= 30, grading 1 otherwise. Measured with true FE errors on interior_layer at ~2000\n"
+      "triangles in examples/regularisation_study.md (\"PDE case\").");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -81,6 +101,25 @@ int run_study_command(int argc, char** argv) {
     o.uniform = !no_uniform;
     o.alpha = alpha >= 0 ? alpha : (o.degree == 1 ? 10.0 : 0.0);
     if (!(o.alpha == 0 || o.alpha >= 1)) throw std::invalid_argument("--alpha must be 0 or >= 1");
+    for (auto [name, v] : {std::pair{"--grading", grading}, std::pair{"--lipschitz", lipschitz}})
+      if (!std::isnan(v) && !(v >= 0 && std::isfinite(v))) throw std::invalid_argument(fmt::format("{} must be >= 0 (0 = off), got {}", name, v));
+    if (remesher != "gmsh" && remesher != "ffbamg")
+      throw std::invalid_argument(fmt::format("unknown --remesher '{}' (gmsh or ffbamg)", remesher));
+    o.remesher = remesher;
+    {
+      MetricSpec spec;
+      spec.norm = o.norm;
+      spec.p = 2;
+      spec.degree = o.degree;
+      spec.alpha = o.alpha;
+      const RegularisationDefaults d = default_regularisation(spec);
+      o.grading = std::isnan(grading) ? d.grading : grading;
+      o.lipschitz = std::isnan(lipschitz) ? d.lipschitz : lipschitz;
+    }
+    // as `anisometric adapt`: a Lipschitz-bounded metric is already graded, BAMG's isotropic
+    // gradation and gmsh's smoothing would only spoil it
+    if (o.lipschitz > 0 && o.remesh.gradation < 0) o.remesh.gradation = 0;
+    if (o.lipschitz > 0 && o.remesh.smoothing < 0) o.remesh.smoothing = 0;
     (void)fem::pde_case(case_name);  // unknown names fail before any work
     namespace fs = std::filesystem;
     const fs::path dir = out;
@@ -88,9 +127,12 @@ int run_study_command(int argc, char** argv) {
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir)) throw std::invalid_argument(fmt::format("cannot create --out folder '{}'", out));
     if (!quiet)
-      std::cout << fmt::format("anisometric study: case {} | metric {} P{}{} | {} target(s) | {} pass(es) each\n", case_name,
-                               o.norm == Norm::Lp ? "L2" : "H1", o.degree, o.alpha > 0 ? fmt::format(" alpha={}", o.alpha) : "",
-                               o.targets.size(), o.iterations)
+      std::cout << fmt::format("anisometric study: case {} | metric {} P{}{} | {} target(s) | {} pass(es) each\n"
+                               "  remesher {}, regularisation {}\n",
+                               case_name, o.norm == Norm::Lp ? "L2" : "H1", o.degree, o.alpha > 0 ? fmt::format(" alpha={}", o.alpha) : "",
+                               o.targets.size(), o.iterations, o.remesher,
+                               o.grading > 0 || o.lipschitz > 0 ? fmt::format("grading {} lipschitz {}", o.grading, o.lipschitz)
+                                                                : std::string("off"))
                 << std::flush;
     const StudyResult r = run_study(o, quiet ? nullptr : &std::cout);
     write_study_csv(dir / "study.csv", r);

@@ -17,6 +17,7 @@
 #include "anisometric/adapt/gmsh_metric_fix.hpp"
 #include "anisometric/adapt/pde_cases.hpp"
 #include "anisometric/adapt/remesher.hpp"
+#include "anisometric/quality.hpp"
 
 namespace anisometric {
 namespace {
@@ -27,6 +28,11 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 const char* norm_label(Norm n) { return n == Norm::Lp ? "L2" : "H1"; }
 
 }  // namespace
+
+RegularisationDefaults default_regularisation(const MetricSpec& s) {
+  const bool stretched_w1p_p1 = s.norm == Norm::W1p && s.degree == 1 && (s.alpha == 0 || s.alpha >= 30);
+  return stretched_w1p_p1 ? RegularisationDefaults{0, 0.5} : RegularisationDefaults{1, 0};
+}
 
 Slope fit_slope(const std::vector<double>& n, const std::vector<double>& e) {
   if (n.size() != e.size()) throw std::invalid_argument("fit_slope: sizes differ");
@@ -53,6 +59,10 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
     if (!(t >= 10) || !(t <= 5e6)) throw std::invalid_argument(fmt::format("study: target {} not in [10, 5e6]", t));
   if (options.degree != 1 && options.degree != 2) throw std::invalid_argument("study: degree must be 1 or 2");
   if (options.iterations < 1 || options.iterations > 50) throw std::invalid_argument("study: iterations must be in 1..50");
+  for (auto [name, v] : {std::pair{"grading", options.grading}, std::pair{"lipschitz", options.lipschitz}})
+    if (!(v >= 0) || !std::isfinite(v)) throw std::invalid_argument(fmt::format("study: {} must be >= 0 (0 = off), got {}", name, v));
+  if (options.remesher != "gmsh" && options.remesher != "ffbamg")
+    throw std::invalid_argument(fmt::format("study: unknown remesher '{}' (gmsh or ffbamg)", options.remesher));
   StudyResult result;
   result.options = options;
   result.optimal_l2 = -(options.degree + 1) / 2.0;
@@ -64,7 +74,8 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
   problem.domain = pde_domain(pde);
   problem.exact = pde.exact;
   problem.solve = [solver](const TriangleMesh& mesh, int degree) { return solver->solve(mesh, degree); };
-  std::unique_ptr<Remesher> remesher = make_gmsh_bamg_remesher();
+  std::unique_ptr<Remesher> remesher =
+      options.remesher == "ffbamg" ? make_ffbamg_remesher(options.remesh) : make_gmsh_bamg_remesher(options.remesh);
   // (referencing gmsh_fix also links the rotated-metric fix into every program using this)
   if (log && gmsh_fix::compiled_in() && !gmsh_fix::active())
     *log << "  WARNING: the gmsh < 4.9 rotated-metric fix is NOT active (link the program with -rdynamic)\n";
@@ -86,6 +97,8 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
     // the mesh follows from u_h alone: no post-processing driven by the exact solution
     ao.optimize_edges = false;
     ao.relocate_vertices = false;
+    ao.grading = options.grading;
+    ao.lipschitz = options.lipschitz;
     StudyRow row;
     row.mesh = "adapted";
     row.target = target;
@@ -103,6 +116,10 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
       row.interp_l2 = e.interp_l2;
       row.interp_h1 = e.interp_h1;
       row.passes = p.index;
+      row.S = p.quality.S;
+      row.rho = p.quality.rho;
+      row.sigma = p.quality.sigma;
+      row.regularise += p.seconds.regularise;
       row.solve = rec->seconds;
       row.assembly = rec->stats.assembly_seconds;
       row.factorise = rec->stats.factorise_seconds + rec->stats.solve_seconds;
@@ -112,8 +129,10 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
       row.errors = since(t0);
       row.total = p.seconds.total() + row.errors;
       if (log)
-        *log << fmt::format("  target {:>7g} pass {}: {:>7} triangles, {:>7} dofs  L2 {:.4e}  H1 {:.4e}  (interpolant {:.3e} {:.3e}; {:.2f} s)\n",
-                            target, p.index, p.triangles, row.dofs, e.l2, e.h1, e.interp_l2, e.interp_h1, row.total)
+        *log << fmt::format("  target {:>7g} pass {}: {:>7} triangles, {:>7} dofs  L2 {:.4e}  H1 {:.4e}  (interpolant {:.3e} {:.3e}; "
+                            "S {:.2f} rho {:.2f} sigma {:.2f}; {:.2f} s)\n",
+                            target, p.index, p.triangles, row.dofs, e.l2, e.h1, e.interp_l2, e.interp_h1, row.S, row.rho, row.sigma,
+                            row.total)
              << std::flush;
     };
     run_adaptation(problem, ao, *remesher, observer);
@@ -139,6 +158,16 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
       u.h1 = e.h1;
       u.interp_l2 = e.interp_l2;
       u.interp_h1 = e.interp_h1;
+      {
+        double s2 = 0;  // the same S = sqrt(mean S(T)^2) as the adapted rows (Euclidean)
+        for (const auto& t : mesh.triangles) {
+          const double st = sliverness(mesh.vertices[static_cast<std::size_t>(t[0])], mesh.vertices[static_cast<std::size_t>(t[1])],
+                                       mesh.vertices[static_cast<std::size_t>(t[2])]);
+          s2 += st * st;
+        }
+        u.S = mesh.num_triangles() > 0 ? std::sqrt(s2 / static_cast<double>(mesh.num_triangles())) : 0;
+        u.rho = u.sigma = NAN;  // no metric on a uniform mesh
+      }
       u.total = u.solve + u.errors;
       if (log)
         *log << fmt::format("  target {:>7g} uniform: {:>7} triangles, {:>7} dofs  L2 {:.4e}  H1 {:.4e}  (interpolant {:.3e} {:.3e})\n", target,
@@ -164,12 +193,16 @@ void write_study_csv(const std::filesystem::path& path, const StudyResult& r) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("study: cannot write " + path.string());
   out << "case,metric_norm,degree,alpha,mesh,target,triangles,vertices,dofs,l2_error,h1_error,interp_l2,interp_h1,passes,"
-         "solve_s,assembly_s,factorise_solve_s,recover_s,metric_s,remesh_s,errors_s,pass_total_s\n";
+         "solve_s,assembly_s,factorise_solve_s,recover_s,metric_s,remesh_s,errors_s,pass_total_s,"
+         "S,rho,sigma,regularise_passes_s,grading,lipschitz,remesher,gradation,smoothing\n";
+  auto opt = [](double v) { return std::isfinite(v) ? fmt::format("{:.4f}", v) : std::string(); };
   for (const StudyRow& w : r.rows)
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{:.10e},{:.10e},{:.6e},{:.6e},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f}\n",
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{:.10e},{:.10e},{:.6e},{:.6e},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},"
+                       "{},{},{},{:.4f},{},{},{},{},{}\n",
                        r.options.case_name, norm_label(r.options.norm), r.options.degree, r.options.alpha, w.mesh, w.target,
                        w.triangles, w.vertices, w.dofs, w.l2, w.h1, w.interp_l2, w.interp_h1, w.passes, w.solve, w.assembly, w.factorise, w.recover,
-                       w.metric, w.remesh, w.errors, w.total);
+                       w.metric, w.remesh, w.errors, w.total, opt(w.S), opt(w.rho), opt(w.sigma), w.regularise, r.options.grading,
+                       r.options.lipschitz, r.options.remesher, r.options.remesh.gradation, r.options.remesh.smoothing);
   if (!out) throw std::runtime_error("study: error writing " + path.string());
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "anisometric/adapt/remesher.hpp"
 #include "anisometric/interpolation_error.hpp"
 #include "anisometric/metric_field.hpp"
 
@@ -29,7 +30,22 @@ struct StudyOptions {
   // domain's size at every N, capping the L2 slope at the H1 one.
   double hmax_factor = 10;
   QuadratureOptions quadrature;   // for the true errors
+  // Metric regularisation before each remeshing (thesis Part III, issue 7: AdaptOptions::grading
+  // and ::lipschitz, 0 = off). `anisometric study` sets them per metric with
+  // default_regularisation() unless given; here they are exactly what the loop gets.
+  double grading = 0, lipschitz = 0;
+  std::string remesher = "gmsh";  // "gmsh" (BAMG in gmsh) or "ffbamg" (FreeFem's BAMG)
+  RemeshOptions remesh;           // BAMG gradation, gmsh smoothing (-1: the mesher's default)
 };
+
+// The regularisation defaults of `anisometric adapt` (measured in
+// examples/regularisation_study.md): the quasi-acute bound (lipschitz 0.5, with BAMG
+// gradation and gmsh smoothing off) for the stretched W^{1,p} P1 metric (alpha 0 or >= 30),
+// grading 1 for every other metric.
+struct RegularisationDefaults {
+  double grading = 0, lipschitz = 0;
+};
+RegularisationDefaults default_regularisation(const MetricSpec& spec);
 
 struct StudyRow {
   std::string mesh;               // "adapted" or "uniform"
@@ -39,6 +55,11 @@ struct StudyRow {
   double l2 = 0, h1 = 0;          // true errors on the final mesh
   double interp_l2 = 0, interp_h1 = 0;  // interpolation errors there (same degree)
   int passes = 0;
+  // mesh quality on the final mesh (core quality.hpp): S = sqrt(mean S(T)^2) (Euclidean);
+  // rho and sigma against the unregularised metric of the last pass (adapted rows only, NaN
+  // on uniform meshes)
+  double S = 0, rho = 0, sigma = 0;
+  double regularise = 0;          // seconds of the regularisation, summed over the passes
   // final pass (adapted) or the single solve (uniform), seconds
   double solve = 0, assembly = 0, factorise = 0, recover = 0, metric = 0, remesh = 0, errors = 0, total = 0;
 };
