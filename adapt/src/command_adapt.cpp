@@ -71,21 +71,6 @@ struct Settings {
   double lipschitz = std::numeric_limits<double>::quiet_NaN();
 };
 
-// Defaults of the metric regularisation (issue 7), chosen from the measurements in
-// examples/regularisation_study.md (median of 5 runs, --optimize off, gmsh BAMG): the
-// quasi-acute bound (lipschitz 0.5) for the very anisotropic W^{1,p} P1 metric (alpha >= 30
-// or none: H1-P1 alpha=100 1.79 -> 1.45, S 6.5 -> 4.8), where BAMG otherwise makes obtuse
-// slivers; it makes the other metrics worse (too isotropic), and at alpha = 10 too. Mild
-// grading (1) elsewhere: within the scatter or slightly better (H1-P2, L2-P1), and cheap.
-bool stretched_w1p_p1(const MetricSpec& s) { return s.norm == Norm::W1p && s.degree == 1 && (s.alpha == 0 || s.alpha >= 30); }
-double default_grading(const MetricSpec& s) { return stretched_w1p_p1(s) ? 0 : 1; }
-double default_lipschitz(const MetricSpec& s) { return stretched_w1p_p1(s) ? 0.5 : 0; }
-// Sliverness penalty of the error-driven optimiser (examples/regularisation_study.md, median of
-// 5 runs at 2000 triangles): the error alone makes slivers (S 12 for H1-P1 alpha=100, 28 for
-// L2-P1); weight 0.01 keeps the H1-P1 error (1.075 -> 1.114) with S 2.5 (W^{1,p} needs bounded
-// S, Proposition propSTan); 0.003 leaves the other three errors within the scatter with S <= 3.3.
-double default_sliverness_weight(const MetricSpec& s) { return s.norm == Norm::W1p && s.degree == 1 ? 0.01 : 0.003; }
-
 std::vector<DataArray> point_arrays(const PassResult& p, int order) {
   std::vector<DataArray> a;
   if (!p.field.empty()) a.push_back({"field", 1, p.field, {}});
@@ -225,8 +210,9 @@ int run(const Settings& s, std::ostream& log) {
       std::isnan(s.sliverness_weight) ? default_sliverness_weight(options.metric.spec) : s.sliverness_weight;
   for (auto [name, v] : {std::pair{"--grading", s.grading}, std::pair{"--lipschitz", s.lipschitz}})
     if (!std::isnan(v) && !(v >= 0 && std::isfinite(v))) throw BadInput(fmt::format("{} must be >= 0 (0 = off), got {}", name, v));
-  options.grading = std::isnan(s.grading) ? default_grading(options.metric.spec) : s.grading;
-  options.lipschitz = std::isnan(s.lipschitz) ? default_lipschitz(options.metric.spec) : s.lipschitz;
+  const RegularisationDefaults regularisation = default_regularisation(options.metric.spec);
+  options.grading = std::isnan(s.grading) ? regularisation.grading : s.grading;
+  options.lipschitz = std::isnan(s.lipschitz) ? regularisation.lipschitz : s.lipschitz;
   if (s.quadrature_subdivisions > 0) options.quadrature.subdivisions = s.quadrature_subdivisions;
   // small triangles: a lighter composite rule is exact enough (core interpolation_error.cpp:
   // s = 2 -> 4 changes the errors by < 1e-5 relative once the layer is resolved)
@@ -456,7 +442,9 @@ int run_adapt_command(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::cerr << "anisometric adapt: " << e.what() << " (see --help)\n";  // bad arguments: one line, status 2
+    return 2;
   }
   // NaN marks "not given" (the per-metric default): a NaN typed by the user is an error
   for (auto [name, v] : {std::pair{"--grading", s.grading}, std::pair{"--lipschitz", s.lipschitz},

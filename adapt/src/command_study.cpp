@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "anisometric/adapt/adaptation_loop.hpp"
 #include "anisometric/adapt/commands.hpp"
 #include "anisometric/adapt/gmsh_session.hpp"
 #include "anisometric/adapt/pde_cases_study.hpp"
@@ -69,6 +70,16 @@ int run_study_command(int argc, char** argv) {
                  "quasi-acute size bound before each remeshing (eq. eqLipAdd: |H^-1/2(z) - H^-1/2(z')| <= L |z - z'|), "
                  "then rescale to the count; 0: off (default: as `anisometric adapt`, 0.5 for --norm H1 --degree 1 "
                  "with --alpha 0 or >= 30, else 0). When > 0, --gradation and --smoothing default to 0");
+  std::string optimize = "on";
+  app.add_option("--optimize", optimize,
+                 "optimise each final mesh (edge swaps, vertex moves) with the local models of the derivatives "
+                 "recovered from u_h plus the sliverness penalty (never the exact solution): on, off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"on", "off"}));
+  double sliverness_weight = std::numeric_limits<double>::quiet_NaN();
+  app.add_option("--sliverness-weight", sliverness_weight,
+                 "the optimiser's penalty W * (mean error per triangle) * S(T)^2 (default: as `anisometric adapt`, "
+                 "0.01 for --norm H1 --degree 1, else 0.003)");
   std::string remesher = "gmsh";
   app.add_option("--remesher", remesher, "gmsh (BAMG in gmsh) or ffbamg (FreeFem's BAMG)")->capture_default_str();
   app.add_option("--gradation", o.remesh.gradation,
@@ -88,8 +99,17 @@ int run_study_command(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::cerr << "anisometric study: " << e.what() << " (see --help)\n";  // bad arguments: one line, status 2
+    return 2;
   }
+  // NaN marks "not given" (the per-metric default): a NaN typed by the user is an error
+  for (auto [name, v] : {std::pair{"--grading", grading}, std::pair{"--lipschitz", lipschitz},
+                         std::pair{"--sliverness-weight", sliverness_weight}})
+    if (app.count(name) > 0 && std::isnan(v)) {
+      std::cerr << "anisometric study: " << name << " must be >= 0, got nan\n";
+      return 2;
+    }
   if (case_name == "list") {
     for (const fem::PdeCase& c : fem::pde_cases()) std::cout << fmt::format("  {:16s} {}\n", c.name, c.description);
     return 0;
@@ -101,7 +121,8 @@ int run_study_command(int argc, char** argv) {
     o.uniform = !no_uniform;
     o.alpha = alpha >= 0 ? alpha : (o.degree == 1 ? 10.0 : 0.0);
     if (!(o.alpha == 0 || o.alpha >= 1)) throw std::invalid_argument("--alpha must be 0 or >= 1");
-    for (auto [name, v] : {std::pair{"--grading", grading}, std::pair{"--lipschitz", lipschitz}})
+    for (auto [name, v] : {std::pair{"--grading", grading}, std::pair{"--lipschitz", lipschitz},
+                           std::pair{"--sliverness-weight", sliverness_weight}})
       if (!std::isnan(v) && !(v >= 0 && std::isfinite(v))) throw std::invalid_argument(fmt::format("{} must be >= 0 (0 = off), got {}", name, v));
     if (remesher != "gmsh" && remesher != "ffbamg")
       throw std::invalid_argument(fmt::format("unknown --remesher '{}' (gmsh or ffbamg)", remesher));
@@ -115,6 +136,8 @@ int run_study_command(int argc, char** argv) {
       const RegularisationDefaults d = default_regularisation(spec);
       o.grading = std::isnan(grading) ? d.grading : grading;
       o.lipschitz = std::isnan(lipschitz) ? d.lipschitz : lipschitz;
+      o.optimize = optimize == "on";
+      o.sliverness_weight = std::isnan(sliverness_weight) ? default_sliverness_weight(spec) : sliverness_weight;
     }
     // as `anisometric adapt`: a Lipschitz-bounded metric is already graded, BAMG's isotropic
     // gradation and gmsh's smoothing would only spoil it
@@ -128,11 +151,13 @@ int run_study_command(int argc, char** argv) {
     if (ec || !fs::is_directory(dir)) throw std::invalid_argument(fmt::format("cannot create --out folder '{}'", out));
     if (!quiet)
       std::cout << fmt::format("anisometric study: case {} | metric {} P{}{} | {} target(s) | {} pass(es) each\n"
-                               "  remesher {}, regularisation {}\n",
+                               "  remesher {}, regularisation {}, optimiser {}\n",
                                case_name, o.norm == Norm::Lp ? "L2" : "H1", o.degree, o.alpha > 0 ? fmt::format(" alpha={}", o.alpha) : "",
                                o.targets.size(), o.iterations, o.remesher,
                                o.grading > 0 || o.lipschitz > 0 ? fmt::format("grading {} lipschitz {}", o.grading, o.lipschitz)
-                                                                : std::string("off"))
+                                                                : std::string("off"),
+                               o.optimize ? fmt::format("on (recovered derivatives, sliverness weight {})", o.sliverness_weight)
+                                          : std::string("off"))
                 << std::flush;
     const StudyResult r = run_study(o, quiet ? nullptr : &std::cout);
     write_study_csv(dir / "study.csv", r);

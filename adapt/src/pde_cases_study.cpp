@@ -29,11 +29,6 @@ const char* norm_label(Norm n) { return n == Norm::Lp ? "L2" : "H1"; }
 
 }  // namespace
 
-RegularisationDefaults default_regularisation(const MetricSpec& s) {
-  const bool stretched_w1p_p1 = s.norm == Norm::W1p && s.degree == 1 && (s.alpha == 0 || s.alpha >= 30);
-  return stretched_w1p_p1 ? RegularisationDefaults{0, 0.5} : RegularisationDefaults{1, 0};
-}
-
 Slope fit_slope(const std::vector<double>& n, const std::vector<double>& e) {
   if (n.size() != e.size()) throw std::invalid_argument("fit_slope: sizes differ");
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -94,9 +89,9 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
     ao.iterations = options.iterations;
     ao.target_tolerance = options.tolerance;
     ao.compute_errors = false;  // interpolation errors are not wanted here; true errors below
-    // the mesh follows from u_h alone: no post-processing driven by the exact solution
-    ao.optimize_edges = false;
-    ao.relocate_vertices = false;
+    // the mesh follows from u_h alone: the optimiser (if on) uses the recovered derivatives
+    ao.optimize_edges = ao.relocate_vertices = ao.optimize_from_derivatives = options.optimize;
+    ao.sliverness_weight = options.sliverness_weight;
     ao.grading = options.grading;
     ao.lipschitz = options.lipschitz;
     StudyRow row;
@@ -194,15 +189,16 @@ void write_study_csv(const std::filesystem::path& path, const StudyResult& r) {
   if (!out) throw std::runtime_error("study: cannot write " + path.string());
   out << "case,metric_norm,degree,alpha,mesh,target,triangles,vertices,dofs,l2_error,h1_error,interp_l2,interp_h1,passes,"
          "solve_s,assembly_s,factorise_solve_s,recover_s,metric_s,remesh_s,errors_s,pass_total_s,"
-         "S,rho,sigma,regularise_passes_s,grading,lipschitz,remesher,gradation,smoothing\n";
+         "S,rho,sigma,regularise_passes_s,grading,lipschitz,remesher,gradation,smoothing,optimize,sliverness_weight\n";
   auto opt = [](double v) { return std::isfinite(v) ? fmt::format("{:.4f}", v) : std::string(); };
   for (const StudyRow& w : r.rows)
     out << fmt::format("{},{},{},{},{},{},{},{},{},{:.10e},{:.10e},{:.6e},{:.6e},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},"
-                       "{},{},{},{:.4f},{},{},{},{},{}\n",
+                       "{},{},{},{:.4f},{},{},{},{},{},{},{}\n",
                        r.options.case_name, norm_label(r.options.norm), r.options.degree, r.options.alpha, w.mesh, w.target,
                        w.triangles, w.vertices, w.dofs, w.l2, w.h1, w.interp_l2, w.interp_h1, w.passes, w.solve, w.assembly, w.factorise, w.recover,
                        w.metric, w.remesh, w.errors, w.total, opt(w.S), opt(w.rho), opt(w.sigma), w.regularise, r.options.grading,
-                       r.options.lipschitz, r.options.remesher, r.options.remesh.gradation, r.options.remesh.smoothing);
+                       r.options.lipschitz, r.options.remesher, r.options.remesh.gradation, r.options.remesh.smoothing,
+                       r.options.optimize ? "on" : "off", r.options.optimize ? r.options.sliverness_weight : 0.0);
   if (!out) throw std::runtime_error("study: error writing " + path.string());
 }
 

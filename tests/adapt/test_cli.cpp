@@ -2,6 +2,8 @@
 // with a message and a non-zero exit, earlier outputs never clobbered, user meshes adapted.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkNew.h>
@@ -143,6 +145,21 @@ TEST_CASE("bad input: clear message, non-zero exit, earlier outputs intact") {
     CHECK((r.err + r.out).find(b.message) != std::string::npos);
   }
   CHECK(snapshot(d) == before);
+}
+
+TEST_CASE("arguments the parser refuses: exit status 2 and one line on stderr, as for every bad argument") {
+  for (const std::string bad : {"adapt --degree 3", "adapt --optimize maybe", "adapt --frobnicate 3", "adapt --target x",
+                                "study --degree 3", "study --optimize maybe"}) {
+    const Run r = run(bad + " --out " + (tmp_root / "never").string());
+    INFO(bad << ": " << r.err);
+    CHECK(r.status == 2);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK(r.err.find("anisometric " + bad.substr(0, 5)) == 0);
+    CHECK_FALSE(fs::exists(tmp_root / "never"));
+  }
+  const Run help = run("adapt --help");
+  CHECK(help.status == 0);
+  CHECK(help.out.find("--sliverness-weight") != std::string::npos);
 }
 
 TEST_CASE("adapt --mesh FILE --field NAME adapts a user's mesh (msh and vtu in)") {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "anisometric/adapt/adaptation_loop.hpp"
 #include "anisometric/adapt/pde_cases_study.hpp"
 #include "cli_runner.hpp"
 
@@ -89,8 +90,9 @@ double num(const std::map<std::string, std::string>& row, const std::string& key
 TEST_CASE("study --lipschitz/--grading reach the loop: regularise time, S/rho/sigma and the settings in study.csv") {
   const fs::path tmp = test::process_tmp("study-reg");
   const std::string base = "study --case interior_layer --norm H1 --degree 1 --alpha 30 --targets 600 -i 2 --tolerance 0.1 --no-uniform -q ";
+  const std::string metric_only = "--optimize off ";
   // off: no regularisation time
-  const test::Run off = test::run_anisometric(base + "--grading 0 --lipschitz 0 --out " + (tmp / "off").string(), tmp);
+  const test::Run off = test::run_anisometric(base + metric_only + "--grading 0 --lipschitz 0 --out " + (tmp / "off").string(), tmp);
   REQUIRE_MESSAGE(off.status == 0, off.err);
   const auto a = adapted_row(tmp / "off" / "study.csv");
   REQUIRE_FALSE(a.empty());
@@ -101,8 +103,9 @@ TEST_CASE("study --lipschitz/--grading reach the loop: regularise time, S/rho/si
   CHECK(num(a, "rho") > 1);
   CHECK(num(a, "sigma") >= 1);
   CHECK(a.at("remesher") == "gmsh");
+  CHECK(a.at("optimize") == "off");
   // a firm bound: time spent regularising, fewer slivers, BAMG gradation/smoothing off
-  const test::Run on = test::run_anisometric(base + "--grading 0 --lipschitz 0.35 --out " + (tmp / "on").string(), tmp);
+  const test::Run on = test::run_anisometric(base + metric_only + "--grading 0 --lipschitz 0.35 --out " + (tmp / "on").string(), tmp);
   REQUIRE_MESSAGE(on.status == 0, on.err);
   const auto b = adapted_row(tmp / "on" / "study.csv");
   REQUIRE_FALSE(b.empty());
@@ -120,6 +123,8 @@ TEST_CASE("study --lipschitz/--grading reach the loop: regularise time, S/rho/si
   CHECK(num(c, "lipschitz") == 0.5);
   CHECK(num(c, "grading") == 0);
   CHECK(num(c, "gradation") == 0);
+  CHECK(c.at("optimize") == "on");  // the optimiser with the recovered derivatives, by default
+  CHECK(num(c, "sliverness_weight") == doctest::Approx(0.01));
   const test::Run d2 = test::run_anisometric(
       "study --case interior_layer --norm L2 --targets 400 -i 1 --tolerance 0.2 --no-uniform -q --out " + (tmp / "d2").string(), tmp);
   REQUIRE_MESSAGE(d2.status == 0, d2.err);
@@ -127,12 +132,14 @@ TEST_CASE("study --lipschitz/--grading reach the loop: regularise time, S/rho/si
   CHECK(num(e, "grading") == 1);
   CHECK(num(e, "lipschitz") == 0);
   CHECK(num(e, "regularise_passes_s") > 0);
+  CHECK(num(e, "sliverness_weight") == doctest::Approx(0.003));
   fs::remove_all(tmp);
 }
 
 TEST_CASE("study: negative --grading/--lipschitz and unknown --remesher are refused with exit 2 and one line") {
   const fs::path tmp = test::process_tmp("study-bad");
-  for (const std::string bad : {"--grading -1", "--lipschitz -0.5", "--lipschitz inf", "--remesher triangle"}) {
+  for (const std::string bad : {"--grading -1", "--lipschitz -0.5", "--lipschitz inf", "--remesher triangle",
+                                 "--sliverness-weight -1", "--sliverness-weight nan", "--optimize maybe"}) {
     const test::Run r = test::run_anisometric("study --targets 400 -i 1 --no-uniform -q " + bad + " --out " + (tmp / "out").string(), tmp);
     INFO(bad << ": " << r.err);
     CHECK(r.status == 2);

@@ -36,16 +36,13 @@ struct StudyOptions {
   double grading = 0, lipschitz = 0;
   std::string remesher = "gmsh";  // "gmsh" (BAMG in gmsh) or "ffbamg" (FreeFem's BAMG)
   RemeshOptions remesh;           // BAMG gradation, gmsh smoothing (-1: the mesher's default)
+  // Optimisation of each target's final mesh (edge swaps, vertex moves) with the local models
+  // of the derivatives recovered from u_h plus the sliverness penalty (never the exact
+  // solution; AdaptOptions::optimize_from_derivatives), at every count so that slopes compare
+  // like with like. `anisometric study` sets the weight per metric (default_sliverness_weight).
+  bool optimize = true;
+  double sliverness_weight = 0.01;
 };
-
-// The regularisation defaults of `anisometric adapt` (measured in
-// examples/regularisation_study.md): the quasi-acute bound (lipschitz 0.5, with BAMG
-// gradation and gmsh smoothing off) for the stretched W^{1,p} P1 metric (alpha 0 or >= 30),
-// grading 1 for every other metric.
-struct RegularisationDefaults {
-  double grading = 0, lipschitz = 0;
-};
-RegularisationDefaults default_regularisation(const MetricSpec& spec);
 
 struct StudyRow {
   std::string mesh;               // "adapted" or "uniform"
