@@ -6,11 +6,13 @@
 namespace anisometric {
 
 Sym2 inverse_sqrt(const Sym2& m) {
-  return spectral_map(m, [](double l) { return 1 / std::sqrt(l); });
+  const Eigen2 e = eigen_fast(m);
+  return from_eigen(1 / std::sqrt(e.l1), 1 / std::sqrt(e.l2), e.cs, e.sn);
 }
 
 Sym2 inverse_square(const Sym2& s) {
-  return spectral_map(s, [](double l) { return 1 / (l * l); });
+  const Eigen2 e = eigen_fast(s);
+  return from_eigen(1 / (e.l1 * e.l1), 1 / (e.l2 * e.l2), e.cs, e.sn);
 }
 
 namespace {
@@ -22,12 +24,12 @@ struct Reduction {
 };
 
 Reduction reduce(const Sym2& m, const Sym2& n) {
-  const Eigen2 em = eigen(m);
+  const Eigen2 em = eigen_fast(m);
   const double s1 = std::sqrt(em.l1), s2 = std::sqrt(em.l2);
   const Sym2 inv_root = from_eigen(1 / s1, 1 / s2, em.cs, em.sn);
   const Sym2 root = from_eigen(s1, s2, em.cs, em.sn);
   const Mat2 r{inv_root.a, inv_root.b, inv_root.b, inv_root.c};
-  return {eigen(congruence(n, r)), root};
+  return {eigen_fast(congruence(n, r)), root};
 }
 
 }  // namespace
@@ -48,7 +50,7 @@ double log_distance(const Sym2& m, const Sym2& n) {
 }
 
 double size_distance(const Sym2& m, const Sym2& n) {
-  const Eigen2 e = eigen(inverse_sqrt(m) - inverse_sqrt(n));
+  const Eigen2 e = eigen_fast(inverse_sqrt(m) - inverse_sqrt(n));
   return std::fmax(std::fabs(e.l1), std::fabs(e.l2));
 }
 
