@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -29,39 +28,136 @@ void check_input(const TriangleMesh& mesh, const std::vector<Sym2>& metric, doub
 
 Vec2 diff(Vec2 p, Vec2 q) { return {q.x - p.x, q.y - p.y}; }
 
-// Work-list propagation: `propagate(from, to, edge_vector)` returns the constraint that
-// `to` must dominate. Updates `to` by intersection when the constraint is not met.
+// The mesh as the propagation reads it: per vertex, its neighbours with the edge vector
+// (to the neighbour) and Euclidean length, in compressed rows.
+struct Graph {
+  struct Neighbour {
+    int j;
+    double length;
+    Vec2 e;
+  };
+  std::vector<int> start;  // neighbours of v: items[start[v] .. start[v+1])
+  std::vector<Neighbour> items;
+  std::span<const Neighbour> row(int v) const {
+    return {items.data() + start[v], static_cast<std::size_t>(start[v + 1] - start[v])};
+  }
+
+  // from an edge table (rows in edge order, as vertex_edges)
+  Graph(const TriangleMesh& mesh, const EdgeTable& edges) {
+    const std::size_t nv = mesh.num_vertices();
+    start.assign(nv + 1, 0);
+    for (const auto& e : edges.edges) ++start[e[0] + 1], ++start[e[1] + 1];
+    for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+    items.resize(static_cast<std::size_t>(start[nv]));
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (const auto& e : edges.edges) {
+      items[fill[e[0]]++] = neighbour(mesh, e[0], e[1]);
+      items[fill[e[1]]++] = neighbour(mesh, e[1], e[0]);
+    }
+  }
+
+  // straight from the triangles, without an edge table (whose map costs more than a
+  // regularisation): each vertex's neighbour list with duplicates, then sorted and unique
+  explicit Graph(const TriangleMesh& mesh) {
+    const std::size_t nv = mesh.num_vertices();
+    std::vector<int> count(nv + 1, 0);
+    for (const auto& t : mesh.triangles)
+      for (int k : t) count[k + 1] += 2;
+    for (std::size_t v = 0; v < nv; ++v) count[v + 1] += count[v];
+    std::vector<int> raw(static_cast<std::size_t>(count[nv]));
+    std::vector<int> fill(count.begin(), count.end() - 1);
+    for (const auto& t : mesh.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const int v = t[k];
+        raw[fill[v]++] = t[(k + 1) % 3];
+        raw[fill[v]++] = t[(k + 2) % 3];
+      }
+    start.assign(nv + 1, 0);
+    items.reserve(raw.size() / 2 + nv);
+    for (std::size_t v = 0; v < nv; ++v) {
+      const auto first = raw.begin() + count[v], last = raw.begin() + count[v + 1];
+      std::sort(first, last);
+      for (auto it = first; it != last; ++it)
+        if ((it == first || *it != *(it - 1)) && *it != static_cast<int>(v))
+          items.push_back(neighbour(mesh, static_cast<int>(v), *it));
+      start[v + 1] = static_cast<int>(items.size());
+    }
+  }
+
+  static Neighbour neighbour(const TriangleMesh& mesh, int i, int j) {
+    const Vec2 e = diff(mesh.vertices[i], mesh.vertices[j]);
+    return {j, std::sqrt(e.x * e.x + e.y * e.y), e};
+  }
+};
+
+// Quasi-acute bound: from H_i = Q diag(l) Q^T, the constraint on a neighbour at distance
+// |e| is (H_i^(-1/2) + L |e| Id)^(-2) = Q diag((l^(-1/2) + L |e|)^(-2)) Q^T: one
+// eigen-decomposition per visited vertex, none per edge.
+struct SizeBound {
+  double lipschitz;
+  struct Source {
+    double s1, s2, cs, sn;  // sizes l^(-1/2) and the eigenvector of s1
+  };
+  Source prepare(const Sym2& h) const {
+    const Eigen2 e = eigen_fast(h);
+    return {1 / std::sqrt(e.l1), 1 / std::sqrt(e.l2), e.cs, e.sn};
+  }
+  Sym2 bound(const Source& s, const Graph::Neighbour& n) const {
+    const double t = lipschitz * n.length, u1 = 1 / (s.s1 + t), u2 = 1 / (s.s2 + t);
+    return from_eigen(u1 * u1, u2 * u2, s.cs, s.sn);
+  }
+};
+
+// Grading: exp(-2 grading l_i) H_i, with l_i the edge's length in H_i.
+struct Grading {
+  double grading;
+  using Source = Sym2;
+  Source prepare(const Sym2& h) const { return h; }
+  Sym2 bound(const Source& h, const Graph::Neighbour& n) const {
+    return std::exp(-2 * grading * std::sqrt(h.quad(n.e))) * h;
+  }
+};
+
+// Work-list propagation to the fixed point: visiting i imposes `constraint.bound` on every
+// neighbour j and refines H_j by intersection where it is not met already (tested without
+// an eigen-decomposition: most edges are); a refined vertex is queued again (FIFO).
 template <class Constraint>
-RegularisationReport propagate(const TriangleMesh& mesh, const EdgeTable& edges, std::vector<Sym2>& metric,
-                               int max_sweeps, Constraint constraint) {
-  const std::size_t nv = mesh.num_vertices();
-  const VertexEdges adj = vertex_edges(edges, nv);
+RegularisationReport propagate(const Graph& g, std::vector<Sym2>& metric, int max_sweeps, const Constraint& constraint) {
+  const std::size_t nv = metric.size();
   RegularisationReport report;
+  // FIFO ring: a vertex is at most once in it, so nv slots suffice
   std::vector<std::uint8_t> queued(nv, 1);
-  std::deque<int> work;
-  for (std::size_t v = 0; v < nv; ++v) work.push_back(static_cast<int>(v));
+  std::vector<int> ring(std::max<std::size_t>(nv, 1));
+  for (std::size_t v = 0; v < nv; ++v) ring[v] = static_cast<int>(v);
+  std::size_t head = 0, size = nv;
   const std::size_t budget = static_cast<std::size_t>(max_sweeps) * std::max<std::size_t>(nv, 1);
   std::size_t processed = 0;
-  while (!work.empty()) {
+  while (size > 0) {
     if (++processed > budget) {
       report.converged = false;
       break;
     }
-    const int i = work.front();
-    work.pop_front();
+    const int i = ring[head];
+    head = head + 1 == nv ? 0 : head + 1;
+    --size;
     queued[i] = 0;
-    for (int edge : adj.row(i)) {
-      const auto& e = edges.edges[edge];
-      const int j = e[0] == i ? e[1] : e[0];
-      const Sym2 bound = constraint(metric[i], diff(mesh.vertices[i], mesh.vertices[j]));
-      // Is metric[j] >= bound already (to rounding)? lambda_min(H_j^-1/2 bound H_j^-1/2) <= 1
+    const typename Constraint::Source src = constraint.prepare(metric[i]);
+    for (const Graph::Neighbour& n : g.row(i)) {
+      const int j = n.j;
+      const Sym2 bound = constraint.bound(src, n);
+      if (dominates(metric[j], bound)) continue;  // met (to rounding): intersect would return H_j
       const Sym2 updated = intersect(metric[j], bound);
       const Sym2 change = updated - metric[j];
       const double scale = metric[j].trace();
       if (std::fabs(change.a) + std::fabs(change.b) + std::fabs(change.c) <= 1e-12 * scale) continue;
       metric[j] = updated;
       ++report.updates;
-      if (!queued[j]) queued[j] = 1, work.push_back(j);
+      if (!queued[j]) {
+        queued[j] = 1;
+        const std::size_t tail = head + size;
+        ring[tail >= nv ? tail - nv : tail] = j;
+        ++size;
+      }
     }
   }
   report.sweeps = static_cast<int>((processed + nv - 1) / std::max<std::size_t>(nv, 1));
@@ -73,19 +169,13 @@ RegularisationReport propagate(const TriangleMesh& mesh, const EdgeTable& edges,
 RegularisationReport grade_metric(const TriangleMesh& mesh, const EdgeTable& edges, std::vector<Sym2>& metric,
                                   double grading, int max_sweeps) {
   check_input(mesh, metric, grading, "grading");
-  return propagate(mesh, edges, metric, max_sweeps, [grading](const Sym2& hi, Vec2 e) {
-    const double length = std::sqrt(hi.quad(e));  // l_i
-    return std::exp(-2 * grading * length) * hi;
-  });
+  return propagate(Graph(mesh, edges), metric, max_sweeps, Grading{grading});
 }
 
 RegularisationReport bound_size_variation(const TriangleMesh& mesh, const EdgeTable& edges,
                                           std::vector<Sym2>& metric, double lipschitz, int max_sweeps) {
   check_input(mesh, metric, lipschitz, "size variation");
-  return propagate(mesh, edges, metric, max_sweeps, [lipschitz](const Sym2& hi, Vec2 e) {
-    const double step = lipschitz * std::hypot(e.x, e.y);
-    return inverse_square(inverse_sqrt(hi) + Sym2::identity(step));
-  });
+  return propagate(Graph(mesh, edges), metric, max_sweeps, SizeBound{lipschitz});
 }
 
 double grading_violation(const TriangleMesh& mesh, const EdgeTable& edges, std::span<const Sym2> metric,
@@ -113,19 +203,73 @@ RegularisationReport regularise_metric(const TriangleMesh& mesh, std::vector<Sym
                                        const RegularisationOptions& options) {
   RegularisationReport total;
   if (options.grading <= 0 && options.lipschitz <= 0) return total;
-  const EdgeTable edges = build_edges(mesh);
-  for (int round = 0; round < std::max(options.rounds, 1); ++round) {
+  const Graph graph(mesh);
+  auto regularise = [&](std::vector<Sym2>& h) {
     auto accumulate = [&](const RegularisationReport& r) {
       total.sweeps += r.sweeps;
       total.updates += r.updates;
       total.converged = total.converged && r.converged;
     };
-    if (options.grading > 0) accumulate(grade_metric(mesh, edges, metric, options.grading));
-    if (options.lipschitz > 0) accumulate(bound_size_variation(mesh, edges, metric, options.lipschitz));
-    if (options.target_triangles <= 0) break;
-    const double factor = rescale_to_target(mesh, metric, options.target_triangles, options.hmin, options.hmax);
-    if (std::fabs(factor - 1) < 1e-3) break;
+    if (options.grading > 0) {
+      check_input(mesh, h, options.grading, "grading");
+      accumulate(propagate(graph, h, 200, Grading{options.grading}));
+    }
+    if (options.lipschitz > 0) {
+      check_input(mesh, h, options.lipschitz, "size variation");
+      accumulate(propagate(graph, h, 200, SizeBound{options.lipschitz}));
+    }
+    ++total.evaluations;
+  };
+  if (options.target_triangles <= 0) {
+    regularise(metric);
+    return total;
   }
+  // The scale. Neither bound is scale invariant: R_L(c H) = c R_(L sqrt c)(H) exactly, visit
+  // for visit (for the grading: constant g sqrt c), so rescaling a regularised field to the
+  // count breaks the bound again. Rounds of regularise-then-rescale, X <- c R(X), are a
+  // fixed-point iteration on the scale (200k-triangle H1-P1 grid: factors 0.83, 0.964,
+  // 0.993, 0.9985, 0.9997, 5 rounds and 19 sweeps). The same rounds, warm started the same
+  // way (the previous result, scaled), but with each round's factor from a secant in
+  // (log c, log count(R)) instead: the first round's factor is the plain rescaling's, the
+  // following are secant steps to count(R(c X)) = target, so the rounds' path (and result)
+  // is the old one to rounding where it converged, in 3 rounds instead of 5-8.
+  const double target = options.target_triangles;
+  const double lmin = 1 / (options.hmax * options.hmax), lmax = 1 / (options.hmin * options.hmin);
+  std::vector<double> weight(metric.size(), 0.0);
+  for (std::size_t t = 0; t < mesh.num_triangles(); ++t)
+    for (int k : mesh.triangles[t]) weight[k] += mesh.area(t) / 3;
+  std::vector<Sym2>& h = metric;
+  // x = log of the scale applied to the input so far (the input itself: rescale_to_target's)
+  double x = 0, prev_x = NAN, prev_y = NAN;
+  double below_x = NAN, below_y = NAN, above_x = NAN, above_y = NAN;  // bracket: y < 0 < y
+  constexpr double tolerance = 1e-3;  // on log(count / target), as the rounds' 1e-3 on the factor
+  for (int round = 0; round < std::max(options.rounds, 1); ++round) {
+    regularise(h);
+    double count = 0;
+    for (std::size_t v = 0; v < h.size(); ++v) count += weight[v] * std::sqrt(h[v].det());
+    const double y = std::log(4 / std::sqrt(3.0) * count / target);
+    if (!std::isfinite(y) || std::fabs(y) <= tolerance) break;
+    if (y > 0 && (std::isnan(above_x) || x < above_x)) above_x = x, above_y = y;
+    if (y < 0 && (std::isnan(below_x) || x > below_x)) below_x = x, below_y = y;
+    double next;
+    if (std::isnan(prev_x) || x == prev_x) {
+      // the plain rescaling (as the first of the rounds; clamps included)
+      next = x + std::log(rescale_to_target(mesh, h, target, options.hmin, options.hmax));
+    } else {
+      next = x - y / std::clamp((y - prev_y) / (x - prev_x), 0.05, 2.0);  // secant
+      if (!std::isnan(above_x) && !std::isnan(below_x) && !(next > below_x && next < above_x))
+        next = below_x + std::clamp(-below_y / (above_y - below_y), 0.05, 0.95) * (above_x - below_x);
+      const double k = std::exp(next - x);
+      for (Sym2& m : h) {
+        const Eigen2 e = eigen_fast(m);
+        m = from_eigen(std::clamp(k * e.l1, lmin, lmax), std::clamp(k * e.l2, lmin, lmax), e.cs, e.sn);
+      }
+    }
+    if (!std::isfinite(next)) break;  // the clamps saturate
+    prev_x = x, prev_y = y;
+    x = next;
+  }
+  rescale_to_target(mesh, metric, target, options.hmin, options.hmax);
   return total;
 }
 

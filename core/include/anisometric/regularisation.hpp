@@ -17,6 +17,7 @@ namespace anisometric {
 struct RegularisationReport {
   int sweeps = 0;             // passes over the work list until the fixed point
   std::size_t updates = 0;    // vertex metrics that were refined
+  int evaluations = 0;        // regularise_metric: its rounds (regularisations)
   bool converged = true;
 };
 
@@ -43,11 +44,15 @@ struct RegularisationOptions {
   double lipschitz = 0;  // 0: off; else the Lipschitz constant of H^(-1/2)
   double target_triangles = 0;  // > 0: rescale to this count after regularising
   double hmin = 1e-6, hmax = 1;
-  int rounds = 8;        // regularise-then-rescale rounds until the scale factor settles
+  int rounds = 8;        // at most this many regularise-then-rescale rounds
 };
 
-// Regularise then rescale, repeated until the rescaling factor is within 1e-3 of 1 (or
-// `rounds`): the result meets the target count and the bounds (up to that last factor).
+// Without a target: grade_metric then bound_size_variation (each where enabled). With one:
+// rounds of regularise-then-rescale (the bounds are not scale invariant, R_L(c H) =
+// c R_(L sqrt c)(H), so each rescaling breaks them again), the first rescaling the plain
+// one, the next ones secant steps on the scale towards count(R(c X)) = target, until the
+// count is within 1e-3 (3 rounds where plain rescaling took 5-8), then rescaled exactly:
+// the result meets the target count and the bounds (up to that last factor).
 RegularisationReport regularise_metric(const TriangleMesh& mesh, std::vector<Sym2>& metric,
                                        const RegularisationOptions& options);
 
