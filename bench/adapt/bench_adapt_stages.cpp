@@ -6,7 +6,8 @@
 // Usage: bench_adapt_stages [--norm L2|H1] [--degree 1|2] [--iterations 2]
 //                           [--grading G] [--lipschitz L] [--remesher gmsh|ffbamg] [--no-errors] [N ...]
 //        (default N: 2000 20000 200000). "reg" is the metric regularisation (issue 7), counted
-//        in the non-remesh share "other%".
+//        in the non-remesh share "other%"; "reg%" is its share of the pass (the issue's "Cost"
+//        check: < 10% at 200k). The regularisation alone: bench/core/bench_regularisation.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -35,8 +36,8 @@ int main(int argc, char** argv) {
   }
   if (targets.empty()) targets = {"2000", "20000", "200000"};
   std::printf("gmsh rotated-metric fix active: %s\n", anisometric::gmsh_fix::active() ? "yes" : "no");
-  std::printf("%8s %5s %9s %7s | %8s %8s %8s %8s %8s %8s | %8s %7s | %s\n", "target", "pass", "triangles", "dev%", "deriv",
-              "metric", "reg", "remesh", "errors", "output", "total", "other%", "gmsh generate / optimise");
+  std::printf("%8s %5s %9s %7s | %8s %8s %8s %8s %8s %8s | %8s %7s %6s | %s\n", "target", "pass", "triangles", "dev%",
+              "deriv", "metric", "reg", "remesh", "errors", "output", "total", "other%", "reg%", "gmsh generate / optimise");
   for (const std::string& n : targets) {
     const std::string out = (std::filesystem::temp_directory_path() / ("bench_adapt_" + n)).string();
     std::vector<std::string> args = {"adapt", "--case", "reference", "--norm", norm, "--degree", degree, "--target", n,
@@ -57,9 +58,9 @@ int main(int argc, char** argv) {
       const double g = t.value("regularise", 0.0);
       const double tri = p["triangles"], total = d + m + g + r + e + o;
       const double gen = p["gmsh_seconds"]["generate"], opt = p["optimization_seconds"];
-      std::printf("%8s %5d %9.0f %+6.1f%% | %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f | %8.3f %6.1f%% | %.3f / %.3f\n",
+      std::printf("%8s %5d %9.0f %+6.1f%% | %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f | %8.3f %6.1f%% %5.1f%% | %.3f / %.3f\n",
                   n.c_str(), p["pass"].get<int>(), tri, 100 * (tri / std::stod(n) - 1), d, m, g, r, e, o, total,
-                  100 * (d + m + g + e + o) / total, gen, opt);
+                  100 * (d + m + g + e + o) / total, 100 * g / total, gen, opt);
     }
     std::fflush(stdout);
   }
