@@ -34,13 +34,12 @@ struct Graph {
   struct Neighbour {
     int j;
     double length;
-    Vec2 e;
   };
   std::vector<int> start;  // neighbours of v: items[start[v] .. start[v+1])
   std::vector<Neighbour> items;
-  std::span<const Neighbour> row(int v) const {
-    return {items.data() + start[v], static_cast<std::size_t>(start[v + 1] - start[v])};
-  }
+  std::vector<Vec2> vectors;  // items' edge vectors (apart: only the grading reads them)
+  int begin(int v) const { return start[v]; }
+  int end(int v) const { return start[v + 1]; }
 
   // from an edge table (rows in edge order, as vertex_edges)
   Graph(const TriangleMesh& mesh, const EdgeTable& edges) {
@@ -50,9 +49,10 @@ struct Graph {
     for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
     items.resize(static_cast<std::size_t>(start[nv]));
     std::vector<int> fill(start.begin(), start.end() - 1);
+    vectors.resize(items.size());
     for (const auto& e : edges.edges) {
-      items[fill[e[0]]++] = neighbour(mesh, e[0], e[1]);
-      items[fill[e[1]]++] = neighbour(mesh, e[1], e[0]);
+      set(mesh, fill[e[0]]++, e[0], e[1]);
+      set(mesh, fill[e[1]]++, e[1], e[0]);
     }
   }
 
@@ -73,20 +73,24 @@ struct Graph {
         raw[fill[v]++] = t[(k + 2) % 3];
       }
     start.assign(nv + 1, 0);
-    items.reserve(raw.size() / 2 + nv);
-    for (std::size_t v = 0; v < nv; ++v) {
+    int n = 0;
+    for (std::size_t v = 0; v < nv; ++v) {  // sort and dedupe in place: raw[..n) is the result
       const auto first = raw.begin() + count[v], last = raw.begin() + count[v + 1];
       std::sort(first, last);
       for (auto it = first; it != last; ++it)
-        if ((it == first || *it != *(it - 1)) && *it != static_cast<int>(v))
-          items.push_back(neighbour(mesh, static_cast<int>(v), *it));
-      start[v + 1] = static_cast<int>(items.size());
+        if ((it == first || *it != *(it - 1)) && *it != static_cast<int>(v)) raw[n++] = *it;
+      start[v + 1] = n;
     }
+    items.resize(static_cast<std::size_t>(n));
+    vectors.resize(items.size());
+    for (std::size_t v = 0; v < nv; ++v)
+      for (int k = start[v]; k < start[v + 1]; ++k) set(mesh, k, static_cast<int>(v), raw[k]);
   }
 
-  static Neighbour neighbour(const TriangleMesh& mesh, int i, int j) {
+  void set(const TriangleMesh& mesh, int k, int i, int j) {
     const Vec2 e = diff(mesh.vertices[i], mesh.vertices[j]);
-    return {j, std::sqrt(e.x * e.x + e.y * e.y), e};
+    items[k] = {j, std::sqrt(e.x * e.x + e.y * e.y)};
+    vectors[k] = e;
   }
 };
 
@@ -102,8 +106,8 @@ struct SizeBound {
     const Eigen2 e = eigen_fast(h);
     return {1 / std::sqrt(e.l1), 1 / std::sqrt(e.l2), e.cs, e.sn};
   }
-  Sym2 bound(const Source& s, const Graph::Neighbour& n) const {
-    const double t = lipschitz * n.length, u1 = 1 / (s.s1 + t), u2 = 1 / (s.s2 + t);
+  Sym2 bound(const Source& s, const Graph& g, int k) const {
+    const double t = lipschitz * g.items[k].length, u1 = 1 / (s.s1 + t), u2 = 1 / (s.s2 + t);
     return from_eigen(u1 * u1, u2 * u2, s.cs, s.sn);
   }
 };
@@ -113,8 +117,8 @@ struct Grading {
   double grading;
   using Source = Sym2;
   Source prepare(const Sym2& h) const { return h; }
-  Sym2 bound(const Source& h, const Graph::Neighbour& n) const {
-    return std::exp(-2 * grading * std::sqrt(h.quad(n.e))) * h;
+  Sym2 bound(const Source& h, const Graph& g, int k) const {
+    return std::exp(-2 * grading * std::sqrt(h.quad(g.vectors[k]))) * h;
   }
 };
 
@@ -142,9 +146,9 @@ RegularisationReport propagate(const Graph& g, std::vector<Sym2>& metric, int ma
     --size;
     queued[i] = 0;
     const typename Constraint::Source src = constraint.prepare(metric[i]);
-    for (const Graph::Neighbour& n : g.row(i)) {
-      const int j = n.j;
-      const Sym2 bound = constraint.bound(src, n);
+    for (int k = g.begin(i); k < g.end(i); ++k) {
+      const int j = g.items[k].j;
+      const Sym2 bound = constraint.bound(src, g, k);
       if (dominates(metric[j], bound)) continue;  // met (to rounding): intersect would return H_j
       const Sym2 updated = intersect(metric[j], bound);
       const Sym2 change = updated - metric[j];
