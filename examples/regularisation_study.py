@@ -2,14 +2,18 @@
 """Issue 7 study: what graded / quasi-acute regularisation of the metric (thesis Part III,
 `anisometric adapt --grading G --lipschitz L`) does to the meshes BAMG realises, on the
 thesis' reference function at ~2000 triangles, WITHOUT the error-driven optimiser
-(`--optimize off`): the metric alone.
+(`--optimize off`): the metric alone. The parts "defaults" and "sliverness" add the optimiser
+(`--optimize auto|on`, `--sliverness-weight W`: its objective is the local error plus
+W * (mean error) * S(T)^2); in --part pde-study every configuration is metric only except the
+row "default + optimiser" (the optimiser driven by the recovered derivatives' local models).
 
 Each configuration is run at 5 nearby targets (1900..2100) and the median of each quantity
 is reported (the scatter of one configuration is +-2-4%, notes/reference-experiment.md).
 
 Usage:
   examples/regularisation_study.py [--exe build/adapt/anisometric] [--out DIR] [--jobs 2]
-      [--part h1p1|all4|pde|pde-study|all] [--remeshers gmsh,ffbamg] [--markdown FILE]
+      [--part h1p1|all4|pde|pde-study|tune|tune2|defaults|sliverness|all] [--remeshers gmsh,ffbamg]
+      [--markdown FILE]
 Runs already present in --out (summary.json) are reused, so the study can be resumed.
 
 --part pde-study runs `anisometric study` instead (PDE case, the finite element solution u_h
@@ -125,10 +129,14 @@ def study_configurations(case, metrics, remeshers, alphas):
             for alpha in alphas:
                 label = f"{case} {m} alpha={alpha}"
                 base = ["--case", case] + METRICS[m][:4] + ["--alpha", str(alpha), "--remesher", rm]
+                off = ["--optimize", "off"]  # the metric alone (the rows below "default + optimiser" add it)
                 for rl, g, l in PDE_REG:
-                    out.append((label, m, rm, rl, base + ["--grading", str(g), "--lipschitz", str(l)] + gmsh_defaults[rm]))
+                    out.append((label, m, rm, rl, base + ["--grading", str(g), "--lipschitz", str(l)] + gmsh_defaults[rm] + off))
                 if rm == "gmsh" and default_reg(m, alpha).startswith("L"):
-                    out.append((label, m, rm, "default (L0.5 grad0)", base))
+                    out.append((label, m, rm, "default (L0.5 grad0)", base + off))
+                # the program's defaults: regularisation and the optimiser driven by the recovered
+                # derivatives' local models with the sliverness penalty
+                out.append((label, m, rm, "default + optimiser", base + ["--optimize", "on"]))
     return out
 
 
@@ -168,7 +176,7 @@ def pde_study(a):
             continue
         med = lambda k: statistics.median(r[k] for r in ok)
         alpha = int(label.split("alpha=")[1])
-        # the study's default is one of the 4 rows except on gmsh with the bound (own row)
+        # the study's default metric is one of the 4 rows except on gmsh with the bound (own row)
         is_default = rl == default_reg(metric, alpha) and (rm == "ffbamg" or not rl.startswith("L"))
         shown = rl + " (default)" if is_default else rl
         own = "h1" if metric.startswith("H1") else "l2"
@@ -231,6 +239,18 @@ def configurations(part, remeshers, alphas=(10, 30, 100), regs=None):
                     none = ["--grading", "0", "--lipschitz", "0"] + (gmsh_defaults[rm] if m == "H1-P1" else [])
                     out.append((f"reference {m} optimize={opt}", m, rm, "none", base + none + ["--optimize", opt, "--remesher", rm]))
                     out.append((f"reference {m} optimize={opt}", m, rm, "default", base + ["--optimize", opt, "--remesher", rm]))
+        if part in ("sliverness", "all"):  # the optimiser's sliverness penalty (--sliverness-weight)
+            for m in METRICS:
+                base = (["--case", "reference", "--remesher", rm] + METRICS[m] +
+                        (["--alpha", "100"] if m == "H1-P1" else []))
+                out.append((f"reference {m} sliverness", m, rm, "metric only", base + ["--optimize", "off"]))
+                weights = ("0", "0.003", "0.01", "0.03") if m == "H1-P1" else ("0", "0.003", "0.01")
+                for w in weights:
+                    out.append((f"reference {m} sliverness", m, rm, f"optimiser W{w}",
+                                base + ["--optimize", "on", "--sliverness-weight", w]))
+                if m == "H1-P1":  # the optimiser on the unregularised metric's mesh
+                    out.append((f"reference {m} sliverness", m, rm, "no regularisation, optimiser W0.01",
+                                base + ["--grading", "0", "--lipschitz", "0", "--optimize", "on"] + gmsh_defaults[rm]))
         if part in ("pde", "all"):
             for m in ("H1-P1", "L2-P1"):
                 for rl, g, l in REG_:
@@ -247,7 +267,7 @@ def main():
     ap.add_argument("--exe", default=find_exe())
     ap.add_argument("--out", default="regularisation_study_out")
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--part", default="all", choices=["h1p1", "all4", "pde", "pde-study", "tune", "tune2", "defaults", "all"])
+    ap.add_argument("--part", default="all", choices=["h1p1", "all4", "pde", "pde-study", "tune", "tune2", "defaults", "sliverness", "all"])
     ap.add_argument("--remeshers", default="gmsh,ffbamg")
     ap.add_argument("--iterations", type=int, default=3)
     ap.add_argument("--alphas", default="10,30,100", help="alpha values of the H1-P1 part")
