@@ -55,20 +55,26 @@ def find_exe():
     return "anisometric"
 
 
+def execute(cmd):
+    """Run cmd; None on success, else the reason (the end of its stderr)."""
+    for attempt in range(3):  # the executable may be relinked while a long study runs
+        try:
+            r = subprocess.run(cmd, capture_output=True, text=True)
+            break
+        except OSError:
+            time.sleep(2)
+    else:
+        return "cannot start " + cmd[0]
+    return None if r.returncode == 0 else (r.stderr.strip()[-300:] or f"exit status {r.returncode}")
+
+
 def run(exe, out, args):
     summary = os.path.join(out, "summary.json")
     if not os.path.exists(os.path.join(out, "final.png")):  # written last: the run completed
         cmd = [exe, "adapt", "--out", out, "--quiet"] + ([] if "--optimize" in args else ["--optimize", "off"]) + args
-        for attempt in range(3):  # the executable may be relinked while a long study runs
-            try:
-                r = subprocess.run(cmd, capture_output=True, text=True)
-                break
-            except OSError:
-                time.sleep(2)
-        else:
-            return {"failed": "cannot start " + exe}
-        if r.returncode != 0:
-            return {"failed": r.stderr.strip()[-300:]}
+        failure = execute(cmd)
+        if failure:
+            return {"failed": failure}
     with open(summary) as f:
         j = json.load(f)
     last = j["passes"][-1]
@@ -85,16 +91,9 @@ def run_study(exe, out, args):
     if not (os.path.exists(csv_path) and os.path.exists(wall_path)):
         cmd = [exe, "study", "--out", out, "--quiet", "--no-uniform"] + args
         t0 = time.time()
-        for attempt in range(3):  # the executable may be relinked while a long study runs
-            try:
-                r = subprocess.run(cmd, capture_output=True, text=True)
-                break
-            except OSError:
-                time.sleep(2)
-        else:
-            return {"failed": "cannot start " + exe}
-        if r.returncode != 0:
-            return {"failed": r.stderr.strip()[-300:]}
+        failure = execute(cmd)
+        if failure:
+            return {"failed": failure}
         with open(wall_path, "w") as f:
             f.write(f"{time.time() - t0:.3f}\n")
     with open(csv_path) as f:
