@@ -306,9 +306,11 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
     // Without the exact function (PDE cases, a user's field) the optimiser may use the local
     // models of the derivatives of `current`, interpolated to the new vertices.
     const bool exact_objective = problem.exact && !problem.solve;
-    if (last && options.optimize_edges && (exact_objective || options.optimize_from_derivatives)) {
+    if (last && (options.optimize_edges || options.relocate_vertices) &&
+        (exact_objective || options.optimize_from_derivatives)) {
       const auto t1 = Clock::now();
       EdgeSwapOptions eo;
+      if (!options.optimize_edges) eo.max_sweeps = 0;  // vertex moves only
       eo.degree = spec.degree;
       eo.gradient = spec.norm == Norm::W1p;
       eo.p = spec.p;

@@ -425,8 +425,8 @@ int run_adapt_command(int argc, char** argv) {
                  "then rescale to the count; 0: off (default: 0.5 for --norm H1/W1p --degree 1 with alpha 0 or >= 30, "
                  "else 0; measurements: examples/regularisation_study.md). When > 0, --gradation and --smoothing "
                  "default to 0");
-  app.add_flag("--no-swaps", s.no_swaps, "no error-driven edge swaps after remeshing (exact function only)");
-  app.add_flag("--no-moves", s.no_moves, "no error-driven vertex relocation after remeshing (exact function only)");
+  app.add_flag("--no-swaps", s.no_swaps, "the optimiser makes no edge swaps (vertex moves only)");
+  app.add_flag("--no-moves", s.no_moves, "the optimiser makes no vertex moves (edge swaps only)");
   app.add_flag("--no-errors", s.no_errors, "skip the interpolation errors");
   app.add_option("--colour-by", s.colour_by, "picture colouring: auto, field, error, sliverness")
       ->check(CLI::IsMember({"auto", "field", "error", "sliverness"}));

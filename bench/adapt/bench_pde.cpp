@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
         ao.iterations = 2;
         ao.max_count_retries = 0;
         ao.compute_errors = false;
-        ao.optimize_edges = false;
+        ao.optimize_edges = ao.relocate_vertices = false;
         ao.relocate_vertices = false;
         auto observer = [&](PassResult& p) {
           const auto& rec = *solver->last();

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
     ao.metric.hmax = hmax;
     ao.iterations = 3;
     ao.compute_errors = false;
-    ao.optimize_edges = false;
+    ao.optimize_edges = ao.relocate_vertices = false;
     ao.relocate_vertices = false;
     AdaptResult res = run_adaptation(problem, ao, *remesher, [&](PassResult& p) {
       const TrueErrors e = solver->errors(p.mesh, solver->last()->u);

@@ -29,7 +29,7 @@ TEST_CASE("the final triangle count is within 3% of the target") {
   AdaptProblem problem{Domain::rectangle(-1, 1, -1, 1), reference_function(), {}, {}, {}};
   for (double target : {500.0, 1000.0}) {
     AdaptOptions o = small_options(target, Norm::Lp, 1);
-    o.optimize_edges = false;
+    o.optimize_edges = o.relocate_vertices = false;
     const AdaptResult r = run_adaptation(problem, o, *remesher);
     REQUIRE(!r.passes.empty());
     const PassResult& last = r.passes.back();
@@ -97,7 +97,7 @@ TEST_CASE("a .geo file domain (a disk through OpenCASCADE)") {
   auto remesher = make_gmsh_bamg_remesher();
   AdaptProblem problem{d, reference_function(), {}, {}, {}};
   AdaptOptions o = small_options(500, Norm::Lp, 1);
-  o.optimize_edges = false;
+  o.optimize_edges = o.relocate_vertices = false;
   const AdaptResult r = run_adaptation(problem, o, *remesher);
   const PassResult& last = r.passes.back();
   double area = 0;

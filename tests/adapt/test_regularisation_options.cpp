@@ -115,4 +115,24 @@ TEST_CASE("adapt --sliverness-weight: per-metric default recorded in summary.jso
   }
   fs::remove_all(tmp_root);
 }
+
+TEST_CASE("adapt --no-swaps / --no-moves: the optimiser keeps the other half") {
+  std::string err;
+  const auto counts = [&](const std::string& flag) {
+    const fs::path d = tmp_root / "half";
+    fs::remove_all(d);
+    REQUIRE(run("adapt --case reference --norm H1 --target 300 -i 1 --no-errors --optimize on " + flag + " --out " + d.string(),
+                err) == 0);
+    std::ifstream in(d / "summary.json");
+    const nlohmann::json p = nlohmann::json::parse(in)["passes"].back();
+    return std::pair{p["edge_swaps"].get<std::size_t>(), p["vertex_moves"].get<std::size_t>()};
+  };
+  const auto [s1, m1] = counts("--no-swaps");
+  CHECK(s1 == 0);
+  CHECK(m1 > 0);
+  const auto [s2, m2] = counts("--no-moves");
+  CHECK(s2 > 0);
+  CHECK(m2 == 0);
+  fs::remove_all(tmp_root);
+}
 #endif

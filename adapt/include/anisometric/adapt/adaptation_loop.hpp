@@ -38,8 +38,8 @@ struct AdaptOptions {
   int background_refinement = 1;
   // Error-driven edge swaps (and vertex moves) on the final pass' mesh when the exact
   // function is known (edge_optimizer.hpp); timed as part of "remesh".
-  bool optimize_edges = true;
-  bool relocate_vertices = true;     // and error-driven vertex moves (interior vertices)
+  bool optimize_edges = true;        // error-driven edge swaps
+  bool relocate_vertices = true;     // and error-driven vertex moves (interior vertices); both false: off
   // > 0: the optimiser's objective is error + weight * mean error * S(T)^2 per triangle.
   double sliverness_weight = 0;
   // Also optimise when the exact function is unknown or must not be used (PDE cases, a
