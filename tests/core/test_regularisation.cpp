@@ -7,43 +7,23 @@
 #include "anisometric/metric_algebra.hpp"
 #include "anisometric/metric_field.hpp"
 #include "anisometric/regularisation.hpp"
+#include "random_metrics.hpp"
 
 using namespace anisometric;
 
 namespace {
 
 std::mt19937 rng(2024);
-double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
-
-Sym2 random_metric(double lmin, double lmax) {
-  const double l1 = std::exp(uniform(std::log(lmin), std::log(lmax)));
-  const double l2 = std::exp(uniform(std::log(lmin), std::log(lmax)));
-  const double t = uniform(0, M_PI);
-  return from_eigen(l1, l2, std::cos(t), std::sin(t));
-}
+double uniform(double lo, double hi) { return test::uniform(rng, lo, hi); }
+Sym2 random_metric(double lmin, double lmax) { return test::random_metric(rng, lmin, lmax); }
+using test::max_rel_diff;
 
 bool loewner_geq(const Sym2& p, const Sym2& q, double tol = 1e-9) {
   return eigen(p - q).l2 >= -tol * std::fmax(eigen(p).l1, eigen(q).l1);
 }
 
-double max_rel_diff(const std::vector<Sym2>& p, const std::vector<Sym2>& q) {
-  double worst = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Sym2 d = p[i] - q[i];
-    worst = std::fmax(worst, (std::fabs(d.a) + std::fabs(d.b) + std::fabs(d.c)) / p[i].trace());
-  }
-  return worst;
-}
-
-// A perturbed structured mesh of the unit square with a wildly varying metric field.
-struct Fixture {
-  TriangleMesh mesh = structured_rectangle(0, 1, 0, 1, 12, 12);
-  std::vector<Sym2> metric;
-  Fixture() {
-    for (Vec2& z : mesh.vertices)
-      if (z.x > 0 && z.x < 1 && z.y > 0 && z.y < 1) z.x += uniform(-0.02, 0.02), z.y += uniform(-0.02, 0.02);
-    for (std::size_t v = 0; v < mesh.num_vertices(); ++v) metric.push_back(random_metric(1, 1e6));
-  }
+struct Fixture : test::RandomMetricField {
+  Fixture() : RandomMetricField(rng, 12, 0.02, 1e6) {}
 };
 
 }  // namespace

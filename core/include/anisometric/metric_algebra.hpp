@@ -39,20 +39,8 @@ Sym2 inverse_square(const Sym2& s);
 // from det / l1 (no cancellation at large condition numbers).
 inline Eigen2 eigen_fast(const Sym2& h) {
   const double half_diff = 0.5 * (h.a - h.c);
-  const double mean = 0.5 * (h.a + h.c);
-  const double r = std::sqrt(half_diff * half_diff + h.b * h.b);  // no overflow at these magnitudes
-  Eigen2 e;
-  e.l1 = mean + r;
-  e.l2 = mean - r;
-  if (r == 0.0) return e;  // multiple of identity: any basis
-  const double cos2 = half_diff / r, sin2 = h.b / r;
-  if (cos2 >= 0) {
-    e.cs = std::sqrt(0.5 * (1 + cos2));
-    e.sn = sin2 / (2 * e.cs);
-  } else {
-    e.sn = std::copysign(std::sqrt(0.5 * (1 - cos2)), sin2);
-    e.cs = sin2 / (2 * e.sn);
-  }
+  // sqrt instead of hypot: no overflow at these magnitudes, and hypot dominated the sweeps
+  Eigen2 e = detail::eigen_with_radius(h, std::sqrt(half_diff * half_diff + h.b * h.b));
   if (e.l2 < 1e-6 * e.l1 && e.l1 > 0) {  // SPD: mean - r cancels, det / l1 does not
     const double det = h.det();
     if (det > 0) e.l2 = det / e.l1;

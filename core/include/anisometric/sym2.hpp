@@ -61,10 +61,11 @@ struct Eigen2 {
   double cs = 1, sn = 0;  // unit eigenvector of l1
 };
 
-inline Eigen2 eigen(const Sym2& h) {
+namespace detail {
+// Eigen-decomposition given the radius r = |((a - c)/2, b)| (however it was computed).
+inline Eigen2 eigen_with_radius(const Sym2& h, double r) {
   const double half_diff = 0.5 * (h.a - h.c);
   const double mean = 0.5 * (h.a + h.c);
-  const double r = std::hypot(half_diff, h.b);
   Eigen2 e;
   e.l1 = mean + r;
   e.l2 = mean - r;
@@ -81,6 +82,9 @@ inline Eigen2 eigen(const Sym2& h) {
   }
   return e;
 }
+}  // namespace detail
+
+inline Eigen2 eigen(const Sym2& h) { return detail::eigen_with_radius(h, std::hypot(0.5 * (h.a - h.c), h.b)); }
 
 // R diag(l1, l2) R^T for the eigenvector (cs, sn) of l1.
 constexpr Sym2 from_eigen(double l1, double l2, double cs, double sn) {
