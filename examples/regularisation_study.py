@@ -55,6 +55,16 @@ def find_exe():
     return "anisometric"
 
 
+def emit(rows, markdown):
+    """Print the table (and write it to `markdown` if given); the exit status 0."""
+    text = "\n".join(rows)
+    print(text)
+    if markdown:
+        with open(markdown, "w") as f:
+            f.write(text + "\n")
+    return 0
+
+
 def execute(cmd):
     """Run cmd; None on success, else the reason (the end of its stderr)."""
     for attempt in range(3):  # the executable may be relinked while a long study runs
@@ -187,12 +197,7 @@ def pde_study(a):
                     f"{med('S'):.2f} | {med('rho'):.2f} | {med('sigma'):.2f} | {int(med('triangles'))} | "
                     f"{med('regularise'):.2f} / {med('seconds'):.1f} |"
                     + ("" if len(ok) == len(rs) else f" ({len(rs) - len(ok)} failed)"))
-    text = "\n".join(rows)
-    print(text)
-    if a.markdown:
-        with open(a.markdown, "w") as f:
-            f.write(text + "\n")
-    return 0
+    return emit(rows, a.markdown)
 
 
 def configurations(part, remeshers, alphas=(10, 30, 100), regs=None):
@@ -316,12 +321,7 @@ def main():
                     f"{med(lambda r: r['quality']['sigma']):.2f} | {int(med(lambda r: r['triangles']))} | "
                     f"{med(lambda r: r['regularise']):.2f} / {med(lambda r: r['seconds']):.1f} |"
                     + ("" if len(ok) == len(rs) else f" ({len(rs) - len(ok)} failed)"))
-    text = "\n".join(rows)
-    print(text)
-    if a.markdown:
-        with open(a.markdown, "w") as f:
-            f.write(text + "\n")
-    return 0
+    return emit(rows, a.markdown)
 
 
 if __name__ == "__main__":
