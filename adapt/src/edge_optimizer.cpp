@@ -171,10 +171,6 @@ EdgeSwapOptions finite_p(const EdgeSwapOptions& options) {
   return o;
 }
 
-}  // namespace
-
-namespace {
-
 EdgeSwapReport swap_edges(TriangleMesh& mesh, const TriangleCost& tri_err, const EdgeSwapOptions& o) {
   EdgeSwapReport rep;
   std::vector<double> err(mesh.num_triangles());

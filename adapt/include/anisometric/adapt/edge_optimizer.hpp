@@ -1,11 +1,13 @@
 #pragma once
-// Error-driven edge swaps (post-processing of a remeshed pass when the exact function is
-// known): an interior edge whose two triangles form a convex quadrilateral is swapped when
-// the other diagonal lowers the sum of the two triangles' local interpolation errors
-// sum_T ||f - I_k f||^p_{X(T)} in the metric's own norm X (L^p or the W^{1,p} semi-norm)
-// and degree k. The vertices and the triangle count do not change; the global error only
-// decreases. This repairs BAMG's obtuse slivers along layers (notes/reference-experiment.md:
-// with alpha = 100 they carry most of the H1-P1 error).
+// Error-driven optimisation of a remeshed pass (edge swaps, vertex moves): an interior edge
+// whose two triangles form a convex quadrilateral is swapped when the other diagonal lowers
+// the sum of the two triangles' costs, and a vertex moves when that lowers its star's. The
+// cost of a triangle is its local interpolation error ||f - I_k f||^p_{X(T)} in the metric's
+// own norm X (L^p or the W^{1,p} semi-norm) and degree k -- of the exact function, or of the
+// local model of recovered derivatives when f is unknown -- plus an optional sliverness
+// penalty w S(T)^2. The triangle count does not change and the total cost only decreases.
+// This repairs BAMG's obtuse slivers along layers (notes/reference-experiment.md: with
+// alpha = 100 they carry most of the H1-P1 error) without making new ones (issue 7).
 #include <cstddef>
 
 #include "anisometric/derivative_field.hpp"
