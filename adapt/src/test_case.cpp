@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "anisometric/jet.hpp"
+#include "anisometric/reference_function.hpp"
 
 namespace anisometric {
 
@@ -19,14 +20,7 @@ const TestCase* TestCaseRegistry::find(const std::string& name) const {
   return nullptr;
 }
 
-std::shared_ptr<const SmoothFunction> reference_function() {
-  // Thesis, W^{1,p} chapter, section "Numerical results".
-  static const std::shared_ptr<const SmoothFunction> f = make_analytic([](auto x, auto y) {
-    using std::sin, std::tanh;
-    return tanh((2.0 * x - sin(5.0 * y)) / 0.1) + x * x * x + x * y * y;
-  });
-  return f;
-}
+std::shared_ptr<const SmoothFunction> reference_function() { return thesis_reference_function(); }
 
 namespace {
 TestCaseRegistry make_registry() {

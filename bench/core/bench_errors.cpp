@@ -1,8 +1,9 @@
 // Timing and quadrature accuracy of the interpolation-error measures.
 //   bench_errors              timings of interpolation_errors() (4 errors, p = 2, s = 4) at
-//                             ~2k / 20k / 200k triangles, for the sharp-layer function coded
-//                             by hand, a cheap polynomial (the library's own cost) and the
-//                             same layer function from parse_expression
+//                             ~2k / 20k / 200k triangles, for the reference function (core
+//                             reference_function.hpp, automatic differentiation), a cheap
+//                             polynomial (the library's own cost) and the same function from
+//                             parse_expression
 //   bench_errors --accuracy   relative change of the four errors with the subdivision s
 #include <cmath>
 #include <ctime>
@@ -11,25 +12,11 @@
 
 #include "anisometric/expression.hpp"
 #include "anisometric/interpolation_error.hpp"
+#include "anisometric/reference_function.hpp"
 
 using namespace anisometric;
 
 namespace {
-
-// f = tanh((2x - sin 5y)/0.1) + x^3 + x y^2, the reference function of the error tables.
-class Layer final : public SmoothFunction {
- public:
-  Taylor3 taylor(double x, double y, int order) const override {
-    const double th = std::tanh((2 * x - std::sin(5 * y)) / 0.1);
-    Taylor3 t;
-    t.f = th + x * x * x + x * y * y;
-    if (order >= 1) {
-      const double s2 = 1 - th * th;
-      t.d1 = {20 * s2 + 3 * x * x + y * y, -50 * std::cos(5 * y) * s2 + 2 * x * y};
-    }
-    return t;
-  }
-};
 
 class Cubic final : public SmoothFunction {
  public:
@@ -46,7 +33,7 @@ double cpu_since(std::clock_t c0) { return static_cast<double>(std::clock() - c0
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Layer layer;
+  const SmoothFunction& layer = *thesis_reference_function();  // f = tanh((2x - sin 5y)/0.1) + x^3 + x y^2
   if (argc > 1 && std::strcmp(argv[1], "--accuracy") == 0) {
     for (int n : {32, 8}) {
     const TriangleMesh mesh = structured_rectangle(-1, 1, -1, 1, n, n);

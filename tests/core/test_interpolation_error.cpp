@@ -8,6 +8,7 @@
 
 #include "anisometric/interpolation_error.hpp"
 #include "anisometric/quadrature.hpp"
+#include "anisometric/reference_function.hpp"
 
 using namespace anisometric;
 
@@ -37,21 +38,6 @@ class Smooth final : public SmoothFunction {
     Taylor3 t;
     t.f = s * e;
     if (order >= 1) t.d1 = {2 * std::cos(2 * x + 1) * e, s * e};
-    return t;
-  }
-};
-
-// f = tanh((2x - sin 5y)/0.1) + x^3 + x y^2: a sharp layer (the reference function).
-class Layer final : public SmoothFunction {
- public:
-  Taylor3 taylor(double x, double y, int order) const override {
-    const double th = std::tanh((2 * x - std::sin(5 * y)) / 0.1);
-    Taylor3 t;
-    t.f = th + x * x * x + x * y * y;
-    if (order >= 1) {
-      const double s2 = 1 - th * th;
-      t.d1 = {20 * s2 + 3 * x * x + y * y, -50 * std::cos(5 * y) * s2 + 2 * x * y};
-    }
     return t;
   }
 };
@@ -335,7 +321,7 @@ TEST_CASE("fe_error: bad input throws") {
 }
 
 TEST_CASE("composite rule across a sharp layer: s = 4 is converged, adaptive matches") {
-  const Layer f;
+  const SmoothFunction& f = *thesis_reference_function();
   const TriangleMesh mesh = structured_rectangle(-1, 1, -1, 1, 8, 8);  // h = 0.25 > layer width
   const InterpolationErrors ref = interpolation_errors(mesh, f, {32});
   const InterpolationErrors s1 = interpolation_errors(mesh, f, {1});
