@@ -92,6 +92,14 @@ TrueErrors PdeCaseSolver::errors(const TriangleMesh& mesh, const FeFunction& uh,
   return {r[0].total, r[1].total, r[2].total, r[3].total};
 }
 
+AdaptProblem make_pde_problem(std::shared_ptr<PdeCaseSolver> solver) {
+  AdaptProblem problem;
+  problem.domain = pde_domain(solver->pde_case());
+  problem.exact = solver->pde_case().exact;
+  problem.solve = [solver](const TriangleMesh& mesh, int degree) { return solver->solve(mesh, degree); };
+  return problem;
+}
+
 TestCase make_pde_test_case(std::shared_ptr<PdeCaseSolver> solver) {
   const fem::PdeCase& c = solver->pde_case();
   TestCase t;

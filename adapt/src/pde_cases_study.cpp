@@ -65,10 +65,7 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
 
   const fem::PdeCase pde = fem::pde_case(options.case_name);
   auto solver = std::make_shared<PdeCaseSolver>(pde);
-  AdaptProblem problem;
-  problem.domain = pde_domain(pde);
-  problem.exact = pde.exact;
-  problem.solve = [solver](const TriangleMesh& mesh, int degree) { return solver->solve(mesh, degree); };
+  const AdaptProblem problem = make_pde_problem(solver);
   std::unique_ptr<Remesher> remesher =
       options.remesher == "ffbamg" ? make_ffbamg_remesher(options.remesh) : make_gmsh_bamg_remesher(options.remesh);
   // (referencing gmsh_fix also links the rotated-metric fix into every program using this)

@@ -24,10 +24,7 @@ int main(int argc, char** argv) {
   try {
     const fem::PdeCase pde = fem::pde_case(name);
     auto solver = std::make_shared<PdeCaseSolver>(pde);
-    AdaptProblem problem;
-    problem.domain = pde_domain(pde);
-    problem.exact = pde.exact;
-    problem.solve = [solver](const TriangleMesh& m, int k) { return solver->solve(m, k); };
+    const AdaptProblem problem = make_pde_problem(solver);
     auto remesher = make_gmsh_bamg_remesher();
     if (gmsh_fix::compiled_in() && !gmsh_fix::active()) throw std::runtime_error("gmsh rotated-metric fix not active");
     std::printf("%-15s %2s %4s %4s %8s %8s | %7s %7s %7s %7s | %7s %7s %7s %7s | %7s\n", "case", "k", "norm", "pass", "triangles",
@@ -45,7 +42,6 @@ int main(int argc, char** argv) {
         ao.max_count_retries = 0;
         ao.compute_errors = false;
         ao.optimize_edges = ao.relocate_vertices = false;
-        ao.relocate_vertices = false;
         auto observer = [&](PassResult& p) {
           const auto& rec = *solver->last();
           const auto t0 = std::chrono::steady_clock::now();

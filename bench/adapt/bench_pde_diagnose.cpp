@@ -22,10 +22,7 @@ int main(int argc, char** argv) {
   try {
     const fem::PdeCase pde = fem::pde_case(name);
     auto solver = std::make_shared<PdeCaseSolver>(pde);
-    AdaptProblem problem;
-    problem.domain = pde_domain(pde);
-    problem.exact = pde.exact;
-    problem.solve = [solver](const TriangleMesh& m, int k) { return solver->solve(m, k); };
+    const AdaptProblem problem = make_pde_problem(solver);
     auto remesher = make_gmsh_bamg_remesher();
     std::printf("gmsh fix compiled %d active %d\n", gmsh_fix::compiled_in(), gmsh_fix::active());
     AdaptOptions ao;
@@ -36,7 +33,6 @@ int main(int argc, char** argv) {
     ao.iterations = 3;
     ao.compute_errors = false;
     ao.optimize_edges = ao.relocate_vertices = false;
-    ao.relocate_vertices = false;
     AdaptResult res = run_adaptation(problem, ao, *remesher, [&](PassResult& p) {
       const TrueErrors e = solver->errors(p.mesh, solver->last()->u);
       std::printf("pass %d: %zu triangles  FE L2 %.4e H1 %.4e  I L2 %.4e H1 %.4e\n", p.index, p.triangles, e.l2, e.h1, e.interp_l2, e.interp_h1);

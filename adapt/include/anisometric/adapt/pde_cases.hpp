@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "anisometric/adapt/adaptation_loop.hpp"
 #include "anisometric/adapt/domain.hpp"
 #include "anisometric/adapt/test_case.hpp"
 #include "anisometric/fem/cases.hpp"
@@ -57,6 +58,10 @@ class PdeCaseSolver {
   Loop loop_;
   std::optional<Record> last_;
 };
+
+// The adaptation problem of the solver's case: its domain, exact solution and `solver` as the
+// solve callback (shared, so the caller can read last()).
+AdaptProblem make_pde_problem(std::shared_ptr<PdeCaseSolver> solver);
 
 // A TestCase whose solve callback runs `solver` (shared, so the caller can read last()).
 TestCase make_pde_test_case(std::shared_ptr<PdeCaseSolver> solver);
