@@ -12,9 +12,18 @@ add_library(gmsh_sdk INTERFACE)
 target_include_directories(gmsh_sdk SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
 target_link_libraries(gmsh_sdk INTERFACE ${GMSH_LIBRARY})
 
-file(GLOB ANISOMETRIC_ADAPT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(REMOVE_ITEM ANISOMETRIC_ADAPT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/main.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/pde_cases.cpp)
+# The parts, by dependency: remesh (gmsh, ffbamg, the domain), loop (the adaptation loop, the
+# optimiser, the test and PDE cases), io (VTK, JSON, PNG, mesh files), app (the commands, CLI11).
+set(ANISOMETRIC_ADAPT_PARTS remesh loop io app)
+set(ANISOMETRIC_ADAPT_SOURCES)
+set(ANISOMETRIC_ADAPT_INCLUDES)
+foreach(part ${ANISOMETRIC_ADAPT_PARTS})
+  file(GLOB part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/src/*.cpp)
+  list(APPEND ANISOMETRIC_ADAPT_SOURCES ${part_sources})
+  list(APPEND ANISOMETRIC_ADAPT_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/${part}/include)
+endforeach()
+list(REMOVE_ITEM ANISOMETRIC_ADAPT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/src/main.cpp)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/loop/src/pde_cases.cpp)
   set(ANISOMETRIC_HAVE_PDE_CASES 1)
 endif()
 
@@ -22,7 +31,7 @@ endif()
 # every executable linking it must export its symbols (anisometric_enable_gmsh_fix below).
 add_library(anisometric_adapt STATIC ${ANISOMETRIC_ADAPT_SOURCES})
 add_library(anisometric::adapt ALIAS anisometric_adapt)
-target_include_directories(anisometric_adapt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(anisometric_adapt PUBLIC ${ANISOMETRIC_ADAPT_INCLUDES})
 target_link_libraries(anisometric_adapt
   PUBLIC anisometric::core gmsh_sdk Eigen3::Eigen fmt::fmt
   PRIVATE ${VTK_LIBRARIES} PkgConfig::CAIRO CLI11::CLI11 nlohmann_json::nlohmann_json anisometric_warnings)
@@ -39,7 +48,7 @@ endif()
 # -rdynamic: libgmsh's internal calls to intersection(SMetric3, SMetric3) resolve to ours.
 set_target_properties(anisometric_adapt PROPERTIES INTERFACE_LINK_OPTIONS "-rdynamic")
 
-add_executable(anisometric src/main.cpp)
+add_executable(anisometric app/src/main.cpp)
 set_target_properties(anisometric PROPERTIES ENABLE_EXPORTS ON)
 target_link_libraries(anisometric PRIVATE anisometric_adapt anisometric_warnings)
 target_compile_definitions(anisometric PRIVATE

@@ -18,8 +18,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "anisometric/adapt/commands.hpp"
-#include "anisometric/adapt/gmsh_metric_fix.hpp"
+#include "anisometric/adapt/app/commands.hpp"
+#include "anisometric/adapt/remesh/gmsh_metric_fix.hpp"
 
 
 int main(int argc, char** argv) {

@@ -6,10 +6,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "anisometric/adapt/adaptation_loop.hpp"
-#include "anisometric/adapt/gmsh_metric_fix.hpp"
-#include "anisometric/adapt/pde_cases.hpp"
-#include "anisometric/adapt/remesher.hpp"
+#include "anisometric/adapt/loop/adaptation_loop.hpp"
+#include "anisometric/adapt/remesh/gmsh_metric_fix.hpp"
+#include "anisometric/adapt/loop/pde_cases.hpp"
+#include "anisometric/adapt/remesh/remesher.hpp"
 
 using namespace anisometric;
 

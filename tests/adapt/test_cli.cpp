@@ -22,9 +22,9 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
-#include "anisometric/adapt/mesh_io.hpp"
+#include "anisometric/adapt/io/mesh_io.hpp"
 #include "cli_runner.hpp"
-#include "anisometric/adapt/test_case.hpp"
+#include "anisometric/adapt/loop/test_case.hpp"
 
 namespace fs = std::filesystem;
 using namespace anisometric;

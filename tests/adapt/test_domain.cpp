@@ -3,7 +3,7 @@
 
 #include <stdexcept>
 
-#include "anisometric/adapt/domain.hpp"
+#include "anisometric/adapt/remesh/domain.hpp"
 
 using namespace anisometric;
 

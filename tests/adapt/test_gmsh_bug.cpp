@@ -8,7 +8,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "anisometric/adapt/gmsh_metric_fix.hpp"
+#include "anisometric/adapt/remesh/gmsh_metric_fix.hpp"
 #include "anisometric/sym2.hpp"
 
 namespace {

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <numbers>
 
-#include "anisometric/adapt/adaptation_loop.hpp"
-#include "anisometric/adapt/test_case.hpp"
+#include "anisometric/adapt/loop/adaptation_loop.hpp"
+#include "anisometric/adapt/loop/test_case.hpp"
 
 using namespace anisometric;
 

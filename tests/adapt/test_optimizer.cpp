@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "anisometric/adapt/edge_optimizer.hpp"
-#include "anisometric/adapt/test_case.hpp"
+#include "anisometric/adapt/loop/edge_optimizer.hpp"
+#include "anisometric/adapt/loop/test_case.hpp"
 #include "anisometric/interpolation_error.hpp"
 #include "anisometric/jet.hpp"
 #include "anisometric/derivative_field.hpp"

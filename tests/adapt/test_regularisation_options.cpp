@@ -13,8 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
-#include "anisometric/adapt/adaptation_loop.hpp"
-#include "anisometric/adapt/test_case.hpp"
+#include "anisometric/adapt/loop/adaptation_loop.hpp"
+#include "anisometric/adapt/loop/test_case.hpp"
 
 namespace fs = std::filesystem;
 using namespace anisometric;

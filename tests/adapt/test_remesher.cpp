@@ -5,10 +5,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "anisometric/adapt/domain.hpp"
-#include "anisometric/adapt/gmsh_metric_fix.hpp"
-#include "anisometric/adapt/gmsh_session.hpp"
-#include "anisometric/adapt/remesher.hpp"
+#include "anisometric/adapt/remesh/domain.hpp"
+#include "anisometric/adapt/remesh/gmsh_metric_fix.hpp"
+#include "anisometric/adapt/remesh/gmsh_session.hpp"
+#include "anisometric/adapt/remesh/remesher.hpp"
 #include "anisometric/quality.hpp"
 
 using namespace anisometric;

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "anisometric/adapt/adaptation_loop.hpp"
-#include "anisometric/adapt/pde_cases_study.hpp"
+#include "anisometric/adapt/loop/adaptation_loop.hpp"
+#include "anisometric/adapt/loop/pde_cases_study.hpp"
 #include "cli_runner.hpp"
 
 namespace fs = std::filesystem;

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <string>
 
-#include "anisometric/adapt/pde_cases.hpp"
-#include "anisometric/adapt/pde_cases_study.hpp"
-#include "anisometric/adapt/test_case.hpp"
+#include "anisometric/adapt/loop/pde_cases.hpp"
+#include "anisometric/adapt/loop/pde_cases_study.hpp"
+#include "anisometric/adapt/loop/test_case.hpp"
 #include "anisometric/fem/structured_meshes.hpp"
 
 using namespace anisometric;

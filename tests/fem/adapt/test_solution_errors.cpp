@@ -6,10 +6,10 @@
 #include <cmath>
 #include <string>
 
-#include "anisometric/adapt/adaptation_loop.hpp"
-#include "anisometric/adapt/remesher.hpp"
-#include "anisometric/adapt/summary_json.hpp"
-#include "anisometric/adapt/test_case.hpp"
+#include "anisometric/adapt/loop/adaptation_loop.hpp"
+#include "anisometric/adapt/remesh/remesher.hpp"
+#include "anisometric/adapt/io/summary_json.hpp"
+#include "anisometric/adapt/loop/test_case.hpp"
 
 using namespace anisometric;
 

@@ -1,0 +1,478 @@
+// `anisometric adapt`: the standalone adaptation program (issue 4).
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <regex>
+
+#include <fmt/format.h>
+
+#include "anisometric/adapt/loop/adaptation_loop.hpp"
+#include "anisometric/adapt/app/commands.hpp"
+#include "anisometric/adapt/remesh/domain.hpp"
+#include "anisometric/adapt/remesh/gmsh_metric_fix.hpp"
+#include "anisometric/adapt/remesh/gmsh_session.hpp"
+#include "anisometric/adapt/io/mesh_io.hpp"
+#include "anisometric/adapt/io/mesh_picture.hpp"
+#include "anisometric/adapt/remesh/remesher.hpp"
+#include "anisometric/adapt/io/summary_json.hpp"
+#include "anisometric/adapt/loop/test_case.hpp"
+#include "anisometric/adapt/io/vtk_output.hpp"
+#include "anisometric/expression.hpp"
+#include "anisometric/metric_field.hpp"
+
+namespace anisometric::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct BadInput : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Settings {
+  std::string function, case_name, mesh_file, field_name, domain_text;
+  std::string norm = "L2";
+  double p = std::numeric_limits<double>::quiet_NaN();
+  int degree = 1;
+  double alpha = 0;
+  double target = 2000;
+  int iterations = 3;
+  double hmin = 1e-6, hmax = 0;
+  std::string out = "adapt_out";
+  std::string output_mesh;
+  bool recover = false;
+  double tolerance = 0.03;
+  int retries = 6;
+  double gradation = -1;
+  int smoothing = -1;
+  int initial_resolution = 0;
+  int background_refinement = -1;
+  bool no_errors = false;
+  bool no_swaps = false;
+  bool no_moves = false;
+  std::string optimize = "auto";
+  double sliverness_weight = std::numeric_limits<double>::quiet_NaN();  // NaN: the default for the metric
+  bool quiet = false;
+  int gmsh_verbosity = 0;
+  std::string colour_by = "auto";
+  std::string remesher = "gmsh";
+  int quadrature_subdivisions = 0;
+  double grading = std::numeric_limits<double>::quiet_NaN();    // NaN: the default for the metric
+  double lipschitz = std::numeric_limits<double>::quiet_NaN();
+};
+
+std::vector<DataArray> point_arrays(const PassResult& p, int order) {
+  std::vector<DataArray> a;
+  if (!p.field.empty()) a.push_back({"field", 1, p.field, {}});
+  DataArray m{"metric", 9, {}, {"h11", "h12", "h13", "h21", "h22", "h23", "h31", "h32", "h33"}};
+  m.values.reserve(9 * p.metric.size());
+  for (const Sym2& h : p.metric) m.values.insert(m.values.end(), {h.a, h.b, 0, h.b, h.c, 0, 0, 0, 0});
+  a.push_back(std::move(m));
+  DataArray d{order == 2 ? "d2f" : "d3f", order + 1, p.derivatives.values, {}};
+  d.component_names = order == 2 ? std::vector<std::string>{"f_xx", "f_xy", "f_yy"}
+                                 : std::vector<std::string>{"f_xxx", "f_xxy", "f_xyy", "f_yyy"};
+  if (d.values.size() == p.mesh.num_vertices() * static_cast<std::size_t>(order + 1)) a.push_back(std::move(d));
+  return a;
+}
+
+std::vector<DataArray> cell_arrays(const PassResult& p) {
+  std::vector<DataArray> a;
+  if (!p.local_error.empty()) a.push_back({"local_error", 1, p.local_error, {}});
+  a.push_back({"S", 1, p.triangle_quality.sliverness, {}});
+  a.push_back({"rho", 1, p.triangle_quality.rho, {}});
+  a.push_back({"log_size", 1, p.triangle_quality.log_size, {}});
+  return a;
+}
+
+std::string format_pass(const PassResult& p, double target, bool has_exact, int degree) {
+  std::string s = fmt::format("pass {}: {} triangles ({:+.1f}% of {}), {} vertices", p.index, p.triangles,
+                              100.0 * (static_cast<double>(p.triangles) / target - 1), target, p.vertices);
+  if (p.remeshings > 1) s += fmt::format(" [{} remeshings]", p.remeshings);
+  if (p.edge_swaps + p.vertex_moves > 0) s += fmt::format(", {} edge swaps, {} vertex moves", p.edge_swaps, p.vertex_moves);
+  if (p.has_solution_errors)
+    s += fmt::format("\n  solution (P{} finite elements): ||u - u_h||_L2 {:.4g}  |u - u_h|_H1 {:.4g}", degree, p.solution_l2,
+                     p.solution_h1);
+  if (has_exact && p.has_errors)
+    s += fmt::format("\n  interpolation errors  L2-P1 {:.4g}  H1-P1 {:.4g}  L2-P2 {:.4g}  H1-P2 {:.4g}", p.errors.L2_P1, p.errors.H1_P1,
+                     p.errors.L2_P2, p.errors.H1_P2);
+  s += fmt::format("\n  quality S {:.3f}  rho {:.3f}  sigma {:.3f}", p.quality.S, p.quality.rho, p.quality.sigma);
+  s += fmt::format("\n  time    {:.2f} s: derivatives {:.3f}, metric {:.3f}, regularise {:.3f}, remesh {:.3f}, errors {:.3f}, output {:.3f}",
+                   p.seconds.total(), p.seconds.derivatives, p.seconds.metric, p.seconds.regularise, p.seconds.remesh,
+                   p.seconds.errors, p.seconds.output);
+  return s;
+}
+
+std::string caret_message(const std::string& text, const ExpressionError& e) {
+  return fmt::format("malformed --function: {}\n  {}\n  {}^", e.what(), text, std::string(std::min(e.position(), text.size()), ' '));
+}
+
+int run(const Settings& s, std::ostream& log) {
+  // ---- everything is validated before the output folder is touched -----------------
+  AdaptProblem problem;
+  std::string function_label;
+  // PDE cases: the true errors of u_h on a mesh (empty otherwise)
+  std::function<std::optional<SolutionErrors>(const TriangleMesh&, const QuadratureOptions&)> solution_errors;
+  const int chosen = !s.function.empty() + !s.case_name.empty() + !s.mesh_file.empty();
+  if (chosen != 1) throw BadInput("give exactly one of --function EXPR, --case NAME or --mesh FILE --field NAME");
+  if (!s.mesh_file.empty() && s.field_name.empty()) throw BadInput("--mesh needs --field NAME (a nodal field of the mesh)");
+  if (s.mesh_file.empty() && !s.field_name.empty()) throw BadInput("--field only goes with --mesh");
+  if (!s.function.empty()) {
+    try {
+      problem.exact = parse_expression(s.function);
+    } catch (const ExpressionError& e) {
+      throw BadInput(caret_message(s.function, e));
+    }
+    function_label = s.function;
+    problem.domain = Domain::parse(s.domain_text.empty() ? "square" : s.domain_text);
+  } else if (!s.case_name.empty()) {
+    const TestCase* c = test_cases().find(s.case_name);
+    if (!c) {
+      std::string names;
+      for (const TestCase& t : test_cases().all()) names += (names.empty() ? "" : ", ") + t.name;
+      throw BadInput(fmt::format("unknown case '{}' (known: {}; --case list describes them)", s.case_name, names));
+    }
+    problem.exact = c->exact;
+    problem.solve = c->solve;
+    solution_errors = c->solution_errors;
+    problem.domain = s.domain_text.empty() ? c->domain() : Domain::parse(s.domain_text);
+    function_label = "case " + c->name + ": " + c->description;
+  } else {
+    MeshData data;
+    try {
+      data = read_mesh(s.mesh_file);
+    } catch (const std::exception& e) {
+      throw BadInput(e.what());
+    }
+    auto it = data.point_fields.find(s.field_name);
+    if (it == data.point_fields.end()) {
+      std::string names;
+      for (const auto& [n, v] : data.point_fields) names += (names.empty() ? "" : ", ") + n;
+      throw BadInput(fmt::format("mesh '{}' has no scalar nodal field '{}' (fields: {})", s.mesh_file, s.field_name,
+                                 names.empty() ? "none" : names));
+    }
+    for (double v : it->second)
+      if (!std::isfinite(v)) throw BadInput(fmt::format("field '{}' of '{}' has missing or non-finite values", s.field_name, s.mesh_file));
+    problem.domain = s.domain_text.empty() ? Domain::mesh_boundary(data.mesh) : Domain::parse(s.domain_text);
+    problem.input_field = it->second;
+    problem.input_mesh = std::move(data.mesh);
+    function_label = fmt::format("field '{}' of {}", s.field_name, s.mesh_file);
+  }
+
+  AdaptOptions options;
+  double fixed_p = NAN;
+  options.metric.spec.norm = parse_norm(s.norm, &fixed_p);
+  if (!std::isnan(fixed_p) && !std::isnan(s.p) && s.p != fixed_p)
+    throw BadInput(fmt::format("--norm {} means p = 2; use --norm {} with --p {}", s.norm,
+                               options.metric.spec.norm == Norm::Lp ? "Lp" : "W1p", s.p));
+  options.metric.spec.p = !std::isnan(fixed_p) ? fixed_p : (std::isnan(s.p) ? 2.0 : s.p);
+  options.metric.spec.degree = s.degree;
+  options.metric.spec.alpha = s.alpha;
+  options.metric.target_triangles = s.target;
+  options.metric.hmin = s.hmin;
+  const BoundingBox& box = problem.domain.bounds();
+  options.metric.hmax = s.hmax > 0 ? s.hmax : std::max(box.width(), box.height());
+  if (!(options.metric.hmin > 0) || !(options.metric.hmin < options.metric.hmax))
+    throw BadInput(fmt::format("need 0 < --hmin < --hmax (got {} and {})", options.metric.hmin, options.metric.hmax));
+  if (!(s.target >= 10) || !(s.target <= 5e7)) throw BadInput(fmt::format("--target must be in [10, 5e7], got {}", s.target));
+  if (s.iterations < 1 || s.iterations > 100) throw BadInput("--iterations must be in 1..100");
+  options.metric.validate();
+  options.iterations = s.iterations;
+  options.target_tolerance = s.tolerance;
+  options.max_count_retries = s.retries;
+  options.source = s.recover ? DerivativeSource::Recovered : DerivativeSource::Exact;
+  options.initial_resolution = s.initial_resolution;
+  // auto: one split below 50k triangles; above, the mesh itself is fine enough and a finer
+  // background only slows gmsh down (notes/gmsh-4.8-bamg.md)
+  options.background_refinement = s.background_refinement >= 0 ? s.background_refinement : (s.target < 50000 ? 1 : 0);
+  options.compute_errors = !s.no_errors;
+  // error-driven optimisation: 'auto' = on up to 10k triangles (its cost grows faster than BAMG's)
+  const bool optimize = s.optimize == "on" || (s.optimize == "auto" && s.target <= 10000);
+  options.optimize_edges = optimize && !s.no_swaps;
+  options.relocate_vertices = optimize && !s.no_moves;
+  // without a usable exact function (PDE cases, --mesh) the objective is the local models of the
+  // recovered derivatives: measured on the PDE cases at 2000 triangles (median of 5, true errors
+  // of u_h): interior_layer H1-P1 |u - u_h|_H1 -11% (alpha 10) / -9% (alpha 100), L2-P1
+  // ||u - u_h||_L2 -23%, H1-P2 -10%, boundary_layer H1-P1 -13% (examples/regularisation_study.md)
+  options.optimize_from_derivatives = optimize;
+  if (!std::isnan(s.sliverness_weight) && !(s.sliverness_weight >= 0 && std::isfinite(s.sliverness_weight)))
+    throw BadInput(fmt::format("--sliverness-weight must be >= 0 (0 = the error alone), got {}", s.sliverness_weight));
+  options.sliverness_weight =
+      std::isnan(s.sliverness_weight) ? default_sliverness_weight(options.metric.spec) : s.sliverness_weight;
+  for (auto [name, v] : {std::pair{"--grading", s.grading}, std::pair{"--lipschitz", s.lipschitz}})
+    if (!std::isnan(v) && !(v >= 0 && std::isfinite(v))) throw BadInput(fmt::format("{} must be >= 0 (0 = off), got {}", name, v));
+  const RegularisationDefaults regularisation = default_regularisation(options.metric.spec);
+  options.grading = std::isnan(s.grading) ? regularisation.grading : s.grading;
+  options.lipschitz = std::isnan(s.lipschitz) ? regularisation.lipschitz : s.lipschitz;
+  if (s.quadrature_subdivisions > 0) options.quadrature.subdivisions = s.quadrature_subdivisions;
+  // small triangles: a lighter composite rule is exact enough (core interpolation_error.cpp:
+  // s = 2 -> 4 changes the errors by < 1e-5 relative once the layer is resolved)
+  else if (s.target >= 10000) options.quadrature.subdivisions = 2;
+  if (!problem.input_mesh && !problem.solve && problem.exact) {
+    // the function must be finite on the first background (catches log(x) on x < 0, ...)
+    const TriangleMesh bg = initial_background(problem.domain, s.target, s.initial_resolution);
+    try {
+      (void)sample_values(bg, *problem.exact);
+    } catch (const std::exception& e) {
+      throw BadInput(fmt::format("--function cannot be evaluated on the domain: {}", e.what()));
+    }
+  }
+  RemeshOptions ro;
+  ro.gradation = s.gradation;
+  ro.smoothing = s.smoothing;
+  // a Lipschitz-bounded metric is already graded: BAMG's own isotropic gradation and gmsh's
+  // smoothing then only spoil it (H1-P1 alpha=100, lipschitz 0.5: 1.45 -> 1.35, median of 5;
+  // ffbamg's default is already "-ratio 0"), so they are off unless asked for
+  if (options.lipschitz > 0 && s.gradation < 0) ro.gradation = 0;
+  if (options.lipschitz > 0 && s.smoothing < 0) ro.smoothing = 0;
+  ro.verbosity = s.gmsh_verbosity;
+  std::unique_ptr<Remesher> remesher;
+  if (s.remesher == "gmsh") remesher = make_gmsh_bamg_remesher(ro);
+  else if (s.remesher == "ffbamg") remesher = make_ffbamg_remesher(ro);
+  else throw BadInput(fmt::format("unknown --remesher '{}' (gmsh or ffbamg)", s.remesher));
+
+  if (!s.output_mesh.empty()) {
+    const std::string ext = fs::path(s.output_mesh).extension().string();
+    if (ext != ".msh" && ext != ".vtu") throw BadInput(fmt::format("--output-mesh '{}': use a .msh or .vtu name", s.output_mesh));
+    const fs::path parent = fs::absolute(s.output_mesh).parent_path();
+    if (!fs::is_directory(parent)) throw BadInput(fmt::format("--output-mesh '{}': folder '{}' does not exist", s.output_mesh, parent.string()));
+  }
+  const fs::path out = s.out;
+  if (fs::exists(out) && !fs::is_directory(out)) throw BadInput(fmt::format("--out '{}' exists and is not a folder", s.out));
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw BadInput(fmt::format("cannot create --out folder '{}': {}", s.out, ec.message()));
+
+  RunInfo info;
+  info.norm = norm_name(options.metric.spec.norm, options.metric.spec.p);
+  info.p = options.metric.spec.p;
+  info.degree = s.degree;
+  info.target = s.target;
+  info.alpha = s.alpha;
+  info.hmin = options.metric.hmin;
+  info.hmax = options.metric.hmax;
+  info.grading = options.grading;
+  info.lipschitz = options.lipschitz;
+  info.optimize = options.optimize_edges || options.relocate_vertices ? "on" : "off";
+  info.sliverness_weight = info.optimize == "on" ? options.sliverness_weight : 0;
+  info.function = function_label;
+  info.domain = problem.domain.describe();
+  info.derivatives = problem.input_mesh || problem.solve || s.recover ? "recovered" : "exact";
+  info.remesher = remesher->name();
+  info.gmsh_fix = gmsh_fix::active();
+
+  if (!s.quiet) {
+    log << fmt::format("anisometric adapt: {} | {} | metric {} P{}{} | target {} triangles | {} pass(es)\n", function_label,
+                       info.domain, info.norm == "Lp" || info.norm == "W1p" ? fmt::format("{} p={}", info.norm, info.p) : info.norm,
+                       s.degree, s.alpha > 0 ? fmt::format(" alpha={}", s.alpha) : "", s.target,
+                       problem.input_mesh ? 1 : s.iterations);
+    log << fmt::format("  derivatives {}, remesher {}, regularisation {}{}\n", info.derivatives, remesher->name(),
+                       options.grading > 0 || options.lipschitz > 0
+                           ? fmt::format("grading {} lipschitz {}", options.grading, options.lipschitz)
+                           : std::string("off"),
+                       gmsh_fix::compiled_in() ? (info.gmsh_fix ? " (rotated-metric fix for gmsh < 4.9 active)"
+                                                                : " (WARNING: gmsh < 4.9 fix NOT active: link with -rdynamic)")
+                                               : "");
+    if (info.optimize == "on")
+      log << fmt::format("  error-driven optimiser on the final mesh, sliverness weight {}\n", options.sliverness_weight);
+    log.flush();
+  }
+
+  std::vector<PassResult> done;  // without meshes, for the summary
+  std::vector<PvdEntry> series;
+  const int order = options.metric.spec.order();
+  auto observer = [&](PassResult& p) {
+    if (solution_errors) {  // PDE case: the true error of the pass' u_h (timed as "errors")
+      const auto t1 = Clock::now();
+      if (const auto e = solution_errors(p.mesh, options.quadrature)) {
+        p.has_solution_errors = true;
+        p.solution_l2 = e->l2, p.solution_h1 = e->h1;
+      }
+      p.seconds.errors += std::chrono::duration<double>(Clock::now() - t1).count();
+    }
+    const auto t0 = Clock::now();
+    const std::string name = fmt::format("iter_{:03d}.vtu", p.index);
+    write_vtu(out / name, p.mesh, point_arrays(p, order), cell_arrays(p));
+    series.push_back({static_cast<double>(p.index), name});
+    write_pvd(out / "adapt.pvd", series);
+    PassResult light;
+    light.index = p.index, light.triangles = p.triangles, light.vertices = p.vertices, light.requested = p.requested;
+    light.remeshings = p.remeshings, light.has_errors = p.has_errors, light.errors = p.errors, light.quality = p.quality;
+    light.has_solution_errors = p.has_solution_errors, light.solution_l2 = p.solution_l2, light.solution_h1 = p.solution_h1;
+    light.remesh_timings = p.remesh_timings;
+    light.edge_swaps = p.edge_swaps, light.swap_seconds = p.swap_seconds, light.vertex_moves = p.vertex_moves;
+    light.seconds = p.seconds;
+    light.seconds.output += std::chrono::duration<double>(Clock::now() - t0).count();
+    done.push_back(light);
+    write_summary(out / "summary.json", info, done);
+    p.seconds.output += std::chrono::duration<double>(Clock::now() - t0).count();
+    done.back().seconds.output = p.seconds.output;
+    if (!s.quiet) log << format_pass(p, s.target, static_cast<bool>(problem.exact), s.degree) << "\n" << std::flush;
+  };
+  AdaptResult result = run_adaptation(problem, options, *remesher, observer);
+  info.converged = result.converged;
+
+  // final outputs
+  const auto t0 = Clock::now();
+  PassResult& last = result.passes.back();
+  std::map<std::string, std::vector<double>> fields;
+  if (!last.field.empty()) fields[problem.input_mesh ? s.field_name : "field"] = last.field;
+  write_msh(out / "final.msh", last.mesh, fields);
+  if (!s.output_mesh.empty()) {
+    if (s.output_mesh.ends_with(".msh")) write_msh(s.output_mesh, last.mesh, fields);
+    else write_vtu(s.output_mesh, last.mesh, point_arrays(last, order), cell_arrays(last));
+  }
+  const double msh_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::vector<double> colour;
+  PictureOptions po;
+  std::string by = s.colour_by;
+  if (by == "auto") by = last.field.empty() ? "sliverness" : "field";
+  if (by == "field" && !last.field.empty()) {
+    colour.resize(last.mesh.num_triangles());
+    for (std::size_t t = 0; t < colour.size(); ++t) {
+      const auto& tri = last.mesh.triangles[t];
+      colour[t] = (last.field[static_cast<std::size_t>(tri[0])] + last.field[static_cast<std::size_t>(tri[1])] +
+                   last.field[static_cast<std::size_t>(tri[2])]) / 3;
+    }
+    po.value_label = "field (mean of the vertex values)";
+  } else if (by == "error" && !last.local_error.empty()) {
+    colour = last.local_error;
+    po.log_scale = true;
+    po.value_label = "local error in the metric's norm";
+  } else {
+    colour = last.triangle_quality.sliverness;
+    po.log_scale = true;
+    po.value_label = "sliverness S(T)";
+  }
+  po.title = fmt::format("{} P{} metric, {} triangles (pass {})", info.norm, s.degree, last.triangles, last.index);
+  write_mesh_png(out / "final.png", last.mesh, colour, po);
+  if (std::getenv("ANISOMETRIC_TIMING"))
+    std::cerr << fmt::format("final outputs: msh {:.3f} s, png {:.3f} s\n", msh_seconds,
+                             std::chrono::duration<double>(Clock::now() - t0).count() - msh_seconds);
+  // stale passes of an earlier, longer run in the same folder
+  for (int k = static_cast<int>(result.passes.size()) + 1; k < 1000; ++k) {
+    const fs::path stale = out / fmt::format("iter_{:03d}.vtu", k);
+    if (!fs::exists(stale)) break;
+    fs::remove(stale, ec);
+  }
+  // final.msh and the picture belong to the run, not to a pass: reported apart
+  info.final_output_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  write_summary(out / "summary.json", info, done);
+  if (!s.quiet)
+    log << fmt::format("wrote {}/: iter_001..{:03d}.vtu, adapt.pvd, final.msh, final.png, summary.json{}\n", s.out,
+                       result.passes.size(), result.converged ? " (stopped: the mesh settled)" : "");
+  return 0;
+}
+
+}  // namespace
+
+int run_adapt_command(int argc, char** argv) {
+  CLI::App app{"anisometric adapt: adapt a triangle mesh to a function with an optimal anisotropic metric\n"
+               "(J.-M. Mirebeau's thesis). Each pass: derivatives -> metric -> remesh (gmsh BAMG)."};
+  app.name("anisometric adapt");
+  Settings s;
+  auto* source = app.add_option_group("source", "what to adapt to (exactly one)");
+  source->add_option("--function,-f", s.function, "expression in x, y, e.g. 'tanh((2*x - sin(5*y))/0.1) + x^3 + x*y^2'");
+  source->add_option("--case,-c", s.case_name, "a named test case ('list' to print them)");
+  source->add_option("--mesh", s.mesh_file, "a user's mesh (.msh or .vtu) with a nodal field (see --field)");
+  app.add_option("--field", s.field_name, "name of the nodal field in --mesh to adapt to");
+  app.add_option("--domain,-d", s.domain_text,
+                 "rect:x0,x1,y0,y1 | square | lshape | polygon:x,y;x,y;...[|hole] | file.geo "
+                 "(default: [-1,1]^2, the case's domain, or the mesh's boundary)");
+  app.add_option("--norm,-n", s.norm, "error norm the metric is optimal for: L2, Lp, H1, W1p")->capture_default_str();
+  app.add_option("--p,--exponent", s.p, "exponent p of Lp / W1p (1..inf)");
+  app.add_option("--degree,-k", s.degree, "finite element degree 1 or 2")->capture_default_str()->check(CLI::IsMember({1, 2}));
+  app.add_option("--alpha", s.alpha, "anisotropy limit: cond(h) <= alpha^2 (0: none)")->capture_default_str();
+  app.add_option("--target,-N", s.target, "number of triangles of the final mesh (met within --tolerance)")->capture_default_str();
+  app.add_option("--iterations,-i", s.iterations, "maximum number of passes (stops early when the mesh settles)")->capture_default_str();
+  app.add_option("--hmin", s.hmin, "smallest edge length")->capture_default_str();
+  app.add_option("--hmax", s.hmax, "largest edge length (default: the domain's size)");
+  app.add_option("--out,-o", s.out, "output folder")->capture_default_str();
+  app.add_option("--output-mesh", s.output_mesh, "also write the adapted mesh (and field) to this .msh or .vtu file");
+  app.add_flag("--recover", s.recover, "recover derivatives from the interpolant even when the function is known");
+  app.add_option("--tolerance", s.tolerance, "relative tolerance on the final triangle count")->capture_default_str();
+  app.add_option("--retries", s.retries, "extra remeshings of the last pass to meet the count")->capture_default_str();
+  app.add_option("--gradation", s.gradation, "BAMG gradation (gmsh Mesh.SmoothRatio; < 1.1 disables; default 1.8, 0 with --lipschitz)");
+  app.add_option("--smoothing", s.smoothing, "gmsh Mesh.Smoothing passes (default 1, 0 with --lipschitz)");
+  app.add_option("--initial-resolution", s.initial_resolution, "squares per side of the first background grid (0: auto)");
+  app.add_option("--background-refinement", s.background_refinement,
+                 "exact derivatives: the next pass' background is the mesh split 4^R times (-1: auto, 1 below 50k, else 0)")
+      ->capture_default_str();
+  app.add_option("--quadrature", s.quadrature_subdivisions, "error quadrature: sub-triangles per side (default 4; 2 from 10k triangles)");
+  app.add_option("--optimize", s.optimize,
+                 "error-driven optimisation of the final mesh (edge swaps, vertex moves; objective: the local "
+                 "interpolation errors of the exact function, or for PDE cases and --mesh of the recovered "
+                 "derivatives' local models, plus the sliverness penalty): auto (on up to 10k triangles), on, off")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "on", "off"}));
+  app.add_option("--sliverness-weight", s.sliverness_weight,
+                 "optimiser objective per triangle: error + W * (mean error per triangle) * S(T)^2, S the sliverness "
+                 "(0: the error alone; default 0.01 for --norm H1/W1p --degree 1, else 0.003)");
+  app.add_option("--grading", s.grading,
+                 "grade the metric before remeshing (thesis Part III, eq. eqLipMult: d(H(z),H(z')) <= G d_H(z,z')), "
+                 "then rescale to the count; 0: off (default: 1, or 0 where --lipschitz defaults on)");
+  app.add_option("--lipschitz", s.lipschitz,
+                 "quasi-acute size bound before remeshing (eq. eqLipAdd: |H^-1/2(z) - H^-1/2(z')| <= L |z - z'|), "
+                 "then rescale to the count; 0: off (default: 0.5 for --norm H1/W1p --degree 1 with alpha 0 or >= 30, "
+                 "else 0; measurements: examples/regularisation_study.md). When > 0, --gradation and --smoothing "
+                 "default to 0");
+  app.add_flag("--no-swaps", s.no_swaps, "the optimiser makes no edge swaps (vertex moves only)");
+  app.add_flag("--no-moves", s.no_moves, "the optimiser makes no vertex moves (edge swaps only)");
+  app.add_flag("--no-errors", s.no_errors, "skip the interpolation errors");
+  app.add_option("--colour-by", s.colour_by, "picture colouring: auto, field, error, sliverness")
+      ->check(CLI::IsMember({"auto", "field", "error", "sliverness"}));
+  app.add_option("--remesher", s.remesher, "gmsh (BAMG in gmsh) or ffbamg (FreeFem's BAMG, cross-check)")->capture_default_str();
+  app.add_option("--gmsh-verbosity", s.gmsh_verbosity, "gmsh's own messages (0..5)");
+  app.add_flag("--quiet,-q", s.quiet, "no progress output");
+  app.footer(
+      "Examples:\n"
+      "  anisometric adapt --case reference --norm H1 --alpha 100 --target 2000 --out out\n"
+      "  anisometric adapt --function 'tanh(50*(x^2+y^2-0.5))' --domain lshape --norm L2 --degree 2\n"
+      "  anisometric adapt --mesh solution.msh --field u --norm H1 --target 5000 --out adapted\n"
+      "Outputs in --out: iter_NNN.vtu per pass, adapt.pvd, final.msh, final.png, summary.json.");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::cerr << "anisometric adapt: " << e.what() << " (see --help)\n";  // bad arguments: one line, status 2
+    return 2;
+  }
+  // NaN marks "not given" (the per-metric default): a NaN typed by the user is an error
+  for (auto [name, v] : {std::pair{"--grading", s.grading}, std::pair{"--lipschitz", s.lipschitz},
+                         std::pair{"--sliverness-weight", s.sliverness_weight}})
+    if (app.count(name) > 0 && std::isnan(v)) {
+      std::cerr << "anisometric adapt: " << name << " must be >= 0, got nan\n";
+      return 2;
+    }
+  if (s.case_name == "list") {
+    for (const TestCase& c : test_cases().all())
+      std::cout << fmt::format("  {:18s} {}{}\n", c.name, c.description, c.solve ? " [PDE]" : "");
+    return 0;
+  }
+  try {
+    return run(s, std::cout);
+  } catch (const BadInput& e) {
+    std::cerr << "anisometric adapt: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "anisometric adapt: " << e.what() << "\n";
+    return 2;
+  } catch (const GmshError& e) {
+    std::cerr << "anisometric adapt: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "anisometric adapt: error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace anisometric::cli

@@ -1,0 +1,118 @@
+// `anisometric metric`: the shape matrix of one point, as JSON on stdout.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "anisometric/adapt/app/commands.hpp"
+#include "anisometric/homogeneous_polynomial.hpp"
+#include "anisometric/metric_field.hpp"
+#include "anisometric/shape_matrix.hpp"
+
+namespace anisometric::cli {
+
+namespace {
+
+std::vector<double> parse_list(const std::string& text) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::size_t used = 0;
+    double v;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--derivatives: '" + item + "' is not a number");
+    }
+    if (item.find_first_not_of(" \t", used) != std::string::npos)
+      throw std::invalid_argument("--derivatives: '" + item + "' is not a number");
+    if (!std::isfinite(v)) throw std::invalid_argument("--derivatives: '" + item + "' is not finite");
+    values.push_back(v);
+  }
+  return values;
+}
+
+}  // namespace
+
+int run_metric_command(int argc, char** argv) {
+  CLI::App app{
+      "Print the shape matrix h (before equidistribution and scaling) that the optimal metric\n"
+      "assigns to a point with the given m-th derivatives, as JSON:\n"
+      "  {\"matrix\": [[m11, m12], [m12, m22]], \"eigenvalues\": [l1, l2], \"det\": d}\n"
+      "Generators (thesis of J.-M. Mirebeau):\n"
+      "  L2/Lp P1: |[pi]| (maximal ellipse in {|pi| <= 1});  L2/Lp P2: h_pi by the change of\n"
+      "  variables of Lemma lemmaChgVar (h_{pi,alpha} of Proposition family3 when constrained);\n"
+      "  H1/W1p P1: 4[pi]^2;  H1/W1p P2: sqrt([d_x pi]^2 + [d_y pi]^2).\n"
+      "Example: anisometric metric --norm L2 --degree 2 --derivatives 6,0,-6,0   (x^3-3xy^2 -> Id)",
+      "anisometric metric"};
+  std::string norm_text;
+  double p = 2;
+  int degree = 0;
+  std::string derivatives_text;
+  double alpha = 0, floor = -1;
+  app.add_option("--norm", norm_text, "L2, Lp, H1 or W1p (L2 and H1 fix p = 2)")->required();
+  auto* p_opt = app.add_option("--p", p, "exponent p >= 1 of Lp / W1p (inf allowed)")->capture_default_str();
+  app.add_option("--degree", degree, "finite element degree: 1 (P1) or 2 (P2)")->required()->check(CLI::IsMember({1, 2}));
+  app.add_option("--derivatives", derivatives_text,
+                 "comma-separated m-th partial derivatives v_i = d^m f / dx^(m-i) dy^i, i = 0..m\n"
+                 "(m = degree + 1: 3 values for P1, 4 for P2)")
+      ->required();
+  app.add_option("--alpha", alpha,
+                 "anisotropy limit, cond(h) <= alpha^2 (0 = none beyond the safety net cond <= 1e12 that\n"
+                 "L2-P2 needs for cubics with a double root): W1p uses M^(alpha) (eq. defMAlpha);\n"
+                 "Lp uses the diameter-constrained matrix with floor lambda_max/alpha^2 (P1) or\n"
+                 "mu_pi/alpha^2 (P2), then the same cap")
+      ->capture_default_str();
+  app.add_option("--floor", floor,
+                 "Lp only: the thesis' absolute diameter constraint h >= floor*Id, i.e. eq. family2 (P1)\n"
+                 "or h_{pi,floor} of Proposition family3 (P2); excludes --alpha");
+  try {
+    app.parse(argc, argv);
+    double fixed_p = -1;
+    const Norm norm = parse_norm(norm_text, &fixed_p);
+    if (fixed_p > 0) {
+      if (p_opt->count() && p != fixed_p) throw std::invalid_argument("--p conflicts with --norm " + norm_text);
+      p = fixed_p;
+    }
+    MetricSpec spec{norm, p, degree, alpha};
+    spec.validate();
+    const std::vector<double> v = parse_list(derivatives_text);
+    if (v.size() != static_cast<std::size_t>(degree + 2))
+      throw std::invalid_argument("--derivatives: degree " + std::to_string(degree) + " needs " +
+                                  std::to_string(degree + 2) + " values, got " + std::to_string(v.size()));
+    Sym2 h;
+    if (floor >= 0) {
+      if (norm != Norm::Lp) throw std::invalid_argument("--floor applies to the Lp norms only");
+      if (alpha != 0) throw std::invalid_argument("--floor and --alpha exclude each other");
+      if (!(floor > 0) || !std::isfinite(floor)) throw std::invalid_argument("--floor must be positive");
+      h = degree == 1 ? shape_lp_p1(Quadratic::from_derivatives(v[0], v[1], v[2]), floor)
+                      : shape_lp_p2(Cubic::from_derivatives(v[0], v[1], v[2], v[3]), floor);
+    } else {
+      h = shape_matrix(spec, v);
+    }
+    if (!h.finite()) throw std::runtime_error("the shape matrix is not finite for these derivatives");
+    const Eigen2 e = eigen(h);
+    nlohmann::json out;
+    out["matrix"] = {{h.a, h.b}, {h.b, h.c}};
+    out["eigenvalues"] = {e.l1, e.l2};
+    out["det"] = h.det();
+    std::cout << out.dump() << "\n";
+    return 0;
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& err) {
+    std::cerr << "anisometric metric: " << err.what() << "\n";
+    return 2;
+  } catch (const std::exception& err) {
+    std::cerr << "anisometric metric: " << err.what() << "\n";
+    return 2;
+  }
+}
+
+}  // namespace anisometric::cli

@@ -1,0 +1,168 @@
+// gmsh BAMG backend (notes/gmsh-4.8-bamg.md): the metric becomes a 9-component NodeData
+// view on a separate background model, a PostView field on the model being meshed is set
+// as background mesh, and Mesh.Algorithm = 7 (BAMG) meshes the domain, boundary included.
+#include <gmsh.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "anisometric/adapt/remesh/gmsh_metric_fix.hpp"
+#include "anisometric/adapt/remesh/gmsh_session.hpp"
+#include "anisometric/adapt/remesh/remesher.hpp"
+
+namespace anisometric {
+
+void check_metric_input(const TriangleMesh& background, std::span<const Sym2> metric) {
+  if (metric.size() != background.num_vertices())
+    throw std::invalid_argument(fmt::format("remesh: {} metric values for {} background vertices", metric.size(),
+                                            background.num_vertices()));
+  if (background.triangles.empty()) throw std::invalid_argument("remesh: empty background mesh");
+  for (std::size_t i = 0; i < metric.size(); ++i) {
+    const Sym2& m = metric[i];
+    if (!m.finite() || !(m.a > 0) || !(m.det() > 0))
+      throw std::invalid_argument(fmt::format("remesh: metric at vertex {} is not SPD ({}, {}, {})", i, m.a, m.b, m.c));
+  }
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+void add_domain_geometry(const Domain& domain) {
+  if (domain.kind() == Domain::Kind::GeoFile) {
+    gmsh::merge(domain.geo_path());
+    gmsh::model::geo::synchronize();
+    return;
+  }
+  const auto& loops = domain.loops();
+  std::vector<int> curve_loop(loops.size());
+  for (std::size_t l = 0; l < loops.size(); ++l) {
+    std::vector<int> pts, lines;
+    for (Vec2 p : loops[l]) pts.push_back(gmsh::model::geo::addPoint(p.x, p.y, 0, 0));
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      lines.push_back(gmsh::model::geo::addLine(pts[i], pts[(i + 1) % pts.size()]));
+    curve_loop[l] = gmsh::model::geo::addCurveLoop(lines);
+  }
+  for (std::size_t l = 0; l < loops.size(); ++l) {
+    if (domain.parent()[l] != -1) continue;
+    std::vector<int> wires{curve_loop[l]};
+    for (std::size_t h = 0; h < loops.size(); ++h)
+      if (domain.parent()[h] == static_cast<int>(l)) wires.push_back(curve_loop[h]);
+    gmsh::model::geo::addPlaneSurface(wires);
+  }
+  gmsh::model::geo::synchronize();
+}
+
+class GmshBamgRemesher final : public Remesher {
+ public:
+  explicit GmshBamgRemesher(const RemeshOptions& o) : options_(o) {}
+  std::string name() const override { return "gmsh-bamg"; }
+
+  TriangleMesh remesh(const Domain& domain, const TriangleMesh& background, std::span<const Sym2> metric) override {
+    check_metric_input(background, metric);
+    timings_ = {};
+    TriangleMesh out;
+    gmsh_session::set_verbosity(options_.verbosity);
+    gmsh_session::guarded("remeshing", [&] {
+      gmsh::clear();
+      set_options();
+      auto t0 = Clock::now();
+      // background model with the metric view
+      gmsh::model::add("anisometric_background");
+      const int bg = gmsh::model::addDiscreteEntity(2);
+      const std::size_t nv = background.num_vertices();
+      std::vector<std::size_t> tags(nv);
+      std::vector<double> xyz(3 * nv), data(9 * nv);
+      for (std::size_t i = 0; i < nv; ++i) {
+        tags[i] = i + 1;
+        xyz[3 * i] = background.vertices[i].x;
+        xyz[3 * i + 1] = background.vertices[i].y;
+        xyz[3 * i + 2] = 0;
+        const Sym2& m = metric[i];
+        double* d = &data[9 * i];
+        d[0] = m.a, d[1] = m.b, d[2] = 0, d[3] = m.b, d[4] = m.c, d[5] = 0, d[6] = 0, d[7] = 0, d[8] = 1;
+      }
+      gmsh::model::mesh::addNodes(2, bg, tags, xyz);
+      std::vector<std::size_t> conn(3 * background.num_triangles());
+      for (std::size_t t = 0; t < background.num_triangles(); ++t)
+        for (int k = 0; k < 3; ++k) conn[3 * t + static_cast<std::size_t>(k)] = static_cast<std::size_t>(background.triangles[t][static_cast<std::size_t>(k)]) + 1;
+      gmsh::model::mesh::addElementsByType(bg, 2, {}, conn);
+      const int view = gmsh::view::add("anisometric_metric");
+      gmsh::view::addHomogeneousModelData(view, 0, "anisometric_background", "NodeData", tags, data, 0, 9);
+      // the model to mesh, with the PostView background field
+      gmsh::model::add("anisometric_domain");
+      add_domain_geometry(domain);
+      const int field = gmsh::model::mesh::field::add("PostView");
+      gmsh::model::mesh::field::setNumber(field, "ViewTag", view);
+      gmsh::model::mesh::field::setAsBackgroundMesh(field);
+      timings_.background = since(t0);
+      t0 = Clock::now();
+      gmsh::model::mesh::generate(2);
+      timings_.generate = since(t0);
+      t0 = Clock::now();
+      out = extract();
+      timings_.extract = since(t0);
+      gmsh::clear();
+    });
+    if (out.triangles.empty()) throw GmshError("gmsh: remeshing produced no triangle");
+    return out;
+  }
+
+ private:
+  void set_options() const {
+    gmsh::option::setNumber("Mesh.Algorithm", 7);
+    gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
+    gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
+    gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+    gmsh::option::setNumber("Mesh.MeshSizeMin", options_.hmin > 0 ? options_.hmin : 0);
+    gmsh::option::setNumber("Mesh.MeshSizeMax", options_.hmax > 0 ? options_.hmax : 1e22);
+    gmsh::option::setNumber("Mesh.SmoothRatio", options_.gradation >= 0 ? options_.gradation : 1.8);
+    gmsh::option::setNumber("Mesh.Smoothing", options_.smoothing >= 0 ? options_.smoothing : 1);
+    gmsh::option::setNumber("Mesh.AnisoMax", options_.aniso_max > 0 ? options_.aniso_max : 1e33);
+  }
+
+  static TriangleMesh extract() {
+    std::vector<std::size_t> node_tags, elem_tags, elem_nodes;
+    std::vector<double> coords, param;
+    gmsh::model::mesh::getNodes(node_tags, coords, param, -1, -1, false, false);
+    gmsh::model::mesh::getElementsByType(2, elem_tags, elem_nodes, -1);
+    std::size_t max_tag = 0;
+    for (std::size_t t : node_tags) max_tag = std::max(max_tag, t);
+    std::vector<int> index(max_tag + 1, -1);
+    TriangleMesh mesh;
+    std::vector<Vec2> all(max_tag + 1);
+    for (std::size_t i = 0; i < node_tags.size(); ++i) all[node_tags[i]] = {coords[3 * i], coords[3 * i + 1]};
+    mesh.triangles.resize(elem_nodes.size() / 3);
+    for (std::size_t e = 0; e < elem_nodes.size(); ++e) {
+      const std::size_t tag = elem_nodes[e];
+      if (tag > max_tag) throw std::string("triangle node without coordinates");
+      if (index[tag] < 0) {
+        index[tag] = static_cast<int>(mesh.vertices.size());
+        mesh.vertices.push_back(all[tag]);
+      }
+      mesh.triangles[e / 3][e % 3] = index[tag];
+    }
+    mesh.orient();
+    return mesh;
+  }
+
+  RemeshOptions options_;
+};
+
+}  // namespace
+
+std::unique_ptr<Remesher> make_gmsh_bamg_remesher(const RemeshOptions& options) {
+  // Referencing the fix here links its object file (and so the interposed intersection) into
+  // every program that remeshes with gmsh, not only into those that ask whether it is active.
+  if (gmsh_fix::compiled_in() && !gmsh_fix::active())
+    std::fprintf(stderr, "anisometric: warning: gmsh < 4.9 and the rotated-metric fix is not active "
+                         "(link the program with -rdynamic / ENABLE_EXPORTS)\n");
+  return std::make_unique<GmshBamgRemesher>(options);
+}
+
+}  // namespace anisometric
