@@ -21,6 +21,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(settings)
 add_subdirectory(fem)
 if(ANISOMETRIC_BUILD_ADAPT)
   add_subdirectory(adapt)

@@ -33,7 +33,7 @@ add_library(anisometric_adapt STATIC ${ANISOMETRIC_ADAPT_SOURCES})
 add_library(anisometric::adapt ALIAS anisometric_adapt)
 target_include_directories(anisometric_adapt PUBLIC ${ANISOMETRIC_ADAPT_INCLUDES})
 target_link_libraries(anisometric_adapt
-  PUBLIC anisometric::core gmsh_sdk Eigen3::Eigen fmt::fmt
+  PUBLIC anisometric::core anisometric::settings gmsh_sdk Eigen3::Eigen fmt::fmt
   PRIVATE ${VTK_LIBRARIES} PkgConfig::CAIRO CLI11::CLI11 nlohmann_json::nlohmann_json anisometric_warnings)
 if(TARGET anisometric_fem)
   target_link_libraries(anisometric_adapt PUBLIC anisometric_fem)

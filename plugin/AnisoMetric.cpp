@@ -19,6 +19,7 @@
 //    P2 recovery (order 3 for degree 2, order 2 for degree 1).
 #include <cmath>
 #include <exception>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -29,14 +30,13 @@
 #include "anisometric/metric_field.hpp"
 #include "anisometric/recovery.hpp"
 #include "anisometric/regularisation.hpp"
+#include "anisometric/settings/run_settings.hpp"
 
 using namespace Fem2D;
 
 namespace {
 
 namespace am = anisometric;
-
-constexpr double kDefaultAlphaLpP2 = 1000;
 
 std::string num(double v) {
   std::ostringstream o;
@@ -116,43 +116,6 @@ AnyType AnisoMetric::compute(Stack stack) const {
   const Mesh& Th = *pTh;
   const int nv = Th.nv;
 
-  // ---- options ----
-  const long degree = arg(kDegree, stack, 1L);
-  if (degree != 1 && degree != 2)
-    ExecError("anisoMetric: degree must be 1 (P1) or 2 (P2), got " + num(degree));
-  const std::string norm_name = arg(kNorm, stack, std::string("L2"));
-  double p_fixed = NAN;
-  am::MetricOptions options;
-  try {
-    options.spec.norm = am::parse_norm(norm_name, &p_fixed);
-  } catch (const std::exception&) {
-    ExecError("anisoMetric: unknown norm \"" + norm_name + "\" (use \"L2\", \"H1\", \"Lp\" or \"W1p\")");
-  }
-  if (nargs[kP]) {
-    const double p = arg(kP, stack, 2.0);
-    if (std::isfinite(p_fixed) && p != p_fixed)
-      ExecError("anisoMetric: norm=\"" + norm_name + "\" means p=2; use norm=\"Lp\" or \"W1p\" for p=" +
-                num(p));
-    if (!(p >= 1)) ExecError("anisoMetric: p must be >= 1 (or 1e300 for infinity), got " + num(p));
-    options.spec.p = p >= 1e300 ? std::numeric_limits<double>::infinity() : p;
-  } else {
-    options.spec.p = std::isfinite(p_fixed) ? p_fixed : 2.0;
-  }
-  options.spec.degree = static_cast<int>(degree);
-  // The raw L^p-P2 shape (Proposition propEllipseMax) has no bounded optimum when disc(pi) = 0
-  // (x^3, x^2 y: every cubic polynomial f with a double root); the default is then the
-  // well-posed diameter-constrained family h_{pi,alpha} (Proposition family3) with a limit
-  // far beyond what meshes realise. alpha=0 asks for the raw form explicitly.
-  const double default_alpha = (degree == 2 && options.spec.norm == am::Norm::Lp) ? kDefaultAlphaLpP2 : 0.0;
-  options.spec.alpha = arg(kAlpha, stack, default_alpha);
-  if (!(options.spec.alpha == 0 || options.spec.alpha >= 1))
-    ExecError("anisoMetric: alpha must be 0 (no anisotropy limit) or >= 1, got " +
-              num(options.spec.alpha));
-  options.target_triangles = arg(kTarget, stack, 1000.0);
-  if (!(options.target_triangles > 0 && std::isfinite(options.target_triangles)))
-    ExecError("anisoMetric: target (number of triangles) must be > 0, got " +
-              num(options.target_triangles));
-
   // ---- the mesh ----
   am::TriangleMesh mesh;
   mesh.vertices.resize(nv);
@@ -165,13 +128,24 @@ AnyType AnisoMetric::compute(Stack stack) const {
   mesh.triangles.resize(Th.nt);
   for (int k = 0; k < Th.nt; ++k) mesh.triangles[k] = {int(Th(k, 0)), int(Th(k, 1)), int(Th(k, 2))};
   mesh.validate();
-  const double diameter = std::hypot(xmax - xmin, ymax - ymin);
-  options.hmax = arg(kHmax, stack, diameter);
-  options.hmin = arg(kHmin, stack, 1e-6 * diameter);
-  if (!(options.hmin > 0 && options.hmin < options.hmax && std::isfinite(options.hmax)))
-    ExecError("anisoMetric: need 0 < hmin < hmax, got hmin=" + num(options.hmin) +
-              " hmax=" + num(options.hmax));
-  options.validate();
+
+  // ---- options: defaults and validation in the run settings (run_settings.hpp) ----
+  am::RunRequest request;
+  request.program = am::Program::Plugin;
+  request.extent = {xmax - xmin, ymax - ymin, (xmax - xmin) * (ymax - ymin)};
+  request.degree = static_cast<int>(arg(kDegree, stack, 1L));
+  request.norm = arg(kNorm, stack, std::string("L2"));
+  const auto given = [&](int i) { return nargs[i] ? std::optional<double>(arg(i, stack, 0.0)) : std::nullopt; };
+  request.p = given(kP);
+  request.alpha = given(kAlpha);
+  request.target = given(kTarget);
+  request.hmin = given(kHmin);
+  request.hmax = given(kHmax);
+  request.grading = given(kGrading);
+  request.lipschitz = given(kLipschitz);
+  const am::RunSettings settings = am::resolve_settings(request);
+  const am::MetricOptions& options = settings.metric;
+  const long degree = options.spec.degree;
   const am::EdgeTable edges = am::build_edges(mesh);
   const std::size_t ne = edges.edges.size();
 
@@ -218,14 +192,10 @@ AnyType AnisoMetric::compute(Stack stack) const {
 
   // Optional thesis Part III regularisation (graded / Lipschitz-size metrics), then rescaled
   // to the same target: only ever refines, so the clamps and SPD-ness are kept.
-  const double grading = arg(kGrading, stack, 0.0), lipschitz = arg(kLipschitz, stack, 0.0);
-  if (!(grading >= 0 && std::isfinite(grading)) || !(lipschitz >= 0 && std::isfinite(lipschitz)))
-    ExecError("anisoMetric: grading and lipschitz must be >= 0 (0 = off), got grading=" + num(grading) +
-              " lipschitz=" + num(lipschitz));
-  if (grading > 0 || lipschitz > 0) {
+  if (settings.grading > 0 || settings.lipschitz > 0) {
     am::RegularisationOptions reg;
-    reg.grading = grading;
-    reg.lipschitz = lipschitz;
+    reg.grading = settings.grading;
+    reg.lipschitz = settings.lipschitz;
     reg.target_triangles = options.target_triangles;
     reg.hmin = options.hmin;
     reg.hmax = options.hmax;

@@ -36,7 +36,7 @@ target_include_directories(AnisoMetric SYSTEM PRIVATE ${FREEFEM_INCLUDE_DIR})
 target_compile_definitions(AnisoMetric PRIVATE BAMG_LONG_LONG NCHECKPTR)
 # FreeFem's CodeAlloc operator new/delete pair trips a GCC false positive in OneOperatorCode.
 target_compile_options(AnisoMetric PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
-target_link_libraries(AnisoMetric PRIVATE anisometric_core anisometric_warnings)
+target_link_libraries(AnisoMetric PRIVATE anisometric_core anisometric_settings anisometric_warnings)
 
 install(TARGETS AnisoMetric LIBRARY DESTINATION ${ANISOMETRIC_FREEFEM_PLUGIN_DIR}
   COMPONENT freefem-plugin EXCLUDE_FROM_ALL)

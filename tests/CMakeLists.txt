@@ -6,6 +6,7 @@ add_executable(test_core ${ANISOMETRIC_CORE_TESTS})
 target_link_libraries(test_core PRIVATE anisometric::core doctest::doctest anisometric_warnings)
 doctest_discover_tests(test_core)
 
+add_subdirectory(settings)
 add_subdirectory(fem)
 if(ANISOMETRIC_BUILD_ADAPT)
   add_subdirectory(adapt)

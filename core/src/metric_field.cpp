@@ -32,8 +32,9 @@ std::string lower(std::string s) {
 void MetricSpec::validate() const {
   if (!(p >= 1)) throw std::invalid_argument(fmt::format("p must be >= 1 (or inf), got {}", p));
   if (degree != 1 && degree != 2) throw std::invalid_argument(fmt::format("degree must be 1 or 2, got {}", degree));
-  if (!(alpha == 0 || alpha >= 1) || !std::isfinite(alpha))
-    throw std::invalid_argument(fmt::format("alpha must be >= 1 (or 0 for no limit), got {}", alpha));
+  // beyond kMaxAnisotropy the safety net binds anyway (and 1/alpha^2 would underflow)
+  if (!(alpha == 0 || (alpha >= 1 && alpha <= kMaxAnisotropy)))
+    throw std::invalid_argument(fmt::format("alpha must be 0 (no limit) or in [1, 1e6], got {}", alpha));
 }
 
 Norm parse_norm(const std::string& name, double* p_if_fixed) {

@@ -162,6 +162,40 @@ TEST_CASE("arguments the parser refuses: exit status 2 and one line on stderr, a
   CHECK(help.out.find("--sliverness-weight") != std::string::npos);
 }
 
+TEST_CASE("every option value is validated: NaN, negative, zero, out of range, empty -> status 2, one line") {
+  struct Bad {
+    std::string args, message;
+  };
+  const Bad cases[] = {
+      {"adapt --function x --hmax -1", "--hmax must be > 0"},
+      {"adapt --function x --hmax 0", "--hmax must be > 0"},
+      {"adapt --function x --hmax nan", "--hmax must be > 0"},
+      {"adapt --function x --quadrature 0", "--quadrature must be in"},
+      {"adapt --function x --retries -1", "--retries must be in"},
+      {"adapt --function x --gradation nan", "--gradation must be >= 0"},
+      {"adapt --function x --initial-resolution -5", "--initial-resolution must be in"},
+      {"adapt --function x --domain ''", "--domain: empty value"},
+      {"adapt --function x --norm L2 --degree 2 --alpha 1e308", "--alpha must be 0"},
+      {"metric --norm L2 --degree 1 --derivatives 1,0,1 --floor -1", "--floor must be > 0"},
+      {"metric --norm L2 --degree 1 --derivatives 1,0,1 --floor nan", "--floor must be > 0"},
+      {"metric --norm L2 --degree 1 --derivatives 1,0,1 --floor 1e308", "overflows"},
+      {"metric --norm L2 --degree 1 --derivatives 1e200,0,1e200", "overflows"},
+      {"metric --norm L2 --degree 2 --derivatives 6,0,6,0 --alpha 1e308", "alpha must be 0"},
+      {"study --targets 200,200", "appears twice"},
+      {"study --targets 1000 --hmax-factor -1", "--hmax-factor must be >= 0"},
+  };
+  for (const Bad& b : cases) {
+    const bool writes = b.args.rfind("metric", 0) != 0;
+    const Run r = run(b.args + (writes ? " --out " + (tmp_root / "never").string() : std::string()));
+    INFO(b.args << ": " << r.err);
+    CHECK(r.status == 2);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK(r.err.find(b.message) != std::string::npos);
+    CHECK(r.out.find("null") == std::string::npos);
+    CHECK_FALSE(fs::exists(tmp_root / "never"));
+  }
+}
+
 TEST_CASE("adapt --mesh FILE --field NAME adapts a user's mesh (msh and vtu in)") {
   // a user's mesh: the L-shape... as a structured mesh of the unit square with a field
   TriangleMesh m = structured_rectangle(0, 1, 0, 1, 30, 30);

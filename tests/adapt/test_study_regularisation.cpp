@@ -14,6 +14,7 @@
 
 #include "anisometric/adapt/loop/adaptation_loop.hpp"
 #include "anisometric/adapt/loop/pde_cases_study.hpp"
+#include "anisometric/settings/run_settings.hpp"
 #include "cli_runner.hpp"
 
 namespace fs = std::filesystem;

@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "anisometric/adapt/loop/adaptation_loop.hpp"
+#include "anisometric/adapt/app/command_line.hpp"
 #include "anisometric/adapt/app/commands.hpp"
 #include "anisometric/adapt/remesh/domain.hpp"
 #include "anisometric/adapt/remesh/gmsh_metric_fix.hpp"
@@ -27,6 +28,7 @@
 #include "anisometric/adapt/io/vtk_output.hpp"
 #include "anisometric/expression.hpp"
 #include "anisometric/metric_field.hpp"
+#include "anisometric/settings/run_settings.hpp"
 
 namespace anisometric::cli {
 
@@ -35,40 +37,32 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-struct BadInput : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct BadInput : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
 };
 
+// The command line as typed; the values whose defaults depend on the metric or the domain go
+// to `request` (resolved by resolve_settings, run_settings.hpp).
 struct Settings {
   std::string function, case_name, mesh_file, field_name, domain_text;
-  std::string norm = "L2";
-  double p = std::numeric_limits<double>::quiet_NaN();
-  int degree = 1;
-  double alpha = 0;
-  double target = 2000;
-  int iterations = 3;
-  double hmin = 1e-6, hmax = 0;
   std::string out = "adapt_out";
   std::string output_mesh;
   bool recover = false;
-  double tolerance = 0.03;
-  int retries = 6;
-  double gradation = -1;
-  int smoothing = -1;
-  int initial_resolution = 0;
-  int background_refinement = -1;
   bool no_errors = false;
   bool no_swaps = false;
   bool no_moves = false;
-  std::string optimize = "auto";
-  double sliverness_weight = std::numeric_limits<double>::quiet_NaN();  // NaN: the default for the metric
   bool quiet = false;
   int gmsh_verbosity = 0;
   std::string colour_by = "auto";
   std::string remesher = "gmsh";
-  int quadrature_subdivisions = 0;
-  double grading = std::numeric_limits<double>::quiet_NaN();    // NaN: the default for the metric
-  double lipschitz = std::numeric_limits<double>::quiet_NaN();
+  RunRequest request;
+};
+
+// The values typed for the options of `request` (read into `request` once parsed).
+struct TypedValues {
+  double p = 0, alpha = 0, target = 0, hmin = 0, hmax = 0, tolerance = 0, gradation = 0, sliverness_weight = 0;
+  double grading = 0, lipschitz = 0;
+  int iterations = 0, retries = 0, smoothing = 0, initial_resolution = 0, background_refinement = 0, quadrature = 0;
 };
 
 std::vector<DataArray> point_arrays(const PassResult& p, int order) {
@@ -168,58 +162,36 @@ int run(const Settings& s, std::ostream& log) {
     function_label = fmt::format("field '{}' of {}", s.field_name, s.mesh_file);
   }
 
-  AdaptOptions options;
-  double fixed_p = NAN;
-  options.metric.spec.norm = parse_norm(s.norm, &fixed_p);
-  if (!std::isnan(fixed_p) && !std::isnan(s.p) && s.p != fixed_p)
-    throw BadInput(fmt::format("--norm {} means p = 2; use --norm {} with --p {}", s.norm,
-                               options.metric.spec.norm == Norm::Lp ? "Lp" : "W1p", s.p));
-  options.metric.spec.p = !std::isnan(fixed_p) ? fixed_p : (std::isnan(s.p) ? 2.0 : s.p);
-  options.metric.spec.degree = s.degree;
-  options.metric.spec.alpha = s.alpha;
-  options.metric.target_triangles = s.target;
-  options.metric.hmin = s.hmin;
   const BoundingBox& box = problem.domain.bounds();
-  options.metric.hmax = s.hmax > 0 ? s.hmax : std::max(box.width(), box.height());
-  if (!(options.metric.hmin > 0) || !(options.metric.hmin < options.metric.hmax))
-    throw BadInput(fmt::format("need 0 < --hmin < --hmax (got {} and {})", options.metric.hmin, options.metric.hmax));
-  if (!(s.target >= 10) || !(s.target <= 5e7)) throw BadInput(fmt::format("--target must be in [10, 5e7], got {}", s.target));
-  if (s.iterations < 1 || s.iterations > 100) throw BadInput("--iterations must be in 1..100");
-  options.metric.validate();
-  options.iterations = s.iterations;
-  options.target_tolerance = s.tolerance;
-  options.max_count_retries = s.retries;
+  RunRequest request = s.request;
+  request.extent = {box.width(), box.height(), problem.domain.area()};
+  const RunSettings rs = resolve_settings(request);
+  AdaptOptions options;
+  options.metric = rs.metric;
+  options.iterations = rs.loop.iterations;
+  options.target_tolerance = rs.loop.tolerance;
+  options.max_count_retries = rs.loop.retries;
   options.source = s.recover ? DerivativeSource::Recovered : DerivativeSource::Exact;
-  options.initial_resolution = s.initial_resolution;
-  // auto: one split below 50k triangles; above, the mesh itself is fine enough and a finer
-  // background only slows gmsh down (notes/gmsh-4.8-bamg.md)
-  options.background_refinement = s.background_refinement >= 0 ? s.background_refinement : (s.target < 50000 ? 1 : 0);
+  options.initial_resolution = rs.loop.initial_resolution;
+  options.background_refinement = rs.loop.background_refinement;
   options.compute_errors = !s.no_errors;
-  // error-driven optimisation: 'auto' = on up to 10k triangles (its cost grows faster than BAMG's)
-  const bool optimize = s.optimize == "on" || (s.optimize == "auto" && s.target <= 10000);
-  options.optimize_edges = optimize && !s.no_swaps;
-  options.relocate_vertices = optimize && !s.no_moves;
+  options.optimize_edges = rs.optimize && !s.no_swaps;
+  options.relocate_vertices = rs.optimize && !s.no_moves;
   // without a usable exact function (PDE cases, --mesh) the objective is the local models of the
   // recovered derivatives: measured on the PDE cases at 2000 triangles (median of 5, true errors
   // of u_h): interior_layer H1-P1 |u - u_h|_H1 -11% (alpha 10) / -9% (alpha 100), L2-P1
   // ||u - u_h||_L2 -23%, H1-P2 -10%, boundary_layer H1-P1 -13% (examples/regularisation_study.md)
-  options.optimize_from_derivatives = optimize;
-  if (!std::isnan(s.sliverness_weight) && !(s.sliverness_weight >= 0 && std::isfinite(s.sliverness_weight)))
-    throw BadInput(fmt::format("--sliverness-weight must be >= 0 (0 = the error alone), got {}", s.sliverness_weight));
-  options.sliverness_weight =
-      std::isnan(s.sliverness_weight) ? default_sliverness_weight(options.metric.spec) : s.sliverness_weight;
-  for (auto [name, v] : {std::pair{"--grading", s.grading}, std::pair{"--lipschitz", s.lipschitz}})
-    if (!std::isnan(v) && !(v >= 0 && std::isfinite(v))) throw BadInput(fmt::format("{} must be >= 0 (0 = off), got {}", name, v));
-  const RegularisationDefaults regularisation = default_regularisation(options.metric.spec);
-  options.grading = std::isnan(s.grading) ? regularisation.grading : s.grading;
-  options.lipschitz = std::isnan(s.lipschitz) ? regularisation.lipschitz : s.lipschitz;
-  if (s.quadrature_subdivisions > 0) options.quadrature.subdivisions = s.quadrature_subdivisions;
-  // small triangles: a lighter composite rule is exact enough (core interpolation_error.cpp:
-  // s = 2 -> 4 changes the errors by < 1e-5 relative once the layer is resolved)
-  else if (s.target >= 10000) options.quadrature.subdivisions = 2;
+  options.optimize_from_derivatives = rs.optimize;
+  options.sliverness_weight = rs.sliverness_weight;
+  options.grading = rs.grading;
+  options.lipschitz = rs.lipschitz;
+  options.quadrature.subdivisions = rs.loop.quadrature_subdivisions;
+  const double target = options.metric.target_triangles;
+  const int degree = options.metric.spec.degree;
+  const double alpha = options.metric.spec.alpha;
   if (!problem.input_mesh && !problem.solve && problem.exact) {
     // the function must be finite on the first background (catches log(x) on x < 0, ...)
-    const TriangleMesh bg = initial_background(problem.domain, s.target, s.initial_resolution);
+    const TriangleMesh bg = initial_background(problem.domain, target, options.initial_resolution);
     try {
       (void)sample_values(bg, *problem.exact);
     } catch (const std::exception& e) {
@@ -227,13 +199,8 @@ int run(const Settings& s, std::ostream& log) {
     }
   }
   RemeshOptions ro;
-  ro.gradation = s.gradation;
-  ro.smoothing = s.smoothing;
-  // a Lipschitz-bounded metric is already graded: BAMG's own isotropic gradation and gmsh's
-  // smoothing then only spoil it (H1-P1 alpha=100, lipschitz 0.5: 1.45 -> 1.35, median of 5;
-  // ffbamg's default is already "-ratio 0"), so they are off unless asked for
-  if (options.lipschitz > 0 && s.gradation < 0) ro.gradation = 0;
-  if (options.lipschitz > 0 && s.smoothing < 0) ro.smoothing = 0;
+  ro.gradation = rs.remesh.gradation;
+  ro.smoothing = rs.remesh.smoothing;
   ro.verbosity = s.gmsh_verbosity;
   std::unique_ptr<Remesher> remesher;
   if (s.remesher == "gmsh") remesher = make_gmsh_bamg_remesher(ro);
@@ -255,9 +222,9 @@ int run(const Settings& s, std::ostream& log) {
   RunInfo info;
   info.norm = norm_name(options.metric.spec.norm, options.metric.spec.p);
   info.p = options.metric.spec.p;
-  info.degree = s.degree;
-  info.target = s.target;
-  info.alpha = s.alpha;
+  info.degree = degree;
+  info.target = target;
+  info.alpha = alpha;
   info.hmin = options.metric.hmin;
   info.hmax = options.metric.hmax;
   info.grading = options.grading;
@@ -273,8 +240,8 @@ int run(const Settings& s, std::ostream& log) {
   if (!s.quiet) {
     log << fmt::format("anisometric adapt: {} | {} | metric {} P{}{} | target {} triangles | {} pass(es)\n", function_label,
                        info.domain, info.norm == "Lp" || info.norm == "W1p" ? fmt::format("{} p={}", info.norm, info.p) : info.norm,
-                       s.degree, s.alpha > 0 ? fmt::format(" alpha={}", s.alpha) : "", s.target,
-                       problem.input_mesh ? 1 : s.iterations);
+                       degree, alpha > 0 ? fmt::format(" alpha={}", alpha) : "", target,
+                       problem.input_mesh ? 1 : options.iterations);
     log << fmt::format("  derivatives {}, remesher {}, regularisation {}{}\n", info.derivatives, remesher->name(),
                        options.grading > 0 || options.lipschitz > 0
                            ? fmt::format("grading {} lipschitz {}", options.grading, options.lipschitz)
@@ -316,7 +283,7 @@ int run(const Settings& s, std::ostream& log) {
     write_summary(out / "summary.json", info, done);
     p.seconds.output += std::chrono::duration<double>(Clock::now() - t0).count();
     done.back().seconds.output = p.seconds.output;
-    if (!s.quiet) log << format_pass(p, s.target, static_cast<bool>(problem.exact), s.degree) << "\n" << std::flush;
+    if (!s.quiet) log << format_pass(p, target, static_cast<bool>(problem.exact), degree) << "\n" << std::flush;
   };
   AdaptResult result = run_adaptation(problem, options, *remesher, observer);
   info.converged = result.converged;
@@ -353,7 +320,7 @@ int run(const Settings& s, std::ostream& log) {
     po.log_scale = true;
     po.value_label = "sliverness S(T)";
   }
-  po.title = fmt::format("{} P{} metric, {} triangles (pass {})", info.norm, s.degree, last.triangles, last.index);
+  po.title = fmt::format("{} P{} metric, {} triangles (pass {})", info.norm, degree, last.triangles, last.index);
   write_mesh_png(out / "final.png", last.mesh, colour, po);
   if (std::getenv("ANISOMETRIC_TIMING"))
     std::cerr << fmt::format("final outputs: msh {:.3f} s, png {:.3f} s\n", msh_seconds,
@@ -373,13 +340,48 @@ int run(const Settings& s, std::ostream& log) {
   return 0;
 }
 
-}  // namespace
 
-int run_adapt_command(int argc, char** argv) {
-  CLI::App app{"anisometric adapt: adapt a triangle mesh to a function with an optimal anisotropic metric\n"
-               "(J.-M. Mirebeau's thesis). Each pass: derivatives -> metric -> remesh (gmsh BAMG)."};
-  app.name("anisometric adapt");
-  Settings s;
+// The options whose defaults resolve_settings decides: typed into `v`, read back into the
+// request once parsed (an option not given stays std::nullopt).
+void add_setting_options(CLI::App& app, TypedValues& v, RunRequest& r) {
+  const auto help = [](std::string_view name) { return option_help(Program::Adapt, name); };
+  app.add_option("--norm,-n", r.norm, "error norm the metric is optimal for: L2, Lp, H1, W1p")->capture_default_str();
+  app.add_option("--p,--exponent", v.p, "exponent p of Lp / W1p (1..inf)");
+  app.add_option("--degree,-k", r.degree, "finite element degree 1 or 2")->capture_default_str()->check(CLI::IsMember({1, 2}));
+  app.add_option("--alpha", v.alpha, help("alpha"));
+  app.add_option("--target,-N", v.target, help("target"));
+  app.add_option("--iterations,-i", v.iterations, help("iterations"));
+  app.add_option("--hmin", v.hmin, help("hmin"));
+  app.add_option("--hmax", v.hmax, help("hmax"));
+  app.add_option("--tolerance", v.tolerance, help("tolerance"));
+  app.add_option("--retries", v.retries, help("retries"));
+  app.add_option("--gradation", v.gradation, help("gradation"));
+  app.add_option("--smoothing", v.smoothing, help("smoothing"));
+  app.add_option("--initial-resolution", v.initial_resolution, help("initial-resolution"));
+  app.add_option("--background-refinement", v.background_refinement, help("background-refinement"));
+  app.add_option("--quadrature", v.quadrature, help("quadrature"));
+  app.add_option("--optimize", r.optimize, help("optimize"))->check(CLI::IsMember({"auto", "on", "off"}));
+  app.add_option("--sliverness-weight", v.sliverness_weight, help("sliverness-weight"));
+  app.add_option("--grading", v.grading, help("grading"));
+  app.add_option("--lipschitz", v.lipschitz, help("lipschitz"));
+}
+
+void read_setting_options(const CLI::App& app, const TypedValues& v, RunRequest& r) {
+  const auto given = [&](const char* name, auto value) {
+    return app.count(name) > 0 ? std::optional<decltype(value)>(value) : std::nullopt;
+  };
+  r.p = given("--p", v.p), r.alpha = given("--alpha", v.alpha), r.target = given("--target", v.target);
+  r.hmin = given("--hmin", v.hmin), r.hmax = given("--hmax", v.hmax), r.tolerance = given("--tolerance", v.tolerance);
+  r.gradation = given("--gradation", v.gradation), r.smoothing = given("--smoothing", v.smoothing);
+  r.sliverness_weight = given("--sliverness-weight", v.sliverness_weight);
+  r.grading = given("--grading", v.grading), r.lipschitz = given("--lipschitz", v.lipschitz);
+  r.iterations = given("--iterations", v.iterations), r.retries = given("--retries", v.retries);
+  r.initial_resolution = given("--initial-resolution", v.initial_resolution);
+  r.background_refinement = given("--background-refinement", v.background_refinement);
+  r.quadrature = given("--quadrature", v.quadrature);
+}
+
+void add_program_options(CLI::App& app, Settings& s) {
   auto* source = app.add_option_group("source", "what to adapt to (exactly one)");
   source->add_option("--function,-f", s.function, "expression in x, y, e.g. 'tanh((2*x - sin(5*y))/0.1) + x^3 + x*y^2'");
   source->add_option("--case,-c", s.case_name, "a named test case ('list' to print them)");
@@ -388,43 +390,9 @@ int run_adapt_command(int argc, char** argv) {
   app.add_option("--domain,-d", s.domain_text,
                  "rect:x0,x1,y0,y1 | square | lshape | polygon:x,y;x,y;...[|hole] | file.geo "
                  "(default: [-1,1]^2, the case's domain, or the mesh's boundary)");
-  app.add_option("--norm,-n", s.norm, "error norm the metric is optimal for: L2, Lp, H1, W1p")->capture_default_str();
-  app.add_option("--p,--exponent", s.p, "exponent p of Lp / W1p (1..inf)");
-  app.add_option("--degree,-k", s.degree, "finite element degree 1 or 2")->capture_default_str()->check(CLI::IsMember({1, 2}));
-  app.add_option("--alpha", s.alpha, "anisotropy limit: cond(h) <= alpha^2 (0: none)")->capture_default_str();
-  app.add_option("--target,-N", s.target, "number of triangles of the final mesh (met within --tolerance)")->capture_default_str();
-  app.add_option("--iterations,-i", s.iterations, "maximum number of passes (stops early when the mesh settles)")->capture_default_str();
-  app.add_option("--hmin", s.hmin, "smallest edge length")->capture_default_str();
-  app.add_option("--hmax", s.hmax, "largest edge length (default: the domain's size)");
   app.add_option("--out,-o", s.out, "output folder")->capture_default_str();
   app.add_option("--output-mesh", s.output_mesh, "also write the adapted mesh (and field) to this .msh or .vtu file");
   app.add_flag("--recover", s.recover, "recover derivatives from the interpolant even when the function is known");
-  app.add_option("--tolerance", s.tolerance, "relative tolerance on the final triangle count")->capture_default_str();
-  app.add_option("--retries", s.retries, "extra remeshings of the last pass to meet the count")->capture_default_str();
-  app.add_option("--gradation", s.gradation, "BAMG gradation (gmsh Mesh.SmoothRatio; < 1.1 disables; default 1.8, 0 with --lipschitz)");
-  app.add_option("--smoothing", s.smoothing, "gmsh Mesh.Smoothing passes (default 1, 0 with --lipschitz)");
-  app.add_option("--initial-resolution", s.initial_resolution, "squares per side of the first background grid (0: auto)");
-  app.add_option("--background-refinement", s.background_refinement,
-                 "exact derivatives: the next pass' background is the mesh split 4^R times (-1: auto, 1 below 50k, else 0)")
-      ->capture_default_str();
-  app.add_option("--quadrature", s.quadrature_subdivisions, "error quadrature: sub-triangles per side (default 4; 2 from 10k triangles)");
-  app.add_option("--optimize", s.optimize,
-                 "error-driven optimisation of the final mesh (edge swaps, vertex moves; objective: the local "
-                 "interpolation errors of the exact function, or for PDE cases and --mesh of the recovered "
-                 "derivatives' local models, plus the sliverness penalty): auto (on up to 10k triangles), on, off")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "on", "off"}));
-  app.add_option("--sliverness-weight", s.sliverness_weight,
-                 "optimiser objective per triangle: error + W * (mean error per triangle) * S(T)^2, S the sliverness "
-                 "(0: the error alone; default 0.01 for --norm H1/W1p --degree 1, else 0.003)");
-  app.add_option("--grading", s.grading,
-                 "grade the metric before remeshing (thesis Part III, eq. eqLipMult: d(H(z),H(z')) <= G d_H(z,z')), "
-                 "then rescale to the count; 0: off (default: 1, or 0 where --lipschitz defaults on)");
-  app.add_option("--lipschitz", s.lipschitz,
-                 "quasi-acute size bound before remeshing (eq. eqLipAdd: |H^-1/2(z) - H^-1/2(z')| <= L |z - z'|), "
-                 "then rescale to the count; 0: off (default: 0.5 for --norm H1/W1p --degree 1 with alpha 0 or >= 30, "
-                 "else 0; measurements: examples/regularisation_study.md). When > 0, --gradation and --smoothing "
-                 "default to 0");
   app.add_flag("--no-swaps", s.no_swaps, "the optimiser makes no edge swaps (vertex moves only)");
   app.add_flag("--no-moves", s.no_moves, "the optimiser makes no vertex moves (edge swaps only)");
   app.add_flag("--no-errors", s.no_errors, "skip the interpolation errors");
@@ -439,40 +407,33 @@ int run_adapt_command(int argc, char** argv) {
       "  anisometric adapt --function 'tanh(50*(x^2+y^2-0.5))' --domain lshape --norm L2 --degree 2\n"
       "  anisometric adapt --mesh solution.msh --field u --norm H1 --target 5000 --out adapted\n"
       "Outputs in --out: iter_NNN.vtu per pass, adapt.pvd, final.msh, final.png, summary.json.");
+}
+
+}  // namespace
+
+int run_adapt_command(int argc, char** argv) {
+  CLI::App app{"anisometric adapt: adapt a triangle mesh to a function with an optimal anisotropic metric\n"
+               "(J.-M. Mirebeau's thesis). Each pass: derivatives -> metric -> remesh (gmsh BAMG)."};
+  app.name("anisometric adapt");
+  Settings s;
+  TypedValues typed;
+  add_setting_options(app, typed, s.request);
+  add_program_options(app, s);
   try {
     app.parse(argc, argv);
+    refuse_empty_values(app);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
     std::cerr << "anisometric adapt: " << e.what() << " (see --help)\n";  // bad arguments: one line, status 2
     return 2;
   }
-  // NaN marks "not given" (the per-metric default): a NaN typed by the user is an error
-  for (auto [name, v] : {std::pair{"--grading", s.grading}, std::pair{"--lipschitz", s.lipschitz},
-                         std::pair{"--sliverness-weight", s.sliverness_weight}})
-    if (app.count(name) > 0 && std::isnan(v)) {
-      std::cerr << "anisometric adapt: " << name << " must be >= 0, got nan\n";
-      return 2;
-    }
+  read_setting_options(app, typed, s.request);
   if (s.case_name == "list") {
     for (const TestCase& c : test_cases().all())
       std::cout << fmt::format("  {:18s} {}{}\n", c.name, c.description, c.solve ? " [PDE]" : "");
     return 0;
   }
-  try {
-    return run(s, std::cout);
-  } catch (const BadInput& e) {
-    std::cerr << "anisometric adapt: " << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "anisometric adapt: " << e.what() << "\n";
-    return 2;
-  } catch (const GmshError& e) {
-    std::cerr << "anisometric adapt: " << e.what() << "\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "anisometric adapt: error: " << e.what() << "\n";
-    return 1;
-  }
+  return run_reporting("anisometric adapt", [&] { return run(s, std::cout); });
 }
 
 }  // namespace anisometric::cli

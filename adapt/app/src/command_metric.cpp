@@ -3,38 +3,34 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "anisometric/adapt/app/command_line.hpp"
 #include "anisometric/adapt/app/commands.hpp"
 #include "anisometric/homogeneous_polynomial.hpp"
 #include "anisometric/metric_field.hpp"
+#include "anisometric/settings/run_settings.hpp"
 #include "anisometric/shape_matrix.hpp"
 
 namespace anisometric::cli {
 
 namespace {
 
-std::vector<double> parse_list(const std::string& text) {
-  std::vector<double> values;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    std::size_t used = 0;
-    double v;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      throw std::invalid_argument("--derivatives: '" + item + "' is not a number");
-    }
-    if (item.find_first_not_of(" \t", used) != std::string::npos)
-      throw std::invalid_argument("--derivatives: '" + item + "' is not a number");
-    if (!std::isfinite(v)) throw std::invalid_argument("--derivatives: '" + item + "' is not finite");
-    values.push_back(v);
-  }
-  return values;
+// The JSON of a shape matrix; refuses one that overflows (derivatives near 1e200, a floor near
+// 1e308): the output never holds a null.
+nlohmann::json shape_json(const Sym2& h) {
+  const Eigen2 e = eigen(h);
+  for (double v : {h.a, h.b, h.c, h.det(), e.l1, e.l2})
+    if (!std::isfinite(v)) throw std::invalid_argument("the shape matrix overflows for these values (its entries or determinant are not finite)");
+  nlohmann::json out;
+  out["matrix"] = {{h.a, h.b}, {h.b, h.c}};
+  out["eigenvalues"] = {e.l1, e.l2};
+  out["det"] = h.det();
+  return out;
 }
 
 }  // namespace
@@ -54,7 +50,7 @@ int run_metric_command(int argc, char** argv) {
   double p = 2;
   int degree = 0;
   std::string derivatives_text;
-  double alpha = 0, floor = -1;
+  double alpha = 0, floor = 0;
   app.add_option("--norm", norm_text, "L2, Lp, H1 or W1p (L2 and H1 fix p = 2)")->required();
   auto* p_opt = app.add_option("--p", p, "exponent p >= 1 of Lp / W1p (inf allowed)")->capture_default_str();
   app.add_option("--degree", degree, "finite element degree: 1 (P1) or 2 (P2)")->required()->check(CLI::IsMember({1, 2}));
@@ -68,11 +64,20 @@ int run_metric_command(int argc, char** argv) {
                  "Lp uses the diameter-constrained matrix with floor lambda_max/alpha^2 (P1) or\n"
                  "mu_pi/alpha^2 (P2), then the same cap")
       ->capture_default_str();
-  app.add_option("--floor", floor,
+  auto* floor_opt = app.add_option("--floor", floor,
                  "Lp only: the thesis' absolute diameter constraint h >= floor*Id, i.e. eq. family2 (P1)\n"
                  "or h_{pi,floor} of Proposition family3 (P2); excludes --alpha");
   try {
     app.parse(argc, argv);
+    refuse_empty_values(app);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << app.help();
+    return 0;
+  } catch (const CLI::ParseError& err) {
+    std::cerr << "anisometric metric: " << err.what() << "\n";
+    return 2;
+  }
+  return run_reporting("anisometric metric", [&] {
     double fixed_p = -1;
     const Norm norm = parse_norm(norm_text, &fixed_p);
     if (fixed_p > 0) {
@@ -81,38 +86,23 @@ int run_metric_command(int argc, char** argv) {
     }
     MetricSpec spec{norm, p, degree, alpha};
     spec.validate();
-    const std::vector<double> v = parse_list(derivatives_text);
+    const std::vector<double> v = parse_number_list(derivatives_text, "--derivatives");
     if (v.size() != static_cast<std::size_t>(degree + 2))
       throw std::invalid_argument("--derivatives: degree " + std::to_string(degree) + " needs " +
                                   std::to_string(degree + 2) + " values, got " + std::to_string(v.size()));
     Sym2 h;
-    if (floor >= 0) {
+    if (floor_opt->count()) {
       if (norm != Norm::Lp) throw std::invalid_argument("--floor applies to the Lp norms only");
       if (alpha != 0) throw std::invalid_argument("--floor and --alpha exclude each other");
-      if (!(floor > 0) || !std::isfinite(floor)) throw std::invalid_argument("--floor must be positive");
+      if (!(floor > 0) || !std::isfinite(floor)) throw std::invalid_argument(fmt::format("--floor must be > 0 and finite, got {}", floor));
       h = degree == 1 ? shape_lp_p1(Quadratic::from_derivatives(v[0], v[1], v[2]), floor)
                       : shape_lp_p2(Cubic::from_derivatives(v[0], v[1], v[2], v[3]), floor);
     } else {
       h = shape_matrix(spec, v);
     }
-    if (!h.finite()) throw std::runtime_error("the shape matrix is not finite for these derivatives");
-    const Eigen2 e = eigen(h);
-    nlohmann::json out;
-    out["matrix"] = {{h.a, h.b}, {h.b, h.c}};
-    out["eigenvalues"] = {e.l1, e.l2};
-    out["det"] = h.det();
-    std::cout << out.dump() << "\n";
+    std::cout << shape_json(h).dump() << "\n";
     return 0;
-  } catch (const CLI::CallForHelp&) {
-    std::cout << app.help();
-    return 0;
-  } catch (const CLI::ParseError& err) {
-    std::cerr << "anisometric metric: " << err.what() << "\n";
-    return 2;
-  } catch (const std::exception& err) {
-    std::cerr << "anisometric metric: " << err.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 }  // namespace anisometric::cli

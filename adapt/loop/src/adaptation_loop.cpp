@@ -408,11 +408,4 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
   return result;
 }
 
-RegularisationDefaults default_regularisation(const MetricSpec& s) {
-  const bool stretched_w1p_p1 = s.norm == Norm::W1p && s.degree == 1 && (s.alpha == 0 || s.alpha >= 30);
-  return stretched_w1p_p1 ? RegularisationDefaults{0, 0.5} : RegularisationDefaults{1, 0};
-}
-
-double default_sliverness_weight(const MetricSpec& s) { return s.norm == Norm::W1p && s.degree == 1 ? 0.01 : 0.003; }
-
 }  // namespace anisometric

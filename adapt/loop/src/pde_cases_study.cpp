@@ -1,4 +1,4 @@
-// Convergence studies of the PDE cases (issue 6, item 3).
+// Convergence studies of the PDE cases.
 #include "anisometric/adapt/loop/pde_cases_study.hpp"
 
 #include <cairo.h>
@@ -13,11 +13,13 @@
 
 #include <fmt/format.h>
 
+#include "anisometric/adapt/io/atomic_file.hpp"
 #include "anisometric/adapt/loop/adaptation_loop.hpp"
 #include "anisometric/adapt/remesh/gmsh_metric_fix.hpp"
 #include "anisometric/adapt/loop/pde_cases.hpp"
 #include "anisometric/adapt/remesh/remesher.hpp"
 #include "anisometric/quality.hpp"
+#include "anisometric/settings/run_settings.hpp"
 
 namespace anisometric {
 namespace {
@@ -80,9 +82,7 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
     ao.metric.spec.degree = options.degree;
     ao.metric.spec.alpha = options.alpha;
     ao.metric.target_triangles = target;
-    ao.metric.hmax = std::max(box.width(), box.height());
-    if (options.hmax_factor > 0)
-      ao.metric.hmax = std::min(ao.metric.hmax, options.hmax_factor * std::sqrt(problem.domain.area() / target));
+    ao.metric.hmax = study_hmax({box.width(), box.height(), problem.domain.area()}, target, options.hmax_factor);
     ao.iterations = options.iterations;
     ao.target_tolerance = options.tolerance;
     ao.compute_errors = false;  // interpolation errors are not wanted here; true errors below
@@ -181,7 +181,8 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
   return result;
 }
 
-void write_study_csv(const std::filesystem::path& path, const StudyResult& r) {
+namespace {
+void write_study_rows(const std::filesystem::path& path, const StudyResult& r) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("study: cannot write " + path.string());
   out << "case,metric_norm,degree,alpha,mesh,target,triangles,vertices,dofs,l2_error,h1_error,interp_l2,interp_h1,passes,"
@@ -197,6 +198,11 @@ void write_study_csv(const std::filesystem::path& path, const StudyResult& r) {
                        r.options.lipschitz, r.options.remesher, r.options.remesh.gradation, r.options.remesh.smoothing,
                        r.options.optimize ? "on" : "off", r.options.optimize ? r.options.sliverness_weight : 0.0);
   if (!out) throw std::runtime_error("study: error writing " + path.string());
+}
+}  // namespace
+
+void write_study_csv(const std::filesystem::path& path, const StudyResult& r) {
+  write_atomically(path, [&](const std::filesystem::path& temp) { write_study_rows(temp, r); });
 }
 
 std::string describe_slopes(const StudyResult& r) {
@@ -391,10 +397,12 @@ void write_study_png(const std::filesystem::path& path, const StudyResult& r) {
 
   cairo_destroy(cr);
   cairo_surface_flush(surface);
-  const cairo_status_t status = cairo_surface_write_to_png(surface, path.string().c_str());
+  cairo_status_t status = CAIRO_STATUS_SUCCESS;
+  write_atomically(path, [&](const std::filesystem::path& temp) {
+    status = cairo_surface_write_to_png(surface, temp.string().c_str());
+    if (status != CAIRO_STATUS_SUCCESS) throw std::runtime_error(cairo_status_to_string(status));
+  });
   cairo_surface_destroy(surface);
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error(fmt::format("study: cannot write {}: {}", path.string(), cairo_status_to_string(status)));
 }
 
 }  // namespace anisometric

@@ -22,7 +22,7 @@ struct MetricSpec {
   double alpha = 0;  // anisotropy limit (cond(h) <= alpha^2); 0 = the generator's raw form
 
   int order() const { return degree + 1; }
-  // Throws std::invalid_argument when p < 1, degree not in {1,2}, alpha in (0,1).
+  // Throws std::invalid_argument when p < 1, degree not in {1,2}, alpha neither 0 nor in [1, 1e6].
   void validate() const;
 };
 

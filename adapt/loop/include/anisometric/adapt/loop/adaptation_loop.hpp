@@ -106,22 +106,8 @@ struct PassResult {
 // caller, which may add it to pass.seconds.output).
 using PassObserver = std::function<void(PassResult& pass)>;
 
-// Per-metric defaults of the programs (`anisometric adapt`, `anisometric study`), measured in
-// examples/regularisation_study.md (median of 5 runs at 2000 triangles):
-// - regularisation: the quasi-acute bound (lipschitz 0.5, with BAMG gradation and gmsh
-//   smoothing off) for the stretched W^{1,p} P1 metric (alpha 0 or >= 30: H1-P1 alpha=100
-//   1.79 -> 1.35, S 6.5 -> 5.0), where BAMG otherwise makes obtuse slivers; it makes the
-//   other metrics worse (too isotropic), and alpha = 10 too. Grading 1 for every other metric
-//   (within the scatter or slightly better, and cheap).
-// - the optimiser's sliverness weight: the error alone makes slivers (S 9.7 for H1-P1
-//   alpha=100, 28 for L2-P1); 0.01 keeps the H1-P1 error (1.06 -> 1.10) with S 2.5 (W^{1,p}
-//   needs bounded S, Proposition propSTan); 0.003 leaves the other three errors within the
-//   scatter with S <= 3.3.
-struct RegularisationDefaults {
-  double grading = 0, lipschitz = 0;
-};
-RegularisationDefaults default_regularisation(const MetricSpec& spec);
-double default_sliverness_weight(const MetricSpec& spec);
+// The per-metric defaults of the programs (default_regularisation, default_sliverness_weight)
+// are decided with the other run settings in anisometric/settings/run_settings.hpp.
 
 struct AdaptResult {
   std::vector<PassResult> passes;    // each pass keeps its mesh (memory: fine up to ~1e6 triangles)

@@ -1,0 +1,141 @@
+#pragma once
+// Run settings: the one place where the defaults of `anisometric adapt`, `anisometric study` and
+// the FreeFem plugin `anisoMetric` are decided and every option value is validated, in the
+// spirit of PETSc's DMPlexMetricSetFromOptions.
+// Input: a RunRequest (what the user gave; std::nullopt = not given) and the domain's extent.
+// Output: RunSettings with every default filled in. resolve_settings throws SettingsError
+// (a std::invalid_argument) with a one-line reason that names the option as the program
+// spells it (`--hmax` on the command line, `hmax=` in FreeFem).
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "anisometric/metric_field.hpp"
+
+namespace anisometric {
+
+enum class Program { Adapt, Study, Plugin };
+
+struct SettingsError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+// The defaults, measured in examples/regularisation_study.md (median of 5 runs at 2000
+// triangles) where a measurement decided them.
+namespace defaults {
+inline constexpr double target = 2000;            // adapt
+inline constexpr double plugin_target = 1000;     // anisoMetric(..., target=)
+inline constexpr double min_target = 10, max_target = 5e7, max_study_target = 5e6;
+inline constexpr double hmin = 1e-6;              // adapt, study; the plugin: 1e-6 * diameter
+inline constexpr int iterations = 3, study_iterations = 4;
+inline constexpr int max_iterations = 100, max_study_iterations = 50;
+inline constexpr double tolerance = 0.03, study_tolerance = 0.05;
+inline constexpr int retries = 6, max_retries = 100;
+// alpha: none for adapt; study P1: 10 (on more stretched P1 meshes the Galerkin L2 error and
+// the recovered Hessians of u_h degrade); the plugin's L2-P2: 1000 (the raw L^p-P2 shape of
+// Proposition propEllipseMax has no bounded optimum when disc(pi) = 0, the constrained family
+// h_{pi,alpha} of Proposition family3 is well posed).
+inline constexpr double study_alpha_p1 = 10, plugin_alpha_lp_p2 = 1000;
+// The largest anisotropy limit: the core's safety net cond <= 1e12 binds beyond.
+inline constexpr double max_alpha = 1e6;
+// Regularisation (thesis Part III): the quasi-acute bound (lipschitz 0.5, with BAMG gradation
+// and gmsh smoothing off) for the stretched W^{1,p} P1 metric (alpha 0 or >= 30: H1-P1
+// alpha=100 1.79 -> 1.35, S 6.5 -> 5.0), where BAMG otherwise makes obtuse slivers; it makes
+// the other metrics worse (too isotropic), and alpha = 10 too. Grading 1 for every other metric.
+inline constexpr double lipschitz_stretched = 0.5, stretched_alpha_from = 30, grading = 1;
+// The optimiser's sliverness weight: the error alone makes slivers (S 9.7 for H1-P1
+// alpha=100); 0.01 keeps the H1-P1 error (1.06 -> 1.10) with S 2.5 (W^{1,p} needs bounded S,
+// Proposition propSTan); 0.003 leaves the other three errors within the scatter, S <= 3.3.
+inline constexpr double sliverness_w1p_p1 = 0.01, sliverness_other = 0.003;
+// `--optimize auto`: on up to this many triangles (its cost grows faster than BAMG's).
+inline constexpr double optimize_auto_max = 10000;
+// Exact derivatives: one uniform split of the next background below this count; above, the
+// mesh itself is fine enough and a finer background only slows gmsh down.
+inline constexpr double refine_background_below = 50000;
+inline constexpr int max_background_refinement = 4;
+// Error quadrature: sub-triangles per side; from 10k triangles 2 are exact enough (s = 2 -> 4
+// changes the errors by < 1e-5 relative once the layer is resolved).
+inline constexpr int quadrature = 4, quadrature_large = 2, max_quadrature = 64;
+inline constexpr double quadrature_large_from = 10000;
+inline constexpr int max_initial_resolution = 4000;
+inline constexpr double gmsh_gradation = 1.8;     // BAMG's own (Mesh.SmoothRatio)
+inline constexpr int gmsh_smoothing = 1;
+inline constexpr double hmax_factor = 10;         // study: hmax = factor * sqrt(|domain| / N)
+}  // namespace defaults
+
+// The per-metric regularisation and sliverness weight (both programs).
+struct RegularisationDefaults {
+  double grading = 0, lipschitz = 0;
+};
+RegularisationDefaults default_regularisation(const MetricSpec& spec);
+double default_sliverness_weight(const MetricSpec& spec);
+
+// The bounding box of the domain (or of the plugin's mesh).
+struct Extent {
+  double width = 1, height = 1, area = 1;
+  double size() const;      // max(width, height)
+  double diameter() const;  // of the box
+};
+
+struct RunRequest {
+  Program program = Program::Adapt;
+  Extent extent;
+  std::string norm = "L2";
+  std::optional<double> p;
+  int degree = 1;
+  std::optional<double> alpha, target, hmin, hmax;
+  std::optional<double> grading, lipschitz;
+  std::optional<double> gradation;
+  std::optional<int> smoothing;
+  std::string optimize = "";                 // adapt: auto (default), on, off; study: on (default), off
+  std::optional<double> sliverness_weight;
+  std::optional<int> iterations, retries, quadrature, initial_resolution, background_refinement;
+  std::optional<double> tolerance, hmax_factor;
+};
+
+struct RemeshSettings {
+  double gradation = -1;  // BAMG gradation; -1: the mesher's default
+  int smoothing = -1;     // gmsh smoothing passes; -1: the mesher's default
+};
+
+struct LoopSettings {
+  int iterations = defaults::iterations;
+  double tolerance = defaults::tolerance;
+  int retries = defaults::retries;
+  int initial_resolution = 0;               // 0: auto
+  int background_refinement = 1;
+  int quadrature_subdivisions = defaults::quadrature;
+};
+
+struct RunSettings {
+  MetricOptions metric;                     // spec, target (not for study), hmin, hmax
+  double grading = 0, lipschitz = 0;        // regularisation (0 = off)
+  RemeshSettings remesh;
+  bool optimize = false;
+  double sliverness_weight = 0;
+  LoopSettings loop;
+  double hmax_factor = 0;                   // study: see study_hmax
+};
+
+// Every default decided and every value checked; throws SettingsError.
+RunSettings resolve_settings(const RunRequest& request);
+
+// The study's largest edge for one target: min(extent size, factor * sqrt(area / target))
+// (the edge scale of a uniform mesh of `target` triangles; factor 0: the extent's size).
+double study_hmax(const Extent& extent, double target, double hmax_factor);
+
+// A comma-separated list of finite numbers ("1000,2000,4000"); `option` names it in the
+// error message. Throws SettingsError on an empty list or an item that is not a number.
+std::vector<double> parse_number_list(const std::string& text, std::string_view option);
+// The study's target counts: each in [10, 5e6], all distinct (a slope needs distinct counts).
+std::vector<double> parse_targets(const std::string& text, std::string_view option);
+
+// The option as the program spells it: "--hmax" (adapt, study) or "hmax" (the plugin).
+std::string option_name(Program program, std::string_view name);
+// The help text of an option whose default is decided here (name without dashes:
+// "alpha", "hmax", "grading", ...), with the default written from `defaults`.
+std::string option_help(Program program, std::string_view name);
+
+}  // namespace anisometric

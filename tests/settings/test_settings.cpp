@@ -1,0 +1,177 @@
+// The run settings: the defaults of each program (as the programs had them before they
+// shared this code) and the refusal of every meaningless option value.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "anisometric/settings/run_settings.hpp"
+
+using namespace anisometric;
+
+namespace {
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+RunRequest request(Program p, const std::string& norm, int degree) {
+  RunRequest r;
+  r.program = p;
+  r.norm = norm;
+  r.degree = degree;
+  r.extent = {2, 1, 2};
+  return r;
+}
+
+// The message of the refusal, or "" when accepted.
+std::string refusal(const RunRequest& r) {
+  try {
+    (void)resolve_settings(r);
+  } catch (const SettingsError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("adapt defaults: L2-P1 on a 2 x 1 box") {
+  const RunSettings s = resolve_settings(request(Program::Adapt, "L2", 1));
+  CHECK(s.metric.spec.norm == Norm::Lp);
+  CHECK(s.metric.spec.p == 2);
+  CHECK(s.metric.spec.alpha == 0);
+  CHECK(s.metric.target_triangles == 2000);
+  CHECK(s.metric.hmin == 1e-6);
+  CHECK(s.metric.hmax == 2);  // the box's larger side
+  CHECK(s.grading == 1);
+  CHECK(s.lipschitz == 0);
+  CHECK(s.remesh.gradation == -1);
+  CHECK(s.remesh.smoothing == -1);
+  CHECK(s.optimize);
+  CHECK(s.sliverness_weight == 0.003);
+  CHECK(s.loop.iterations == 3);
+  CHECK(s.loop.tolerance == 0.03);
+  CHECK(s.loop.retries == 6);
+  CHECK(s.loop.background_refinement == 1);
+  CHECK(s.loop.quadrature_subdivisions == 4);
+}
+
+TEST_CASE("adapt: lipschitz > 0 turns BAMG's gradation and gmsh's smoothing off unless given") {
+  RunRequest r = request(Program::Adapt, "H1", 1);
+  r.alpha = 100;
+  RunSettings s = resolve_settings(r);
+  CHECK(s.lipschitz == 0.5);
+  CHECK(s.grading == 0);
+  CHECK(s.remesh.gradation == 0);
+  CHECK(s.remesh.smoothing == 0);
+  CHECK(s.sliverness_weight == 0.01);
+  r.gradation = 1.8;
+  r.smoothing = 1;
+  s = resolve_settings(r);
+  CHECK(s.remesh.gradation == 1.8);
+  CHECK(s.remesh.smoothing == 1);
+  r.alpha = 10;  // alpha = 10: no Lipschitz bound by default
+  CHECK(resolve_settings(r).lipschitz == 0);
+}
+
+TEST_CASE("adapt: large targets switch the optimiser, the background split and the quadrature") {
+  RunRequest r = request(Program::Adapt, "L2", 1);
+  r.target = 10000;
+  RunSettings s = resolve_settings(r);
+  CHECK(s.optimize);
+  CHECK(s.loop.quadrature_subdivisions == 2);
+  r.target = 10001;
+  CHECK_FALSE(resolve_settings(r).optimize);
+  r.target = 50000;
+  CHECK(resolve_settings(r).loop.background_refinement == 0);
+  r.optimize = "on";
+  CHECK(resolve_settings(r).optimize);
+}
+
+TEST_CASE("study and plugin defaults") {
+  RunSettings s = resolve_settings(request(Program::Study, "L2", 1));
+  CHECK(s.metric.spec.alpha == 10);
+  CHECK(s.loop.iterations == 4);
+  CHECK(s.loop.tolerance == 0.05);
+  CHECK(s.optimize);
+  CHECK(s.hmax_factor == 10);
+  CHECK(resolve_settings(request(Program::Study, "L2", 2)).metric.spec.alpha == 0);
+  CHECK(study_hmax({2, 1, 2}, 800, 10) == doctest::Approx(0.5));  // 10 sqrt(2 / 800)
+  CHECK(study_hmax({2, 1, 2}, 800, 0) == 2);
+
+  s = resolve_settings(request(Program::Plugin, "L2", 2));
+  CHECK(s.metric.spec.alpha == 1000);
+  CHECK(s.metric.target_triangles == 1000);
+  CHECK(s.metric.hmax == doctest::Approx(std::sqrt(5.0)));  // the box's diameter
+  CHECK(s.metric.hmin == doctest::Approx(1e-6 * std::sqrt(5.0)));
+  CHECK(s.grading == 0);
+  CHECK(s.lipschitz == 0);
+  CHECK(resolve_settings(request(Program::Plugin, "H1", 2)).metric.spec.alpha == 0);
+  RunRequest r = request(Program::Plugin, "Lp", 1);
+  r.p = 1e300;
+  CHECK(std::isinf(resolve_settings(r).metric.spec.p));
+}
+
+TEST_CASE("every meaningless value is refused with a message naming the option") {
+  struct Bad {
+    void (*set)(RunRequest&);
+    const char* message;
+  };
+  const Bad cases[] = {
+      {[](RunRequest& r) { r.hmax = -1; }, "--hmax must be > 0"},
+      {[](RunRequest& r) { r.hmax = 0; }, "--hmax must be > 0"},
+      {[](RunRequest& r) { r.hmax = kNan; }, "--hmax must be > 0"},
+      {[](RunRequest& r) { r.hmin = kNan; }, "--hmin must be > 0"},
+      {[](RunRequest& r) { r.hmin = 3; }, "need 0 < --hmin < --hmax"},
+      {[](RunRequest& r) { r.quadrature = 0; }, "--quadrature must be in 1..64"},
+      {[](RunRequest& r) { r.retries = -1; }, "--retries must be in 0..100"},
+      {[](RunRequest& r) { r.gradation = kNan; }, "--gradation must be >= 0"},
+      {[](RunRequest& r) { r.gradation = -1; }, "--gradation must be >= 0"},
+      {[](RunRequest& r) { r.smoothing = -1; }, "--smoothing must be in 0..100"},
+      {[](RunRequest& r) { r.initial_resolution = -5; }, "--initial-resolution must be in 0..4000"},
+      {[](RunRequest& r) { r.background_refinement = 5; }, "--background-refinement must be in -1..4"},
+      {[](RunRequest& r) { r.tolerance = 0; }, "--tolerance must be in (0, 1]"},
+      {[](RunRequest& r) { r.tolerance = kNan; }, "--tolerance must be in (0, 1]"},
+      {[](RunRequest& r) { r.iterations = 0; }, "--iterations must be in 1..100"},
+      {[](RunRequest& r) { r.target = 5; }, "--target must be in [10, 5e7]"},
+      {[](RunRequest& r) { r.target = kNan; }, "--target must be in [10, 5e7]"},
+      {[](RunRequest& r) { r.alpha = 1e308; }, "--alpha must be 0"},
+      {[](RunRequest& r) { r.alpha = 0.5; }, "--alpha must be 0"},
+      {[](RunRequest& r) { r.alpha = kNan; }, "--alpha must be 0"},
+      {[](RunRequest& r) { r.p = kNan; }, "--p must be >= 1"},
+      {[](RunRequest& r) { r.grading = -1; }, "--grading must be >= 0"},
+      {[](RunRequest& r) { r.lipschitz = INFINITY; }, "--lipschitz must be >= 0"},
+      {[](RunRequest& r) { r.sliverness_weight = kNan; }, "--sliverness-weight must be >= 0"},
+      {[](RunRequest& r) { r.optimize = "maybe"; }, "--optimize must be auto, on or off"},
+      {[](RunRequest& r) { r.norm = "L7"; }, "unknown norm"},
+      {[](RunRequest& r) { r.degree = 3; }, "--degree must be 1 (P1) or 2 (P2)"},
+  };
+  for (const Bad& b : cases) {
+    RunRequest r = request(Program::Adapt, "L2", 2);
+    b.set(r);
+    const std::string why = refusal(r);
+    INFO(std::string(b.message) << " <- " << why);
+    CHECK(why.find(b.message) != std::string::npos);
+  }
+  RunRequest r = request(Program::Plugin, "L2", 1);
+  r.hmax = 0;
+  CHECK(refusal(r).find("hmax must be > 0") == 0);  // the plugin's spelling: no dashes
+  r = request(Program::Adapt, "L2", 1);
+  r.p = 3;
+  CHECK(refusal(r).find("means p = 2") != std::string::npos);
+}
+
+TEST_CASE("target lists: numbers, in range, distinct") {
+  CHECK(parse_targets("1000,2000,4000", "--targets") == std::vector<double>{1000, 2000, 4000});
+  for (const char* bad : {"200,200", "5", "1e7", "1000,x", "", "1000,,2000", "nan"})
+    CHECK_THROWS_AS(parse_targets(bad, "--targets"), SettingsError);
+  CHECK(parse_number_list("6,0,-6,0", "--derivatives") == std::vector<double>{6, 0, -6, 0});
+  CHECK_THROWS_WITH_AS(parse_number_list("1,inf", "--derivatives"), "--derivatives: 'inf' is not finite", SettingsError);
+}
+
+TEST_CASE("help texts carry the defaults they describe") {
+  CHECK(option_help(Program::Adapt, "sliverness-weight").find("default 0.01") != std::string::npos);
+  CHECK(option_help(Program::Study, "alpha").find("default 10 for P1") != std::string::npos);
+  CHECK(option_help(Program::Adapt, "optimize").find("on up to 10000 triangles") != std::string::npos);
+  CHECK(option_help(Program::Adapt, "lipschitz").find("0.5") != std::string::npos);
+}
