@@ -19,8 +19,8 @@
 //     N(G) the maximum of a trigonometric polynomial of degree 2n, found by 32 samples and
 //     Newton refinement of every sampled local maximum (Bernstein's inequality bounds the
 //     sampling error, the refinement makes it exact to rounding);
-//  3. minimise s over (p, q): a scan of 12 rays (long axis every 15 degrees) at geometric
-//     t levels, then Nelder-Mead from the best points. A relative tie-break 1e-9 t prefers the
+//  3. minimise s over (p, q): a scan of 12 rays (long axis every 15 degrees) and of rays along
+//     the near-roots of P at geometric t levels, then Nelder-Mead from the competitive points. A relative tie-break 1e-9 t prefers the
 //     roundest of (near-)equal ellipses, as Remark overfitting of the thesis advises (x^2 y^2
 //     has a whole family of optimal ellipses: the disc is returned).
 // Degenerate forms (multiple roots: x^4, x^3 y, x^2 y^2) are handled by the same search: the
@@ -71,14 +71,11 @@ EvenForm angular_derivative(const EvenForm& f) {
 }  // namespace
 
 double EvenForm::operator()(double x, double y) const {
-  // Horner in the ratio, homogenised: sum q_i x^(deg-i) y^i
-  double v = 0, xp = 1;
-  double ypow[7];
-  ypow[0] = 1;
-  for (int i = 1; i <= deg; ++i) ypow[i] = ypow[i - 1] * y;
-  for (int i = deg; i >= 0; --i) {
-    v += q[i] * xp * ypow[i];
-    xp *= x;
+  // homogeneous Horner: v_i = v_(i-1) x + q_i y^i = sum_(j <= i) q_j x^(i-j) y^j
+  double v = q[0], yp = 1;
+  for (int i = 1; i <= deg; ++i) {
+    yp *= y;
+    v = v * x + q[i] * yp;
   }
   return v;
 }
@@ -131,6 +128,63 @@ CircleMax max_abs_on_circle(const EvenForm& f) {
 
 namespace {
 
+// max_{|w|=1} (w^T A w + g.w) for A = [[c, s], [s, -c]] (eigenvalues +-rho): the boundary
+// trust-region problem. Stationarity (l Id - A) w = g / 2 gives, in A's eigenbasis,
+// w = (g1 / (2 (l - rho)), g2 / (2 (l + rho))) with l the root in (rho, rho + |g|/2] of |w(l)| = 1
+// (|w| decreases there): safeguarded Newton on 1/|w(l)| - 1. When that root is closer to rho
+// than rounding resolves (g1 ~ 0, the "hard case"), l = rho and w1 completes w to the circle.
+double max_quadratic_on_circle(double c, double s, double gx, double gy) {
+  const double rho = std::hypot(c, s);
+  double ex = 1, ey = 0;  // eigenvector of +rho: half the angle of (c, s)
+  if (rho > 0) {
+    const double c2 = c / rho, s2 = s / rho;
+    if (c2 >= 0) ex = std::sqrt(0.5 * (1 + c2)), ey = s2 / (2 * ex);
+    else ey = std::copysign(std::sqrt(0.5 * (1 - c2)), s2), ex = s2 / (2 * ey);
+  }
+  const double g1 = ex * gx + ey * gy, g2 = -ey * gx + ex * gy;
+  const double gn = std::hypot(g1, g2);
+  if (gn == 0) return rho;
+  auto value = [&](double w1, double w2) { return rho * (w1 * w1 - w2 * w2) + g1 * w1 + g2 * w2; };
+  // unknown d = l - rho in (0, |g|/2] (no cancellation in l - rho near the hard case)
+  const double d0 = 1e-300 + 1e-30 * gn;
+  if (rho > 0 && 0.5 * std::hypot(g1 / d0, g2 / (d0 + 2 * rho)) <= 1) {  // hard case
+    const double w2 = g2 / (4 * rho);
+    return value(std::copysign(std::sqrt(std::fmax(0.0, 1 - w2 * w2)), g1), w2);
+  }
+  // 1/|w(d)| - 1 is concave and increasing in d: Newton from the left of the root (d = |g1|/2,
+  // where |w| >= 1) increases monotonically to it; the bracket only guards rounding.
+  double lo = 0, hi = 0.5 * gn, d = std::fmax(0.5 * std::fabs(g1), d0);
+  for (int it = 0; it < 40 && hi - lo > 1e-15 * hi; ++it) {
+    const double a = g1 / d, b = g2 / (d + 2 * rho), n = 0.5 * std::sqrt(a * a + b * b);
+    (n > 1 ? lo : hi) = d;
+    // dn/dd = -(a^2 / d + b^2 / (d + 2 rho)) / (4 n); Newton on 1/n - 1
+    const double dn = -(a * a / d + b * b / (d + 2 * rho)) / (4 * n);
+    double next = d + (1 / n - 1) * n * n / dn;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const bool done = std::fabs(next - d) <= 1e-15 * d;
+    d = next;
+    if (done) break;
+  }
+  const double w1 = g1 / (2 * d), w2 = g2 / (2 * (d + 2 * rho)), nw = std::sqrt(w1 * w1 + w2 * w2);
+  return value(w1 / nw, w2 / nw);
+}
+
+}  // namespace
+
+// max_{|z|=1} |P(z)| for a quartic in closed form: with psi = 2 phi, P(cos phi, sin phi) =
+// c0 + c1 cos psi + s1 sin psi + c2 cos 2psi + s2 sin 2psi, a quadratic function of
+// w = (cos psi, sin psi) on the unit circle.
+double max_abs_quartic_on_circle(const EvenForm& f) {
+  const double* q = f.q;
+  const double c0 = (3 * q[0] + q[2] + 3 * q[4]) / 8, c1 = (q[0] - q[4]) / 2, s1 = (q[1] + q[3]) / 4;
+  const double c2 = (q[0] - q[2] + q[4]) / 8, s2 = (q[1] - q[3]) / 8;
+  const double top = c0 + max_quadratic_on_circle(c2, s2, c1, s1);
+  const double bottom = c0 - max_quadratic_on_circle(-c2, -s2, -c1, -s1);
+  return std::fmax(std::fabs(top), std::fabs(bottom));
+}
+
+namespace {
+
 struct Problem {
   EvenForm P;  // canonical: max |P| on the unit circle = 1
   int n = 2;
@@ -167,7 +221,7 @@ double stretched_max(const Problem& pb, double p, double q) {
   const double e = std::exp(t);
   double w = std::pow(e, -0.5 * f.deg);
   for (int i = 0; i <= f.deg; ++i, w *= e) f.q[i] *= w;
-  return max_abs_on_circle(f).value;
+  return f.deg == 4 ? max_abs_quartic_on_circle(f) : max_abs_on_circle(f).value;
 }
 
 double scale_of(const Problem& pb, double p, double q) {
@@ -188,11 +242,12 @@ Point nelder_mead(const Problem& pb, Point start, double size) {
   s[1].f = objective(pb, s[1].p, s[1].q);
   s[2].f = objective(pb, s[2].p, s[2].q);
   auto at = [&](double p, double q) { return Point{p, q, objective(pb, p, q)}; };
-  for (int it = 0; it < 200; ++it) {
+  for (int it = 0; it < 150; ++it) {
     std::sort(s, s + 3, [](const Point& a, const Point& b) { return a.f < b.f; });
-    const double diam = std::fmax(std::hypot(s[1].p - s[0].p, s[1].q - s[0].q), std::hypot(s[2].p - s[0].p, s[2].q - s[0].q));
-    if (s[2].f - s[0].f <= 1e-14 * s[0].f && diam < 1e-7) break;
-    if (diam < 1e-11) break;
+    const double d1p = s[1].p - s[0].p, d1q = s[1].q - s[0].q, d2p = s[2].p - s[0].p, d2q = s[2].q - s[0].q;
+    const double diam2 = std::fmax(d1p * d1p + d1q * d1q, d2p * d2p + d2q * d2q);
+    // det H = s^2 known to 2e-12 relative, or the simplex below 1e-10
+    if (s[2].f - s[0].f <= 1e-12 * s[0].f || diam2 < 1e-20) break;
     const double cp = 0.5 * (s[0].p + s[1].p), cq = 0.5 * (s[0].q + s[1].q);
     const Point refl = at(2 * cp - s[2].p, 2 * cq - s[2].q);
     if (refl.f < s[0].f) {
@@ -265,11 +320,20 @@ Point minimise(const Problem& pb) {
     }
   }
   std::sort(best_on_ray, best_on_ray + nrays, [](const Point& a, const Point& b) { return a.f < b.f; });
-  Point best = nelder_mead(pb, center, 0.2);
-  for (int k = 0; k < 3; ++k) {
-    const Point& s = best_on_ray[k];
-    const double t = std::hypot(s.p, s.q);
-    const Point r = nelder_mead(pb, s, std::fmax(0.1, 0.25 * t));
+  // Nelder-Mead from the best ray point, then from the centre and the next two ray points when
+  // they are competitive (within 25% of the best found so far) and not next to a start already used.
+  auto refine = [&](const Point& s) { return nelder_mead(pb, s, std::fmax(0.1, 0.25 * std::hypot(s.p, s.q))); };
+  Point best = refine(best_on_ray[0]);
+  const Point starts[3] = {center, best_on_ray[1], best_on_ray[2]};
+  Point used[4] = {best_on_ray[0]};
+  int nused = 1;
+  for (const Point& s : starts) {
+    if (!(s.f < 1.25 * best.f)) continue;
+    bool near = false;
+    for (int k = 0; k < nused; ++k) near = near || std::hypot(s.p - used[k].p, s.q - used[k].q) < 0.2;
+    if (near) continue;
+    used[nused++] = s;
+    const Point r = refine(s);
     if (r.f < best.f) best = r;
   }
   return center.f <= best.f ? center : best;

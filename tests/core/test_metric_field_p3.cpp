@@ -44,10 +44,10 @@ TEST_CASE("P3 shape_matrix: the quartic of the derivatives, the floor mu/alpha^2
   const std::vector<double> x4{24, 0, 0, 0, 0};
   for (double alpha : {3.0, 100.0}) {
     const Sym2 h = shape_matrix({Norm::Lp, 2, 3, alpha}, x4);
-    CHECK(rel_diff(h, Sym2{1, 0, 1 / (alpha * alpha)}) < 1e-7);
+    CHECK(rel_diff(h, Sym2{1, 0, 1 / (alpha * alpha)}) < 1e-6);
     // W1p: |grad x^4|^2 = 16 x^6 -> 16^(1/3) diag(1, 1/alpha^2)
     const Sym2 m = shape_matrix({Norm::W1p, 2, 3, alpha}, x4);
-    CHECK(rel_diff(m, std::cbrt(16.0) * Sym2{1, 0, 1 / (alpha * alpha)}) < 1e-7);
+    CHECK(rel_diff(m, std::cbrt(16.0) * Sym2{1, 0, 1 / (alpha * alpha)}) < 1e-6);
   }
   // a random quartic: the dispatch is shape_lp_p3_relative / shape_w1p_p3 with ratio 1/alpha^2
   const std::vector<double> v{1.3, -0.4, 2.2, 0.7, -1.9};

@@ -22,6 +22,8 @@ struct CircleMax {
   double value = 0, x = 1, y = 0;
 };
 CircleMax max_abs_on_circle(const EvenForm& f);
+// The same value for a quartic (deg 4) in closed form (a trust-region problem on the circle).
+double max_abs_quartic_on_circle(const EvenForm& f);
 
 struct EllipseResult {
   Sym2 h;         // the optimal H (0 for P = 0)
