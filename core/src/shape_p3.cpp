@@ -210,11 +210,37 @@ void axis_of(double p, double q, double t, double& cs, double& sn) {
   }
 }
 
+// The same for a quartic, without trigonometric calls: on the circle, with psi = 2 phi,
+// P = c0 + c1 cos psi + s1 sin psi + c2 cos 2psi + s2 sin 2psi; the rotation R(theta) shifts
+// psi by 2 theta, and (cos 2theta, sin 2theta) = (p, q) / t. Back to plain coefficients
+// (q0 = c0 + c1 + c2, q1 = 2 s1 + 4 s2, q2 = 2 (c0 - 3 c2), q3 = 2 s1 - 4 s2, q4 = c0 - c1 + c2),
+// stretch q_i by e^((i - 2) t), and the circle maximum in closed form.
+double stretched_max_quartic(const EvenForm& P, double p, double q, double t) {
+  const double* a = P.q;
+  const double c0 = (3 * a[0] + a[2] + 3 * a[4]) / 8, c1 = (a[0] - a[4]) / 2, s1 = (a[1] + a[3]) / 4;
+  const double c2 = (a[0] - a[2] + a[4]) / 8, s2 = (a[1] - a[3]) / 8;
+  const double k2 = t > 0 ? p / t : 1, n2 = t > 0 ? q / t : 0;  // cos, sin of 2 theta
+  const double k4 = k2 * k2 - n2 * n2, n4 = 2 * k2 * n2;
+  const double r1 = c1 * k2 + s1 * n2, u1 = s1 * k2 - c1 * n2;  // harmonics of P o R
+  const double r2 = c2 * k4 + s2 * n4, u2 = s2 * k4 - c2 * n4;
+  const double e = std::exp(t), ie = 1 / e;
+  EvenForm f;
+  f.q[0] = (c0 + r1 + r2) * ie * ie;
+  f.q[1] = (2 * u1 + 4 * u2) * ie;
+  f.q[2] = 2 * (c0 - 3 * r2);
+  f.q[3] = (2 * u1 - 4 * u2) * e;
+  f.q[4] = (c0 - r1 + r2) * e * e;
+  return max_abs_quartic_on_circle(f);
+}
+
 // N(G) = max_{|w|=1} |P(G^(-1/2) w)| = max_{|w|=1} |(P o R o D)(w)| with R = [u v] and
 // D = diag(e^(-t/2), e^(t/2)): the rotation back is absorbed by the circle, and D multiplies
 // the coefficient q_i of P o R by e^((i - deg/2) t) exactly (no cancellation at large t).
 double stretched_max(const Problem& pb, double p, double q) {
   const double t = std::hypot(p, q);
+  // The harmonic form loses ~1e-16 e^(2t) to cancellation in the coefficients that the stretch
+  // amplifies: used up to t = 4 (3e-13), the direct composition beyond.
+  if (pb.P.deg == 4 && t <= 4) return stretched_max_quartic(pb.P, p, q, t);
   double cs, sn;
   axis_of(p, q, t, cs, sn);
   EvenForm f = pb.P.compose({cs, -sn, sn, cs});
