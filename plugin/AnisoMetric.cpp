@@ -2,7 +2,7 @@
 //
 //   load "AnisoMetric"
 //   real[int] m = anisoMetric(Th, u, degree=2, norm="H1", p=2, alpha=100, target=2000,
-//                             hmin=1e-5, hmax=0.5);
+//                             hmin=1e-5, hmax=0.5, threads=0);
 //   fespace Mh(Th, [P1, P1, P1]); Mh [m11, m12, m22]; m11[] = m;
 //   Th = adaptmesh(Th, m11, m12, m22, IsMetric=1, nbvx=100000);
 //
@@ -29,6 +29,7 @@
 
 #include "anisometric/mesh.hpp"
 #include "anisometric/metric_field.hpp"
+#include "anisometric/parallel.hpp"
 #include "anisometric/recovery.hpp"
 #include "anisometric/regularisation.hpp"
 #include "anisometric/settings/run_settings.hpp"
@@ -49,8 +50,8 @@ class AnisoMetric : public E_F0mps {
  public:
   static basicAC_F0::name_and_type name_param[];
   typedef KN_<double> Result;
-  static const int n_name_param = 10;
-  enum Param { kDegree, kNorm, kP, kAlpha, kTarget, kHmin, kHmax, kDerivatives, kGrading, kLipschitz };
+  static const int n_name_param = 11;
+  enum Param { kDegree, kNorm, kP, kAlpha, kTarget, kHmin, kHmax, kDerivatives, kGrading, kLipschitz, kThreads };
   Expression nargs[n_name_param];
   Expression expTh = nullptr;
   Expression expu = nullptr;   // u as a real expression (always)
@@ -83,7 +84,7 @@ basicAC_F0::name_and_type AnisoMetric::name_param[AnisoMetric::n_name_param] = {
     {"degree", &typeid(long)},   {"norm", &typeid(string*)},  {"p", &typeid(double)},
     {"alpha", &typeid(double)},  {"target", &typeid(double)}, {"hmin", &typeid(double)},
     {"hmax", &typeid(double)},   {"derivatives", &typeid(KN<double>*)},
-    {"grading", &typeid(double)}, {"lipschitz", &typeid(double)}};
+    {"grading", &typeid(double)}, {"lipschitz", &typeid(double)}, {"threads", &typeid(long)}};
 
 // Where the values of u come from (see the file comment).
 enum class Data { Sampled, P1Dofs, P2Dofs };
@@ -97,6 +98,60 @@ Data classify(Stack stack, Expression expfe, const Mesh& Th, std::size_t num_edg
   if (Vh.NbOfDF == Th.nv && Vh.MaximalNbOfDF() == 3) return Data::P1Dofs;
   if (Vh.NbOfDF == Th.nv + static_cast<long>(num_edges) && Vh.MaximalNbOfDF() == 6) return Data::P2Dofs;
   return Data::Sampled;
+}
+
+// u evaluated (triangle-local evaluation) at the vertices and, if edge_values is not empty,
+// at the edge midpoints of Th.
+void sample_at_nodes(Stack stack, const Mesh& Th, const am::EdgeTable& edges, Expression expu,
+                     std::vector<double>& vertex_values, std::vector<double>& edge_values) {
+  MeshPoint* mp = MeshPointStack(stack);
+  const MeshPoint saved = *mp;
+  std::vector<char> vdone(vertex_values.size(), 0), edone(edge_values.size(), 0);
+  auto eval = [&](const Triangle& K, int k, const R2& Phat) {
+    mp->set(Th, K(Phat), Phat, K, K.lab);
+    const double v = GetAny<double>((*expu)(stack));
+    if (!std::isfinite(v)) {
+      const R2 P = K(Phat);
+      *mp = saved;
+      ExecError("anisoMetric: u is not finite at (" + num(P.x) + ", " + num(P.y) + ") in triangle " +
+                std::to_string(k));
+    }
+    return v;
+  };
+  for (int k = 0; k < Th.nt; ++k) {
+    const Triangle& K = Th[k];
+    for (int j = 0; j < 3; ++j) {
+      const int v = Th(k, j);
+      if (!vdone[v]) vertex_values[v] = eval(K, k, TriangleHat[j]), vdone[v] = 1;
+      if (edge_values.empty()) continue;
+      const int e = edges.triangle_edges[k][j];  // edge opposite local vertex j
+      if (!edone[e]) edge_values[e] = eval(K, k, (TriangleHat[(j + 1) % 3] + TriangleHat[(j + 2) % 3]) * 0.5), edone[e] = 1;
+    }
+  }
+  *mp = saved;
+}
+
+// The dofs of a scalar P1 or P2 FE function on Th, copied without evaluation: node j < 3 of
+// triangle k is its vertex j, node 3 + j (P2) the midpoint of the edge opposite vertex j.
+void read_dofs(Stack stack, Expression expfe, const Mesh& Th, const am::EdgeTable& edges, Data data,
+               std::vector<double>& vertex_values, std::vector<double>& edge_values) {
+  const pfer fe = GetAny<pfer>((*expfe)(stack));
+  const FESpace& Vh = *fe.first->Vh;
+  const KN<double>& u = *fe.first->x();
+  // Vh(k, i) falls back to Th(k, i) (3 vertices) without a node table, which P2 has: GCC's
+  // array-bounds analysis of that branch is a false positive here.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Warray-bounds"
+  for (int k = 0; k < Th.nt; ++k)
+    for (int j = 0; j < 3; ++j) {
+      vertex_values[Th(k, j)] = u[Vh(k, j)];
+      if (data == Data::P2Dofs) edge_values[edges.triangle_edges[k][j]] = u[Vh(k, 3 + j)];
+    }
+#pragma GCC diagnostic pop
+  for (double v : vertex_values)
+    if (!std::isfinite(v)) ExecError("anisoMetric: the FE function u has a non-finite value");
+  for (double v : edge_values)
+    if (!std::isfinite(v)) ExecError("anisoMetric: the FE function u has a non-finite value");
 }
 
 AnyType AnisoMetric::operator()(Stack stack) const {
@@ -116,6 +171,11 @@ AnyType AnisoMetric::compute(Stack stack) const {
   if (!pTh) ExecError("anisoMetric: the mesh is empty");
   const Mesh& Th = *pTh;
   const int nv = Th.nv;
+
+  // threads of the core's per-vertex stages (0 = all cores); the result does not depend on it
+  const long threads = arg(kThreads, stack, 0L);
+  if (threads < 0 || threads > 4096) ExecError("anisoMetric: threads must be 0 (all cores) .. 4096, got " + num(threads));
+  am::set_thread_count(static_cast<int>(threads));
 
   // ---- the mesh ----
   std::clock_t clk = std::clock();
@@ -158,39 +218,12 @@ AnyType AnisoMetric::compute(Stack stack) const {
   const std::size_t ne = edges.edges.size();
   stage("mesh");
 
-  // ---- the values of u at the P2 Lagrange nodes (triangle-local evaluation) ----
+  // ---- the values of u at the P2 Lagrange nodes ----
   const Data data = classify(stack, expfe, Th, ne);
   const bool need_edges = data != Data::P1Dofs;
   std::vector<double> vertex_values(nv, NAN), edge_values(need_edges ? ne : 0, NAN);
-  {
-    MeshPoint* mp = MeshPointStack(stack);
-    const MeshPoint saved = *mp;
-    std::vector<char> vdone(nv, 0), edone(ne, 0);
-    auto eval = [&](const Triangle& K, int k, const R2& Phat) {
-      mp->set(Th, K(Phat), Phat, K, K.lab);
-      const double v = GetAny<double>((*expu)(stack));
-      if (!std::isfinite(v)) {
-        const R2 P = K(Phat);
-        *mp = saved;
-        ExecError("anisoMetric: u is not finite at (" + num(P.x) + ", " + num(P.y) +
-                  ") in triangle " + std::to_string(k));
-      }
-      return v;
-    };
-    for (int k = 0; k < Th.nt; ++k) {
-      const Triangle& K = Th[k];
-      for (int j = 0; j < 3; ++j) {
-        const int v = Th(k, j);
-        if (!vdone[v]) vertex_values[v] = eval(K, k, TriangleHat[j]), vdone[v] = 1;
-        if (need_edges) {
-          const int e = edges.triangle_edges[k][j];  // edge opposite local vertex j
-          if (!edone[e])
-            edge_values[e] = eval(K, k, (TriangleHat[(j + 1) % 3] + TriangleHat[(j + 2) % 3]) * 0.5), edone[e] = 1;
-        }
-      }
-    }
-    *mp = saved;
-  }
+  if (data == Data::Sampled) sample_at_nodes(stack, Th, edges, expu, vertex_values, edge_values);
+  else read_dofs(stack, expfe, Th, edges, data, vertex_values, edge_values);
   stage("values");
 
   // ---- derivatives (core recovery) and metric (core metric field) ----

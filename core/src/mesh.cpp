@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -42,27 +41,44 @@ void TriangleMesh::validate() const {
   }
 }
 
+// Edges numbered in order of first appearance (triangle by triangle, the edge opposite local
+// vertex 0, 1, 2), found in per-vertex rows of (larger end, edge): linear time, no tree.
 EdgeTable build_edges(const TriangleMesh& mesh) {
   EdgeTable table;
-  std::map<std::pair<int, int>, int> index;
+  const std::size_t nv = mesh.vertices.size(), nt = mesh.triangles.size();
+  std::vector<int> start(nv + 1, 0), fill;
+  for (std::size_t t = 0; t < nt; ++t)
+    for (int k : mesh.triangles[t])
+      if (k < 0 || static_cast<std::size_t>(k) >= nv)
+        throw std::invalid_argument("build_edges: triangle " + std::to_string(t) + " refers to vertex " +
+                                    std::to_string(k) + " (mesh has " + std::to_string(nv) + ")");
+  for (const auto& tri : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++start[std::min(tri[(k + 1) % 3], tri[(k + 2) % 3]) + 1];
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  fill.assign(start.begin(), start.end() - 1);
+  std::vector<std::array<int, 2>> row(start[nv]);  // (larger end, edge id)
   std::vector<int> count;
-  table.triangle_edges.resize(mesh.triangles.size());
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+  table.triangle_edges.resize(nt);
+  table.edges.reserve(nt * 3 / 2 + nv);
+  for (std::size_t t = 0; t < nt; ++t) {
     const auto& tri = mesh.triangles[t];
     for (int k = 0; k < 3; ++k) {
-      int a = tri[(k + 1) % 3], b = tri[(k + 2) % 3];
-      if (a > b) std::swap(a, b);
-      auto [it, inserted] = index.try_emplace({a, b}, static_cast<int>(table.edges.size()));
-      if (inserted) {
+      const int a = std::min(tri[(k + 1) % 3], tri[(k + 2) % 3]), b = std::max(tri[(k + 1) % 3], tri[(k + 2) % 3]);
+      int id = -1;
+      for (int i = start[a]; i < fill[a] && id < 0; ++i)
+        if (row[i][0] == b) id = row[i][1];
+      if (id < 0) {
+        id = static_cast<int>(table.edges.size());
+        row[fill[a]++] = {b, id};
         table.edges.push_back({a, b});
         count.push_back(0);
       }
-      ++count[it->second];
-      table.triangle_edges[t][k] = it->second;
+      ++count[id];
+      table.triangle_edges[t][k] = id;
     }
   }
   table.on_boundary.resize(table.edges.size());
-  table.vertex_on_boundary.assign(mesh.vertices.size(), 0);
+  table.vertex_on_boundary.assign(nv, 0);
   for (std::size_t e = 0; e < table.edges.size(); ++e) {
     table.on_boundary[e] = count[e] == 1;
     if (count[e] == 1) table.vertex_on_boundary[table.edges[e][0]] = table.vertex_on_boundary[table.edges[e][1]] = 1;
