@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -132,6 +133,25 @@ double predicted_triangle_count(const TriangleMesh& mesh, std::span<const Sym2> 
 
 namespace {
 
+// sum_v term(v) over 0..n-1 by fixed chunks whose partial sums are added in chunk order:
+// the same bits for any number of threads.
+template <class F>
+double chunked_sum(std::size_t n, F&& term) {
+  constexpr std::size_t kChunk = 4096;
+  const std::size_t chunks = (n + kChunk - 1) / kChunk;
+  std::vector<double> partial(chunks, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(chunks); ++c) {
+    double s = 0;
+    const std::size_t b = static_cast<std::size_t>(c) * kChunk, e = std::min(n, b + kChunk);
+    for (std::size_t v = b; v < e; ++v) s += term(v);
+    partial[c] = s;
+  }
+  double sum = 0;
+  for (double p : partial) sum += p;
+  return sum;
+}
+
 // The unscaled metric g = (det H)^e H, computed on H normalised by its largest eigenvalue s:
 // g = s^(1 + 2e) (det Hn)^e Hn, so that no power of a tiny determinant under/overflows.
 // Returned as eigen-decomposition so that scaling and clamping are cheap.
@@ -165,13 +185,12 @@ ScaleSolution solve_scale(const TriangleMesh& mesh, const std::vector<Eigen2>& g
   const double lmin = 1 / (hmax * hmax), lmax = 1 / (hmin * hmin);
   auto clampl = [&](double l) { return std::clamp(l, lmin, lmax); };
   auto count = [&](double scale) {
-    double sum = 0;
-    for (std::size_t v = 0; v < n; ++v) sum += weight[v] * std::sqrt(clampl(scale * g[v].l1) * clampl(scale * g[v].l2));
-    return 4 / std::sqrt(3.0) * sum;
+    return 4 / std::sqrt(3.0) * chunked_sum(n, [&](std::size_t v) {
+             return weight[v] * std::sqrt(clampl(scale * g[v].l1) * clampl(scale * g[v].l2));
+           });
   };
-  double unclamped = 0;
-  for (std::size_t v = 0; v < n; ++v) unclamped += weight[v] * std::sqrt(g[v].l1 * g[v].l2);
-  unclamped *= 4 / std::sqrt(3.0);
+  const double unclamped =
+      4 / std::sqrt(3.0) * chunked_sum(n, [&](std::size_t v) { return weight[v] * std::sqrt(g[v].l1 * g[v].l2); });
   double scale = unclamped > 0 ? target / unclamped : 1.0;
   if (!std::isfinite(scale) || scale <= 0) scale = 1.0;
   const double cmin = count(0.0), cmax = count(1e300);
@@ -201,6 +220,7 @@ ScaleSolution solve_scale(const TriangleMesh& mesh, const std::vector<Eigen2>& g
 std::vector<Sym2> apply_scale(const std::vector<Eigen2>& g, double scale, double hmin, double hmax) {
   const double lmin = 1 / (hmax * hmax), lmax = 1 / (hmin * hmin);
   std::vector<Sym2> metric(g.size());
+#pragma omp parallel for schedule(static)
   for (std::size_t v = 0; v < g.size(); ++v)
     metric[v] = from_eigen(std::clamp(scale * g[v].l1, lmin, lmax), std::clamp(scale * g[v].l2, lmin, lmax), g[v].cs,
                            g[v].sn);
@@ -222,16 +242,30 @@ MetricFieldResult build_metric_field(const TriangleMesh& mesh, const DerivativeF
         fmt::format("derivative field has {} vertices, mesh has {}", derivatives.size(), n));
   const double e = equidistribution_exponent(spec);
 
+  // per vertex, in parallel; the first failing vertex (in vertex order) is reported
+  auto unscaled_at = [&](std::size_t v) {
+    const Sym2 shape = shape_matrix(spec, derivatives.at(v));
+    if (!shape.finite()) throw std::invalid_argument("derivatives too large: the shape matrix overflows");
+    return unscaled_metric(shape, e);
+  };
   std::vector<Eigen2> g(n);
+  std::vector<std::uint8_t> failed(n, 0);
+#pragma omp parallel for schedule(static)
   for (std::size_t v = 0; v < n; ++v) {
     try {
-      const Sym2 shape = shape_matrix(spec, derivatives.at(v));
-      if (!shape.finite()) throw std::invalid_argument("derivatives too large: the shape matrix overflows");
-      g[v] = unscaled_metric(shape, e);
-    } catch (const std::invalid_argument& err) {
-      throw std::invalid_argument(fmt::format("vertex {}: {}", v, err.what()));
+      g[v] = unscaled_at(v);
+    } catch (const std::invalid_argument&) {
+      failed[v] = 1;
     }
   }
+  for (std::size_t v = 0; v < n; ++v)
+    if (failed[v]) {
+      try {
+        unscaled_at(v);
+      } catch (const std::invalid_argument& err) {
+        throw std::invalid_argument(fmt::format("vertex {}: {}", v, err.what()));
+      }
+    }
   const ScaleSolution sol = solve_scale(mesh, g, options.target_triangles, options.hmin, options.hmax);
   MetricFieldResult result;
   result.metric = apply_scale(g, sol.scale, options.hmin, options.hmax);

@@ -28,6 +28,7 @@
 #include "anisometric/adapt/io/vtk_output.hpp"
 #include "anisometric/expression.hpp"
 #include "anisometric/metric_field.hpp"
+#include "anisometric/parallel.hpp"
 #include "anisometric/settings/run_settings.hpp"
 
 namespace anisometric::cli {
@@ -419,6 +420,8 @@ int run_adapt_command(int argc, char** argv) {
   TypedValues typed;
   add_setting_options(app, typed, s.request);
   add_program_options(app, s);
+  int threads = 0;
+  add_threads_option(app, threads);
   try {
     app.parse(argc, argv);
     refuse_empty_values(app);
@@ -428,6 +431,7 @@ int run_adapt_command(int argc, char** argv) {
     return 2;
   }
   read_setting_options(app, typed, s.request);
+  set_thread_count(threads);
   if (s.case_name == "list") {
     for (const TestCase& c : test_cases().all())
       std::cout << fmt::format("  {:18s} {}{}\n", c.name, c.description, c.solve ? " [PDE]" : "");

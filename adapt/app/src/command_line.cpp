@@ -9,6 +9,12 @@
 
 namespace anisometric::cli {
 
+void add_threads_option(CLI::App& app, int& threads) {
+  app.add_option("--threads", threads, "threads of the per-vertex stages (0: all cores); results do not depend on it")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 4096));
+}
+
 void refuse_empty_values(const CLI::App& app) {
   for (const CLI::Option* o : app.get_options()) {
     if (o->count() == 0 || o->get_type_size_min() == 0) continue;  // not given, or a flag

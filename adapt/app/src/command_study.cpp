@@ -15,6 +15,7 @@
 #include "anisometric/adapt/remesh/gmsh_session.hpp"
 #include "anisometric/adapt/loop/pde_cases_study.hpp"
 #include "anisometric/fem/cases.hpp"
+#include "anisometric/parallel.hpp"
 #include "anisometric/settings/run_settings.hpp"
 
 namespace anisometric::cli {
@@ -140,6 +141,8 @@ int run_study_command(int argc, char** argv) {
   app.name("anisometric study");
   StudyCommandLine c;
   add_study_options(app, c);
+  int threads = 0;
+  add_threads_option(app, threads);
   try {
     app.parse(argc, argv);
     refuse_empty_values(app);
@@ -149,6 +152,7 @@ int run_study_command(int argc, char** argv) {
     return 2;
   }
   read_study_options(app, c);
+  set_thread_count(threads);
   if (c.case_name == "list") {
     for (const fem::PdeCase& pc : fem::pde_cases()) std::cout << fmt::format("  {:16s} {}\n", pc.name, pc.description);
     return 0;

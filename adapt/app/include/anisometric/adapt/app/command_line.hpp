@@ -2,7 +2,7 @@
 // What the three commands (metric, adapt, study) share on the command line: the refusal of
 // empty option values, and the one mapping of a failure to a line on stderr and an exit
 // status: 2 for bad input (std::invalid_argument, including SettingsError), 1 for a run
-// that failed (the mesher, the file system, ...), 0 otherwise.
+// that failed (the mesher, the file system, ...), 0 otherwise; and the --threads option.
 #include <functional>
 
 namespace CLI {
@@ -14,6 +14,10 @@ namespace anisometric::cli {
 // Throws CLI::ValidationError naming the first option given with an empty value
 // (`--domain ''`): an empty value is never the default.
 void refuse_empty_values(const CLI::App& app);
+
+// --threads N (0..4096, 0 = all cores, the default) into `threads`; apply it with
+// set_thread_count (parallel.hpp) after parsing. Results do not depend on it.
+void add_threads_option(CLI::App& app, int& threads);
 
 // Runs `body` and returns its status; an exception becomes one line on stderr,
 // "<command>: <what>", and the status above.
