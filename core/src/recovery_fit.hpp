@@ -52,9 +52,10 @@ inline bool whitening_of(const FitOffsets& d, Sym2& a) {
   return true;
 }
 
-// Weighted monomial rows r_i (stored column-major: column j at rows + j * n) = w_i (zx^(d-j) zy^j)_{d <= Q, j <= d}, w_i = 1/(1 + |zeta|^2/2).
+// Weighted monomial rows r_i (row-major: rows[i * P + j]) = w_i (zx^(d-j) zy^j)_{d <= Q, j <= d}, w_i = 1/(1 + |zeta|^2/2).
 template <int Q>
 void weighted_rows(const FitOffsets& d, const Sym2& a, bool weighted, double* rows, double* w) {  // w: weights out
+  constexpr int P = dim_poly(Q);
   for (int i = 0; i < d.n; ++i) {
     const double zx = a.a * d.x[i] + a.b * d.y[i], zy = a.b * d.x[i] + a.c * d.y[i];
     const double wi = weighted ? 1.0 / (1.0 + 0.5 * (zx * zx + zy * zy)) : 1.0;
@@ -63,47 +64,60 @@ void weighted_rows(const FitOffsets& d, const Sym2& a, bool weighted, double* ro
     for (int k = 1; k <= Q; ++k) px[k] = px[k - 1] * zx, py[k] = py[k - 1] * zy;
     int col = 0;
     for (int deg = 0; deg <= Q; ++deg)
-      for (int j = 0; j <= deg; ++j) rows[(col++) * d.n + i] = px[deg - j] * py[j];
+      for (int j = 0; j <= deg; ++j) rows[i * P + (col++)] = px[deg - j] * py[j];
     w[i] = wi;
   }
 }
 
-// Column-pivoted Householder QR of the n x P matrix in `a` (column-major, column j at
-// a + j * n), in place: R strictly above the diagonal, the reflectors H_k = I - 2 v v^T / |v|^2
-// on and below it (|v|^2 in vnorm2), diag[k] = R_kk, perm[k] = the column chosen at step k. Column norms
-// are recomputed at every step (exact pivoting, P is small). Returns the numerical rank: the
-// first k with |R_kk| <= tol |R_00| stops (the rank test of Eigen's ColPivHouseholderQR).
+// Column-pivoted Householder QR of the n x P matrix a (row-major, a[i * P + j]) in place: R
+// strictly above the diagonal, the reflectors H_k = I - 2 v v^T / |v|^2 in column k on and
+// below it (|v|^2 in vnorm2), diag[k] = R_kk, perm[k] = the column chosen at step k. Rows are
+// short and of compile-time length, so the updates run along them. Column norms are downdated
+// (recomputed after heavy cancellation, as LAPACK), the pivot's norm is exact. Returns the
+// numerical rank: the first k with |R_kk| <= tol |R_00| stops (Eigen's ColPivHouseholderQR test).
 template <int P>
 int pivoted_qr(double* a, int n, double tol, double (&diag)[P], double (&vnorm2)[P], int (&perm)[P]) {
-  for (int k = 0; k < P; ++k) perm[k] = k;
+  double norm2[P] = {}, exact2[P];
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < P; ++j) norm2[j] += a[i * P + j] * a[i * P + j];
+  for (int j = 0; j < P; ++j) perm[j] = j, exact2[j] = norm2[j];
   double r00 = 0;
   for (int k = 0; k < P; ++k) {
     int best = k;
-    double best_norm = -1;
-    for (int j = k; j < P; ++j) {
-      const double* c = a + j * n;
-      double s = 0;
-      for (int i = k; i < n; ++i) s += c[i] * c[i];
-      if (s > best_norm) best_norm = s, best = j;
+    for (int j = k + 1; j < P; ++j)
+      if (norm2[j] > norm2[best]) best = j;
+    if (best != k) {
+      for (int i = 0; i < n; ++i) std::swap(a[i * P + k], a[i * P + best]);
+      std::swap(perm[k], perm[best]);
+      std::swap(norm2[k], norm2[best]);
+      std::swap(exact2[k], exact2[best]);
     }
-    const double norm = std::sqrt(best_norm);
+    double x2 = 0;
+    for (int i = k; i < n; ++i) x2 += a[i * P + k] * a[i * P + k];
+    const double norm = std::sqrt(x2);
     if (k == 0) r00 = norm;
     if (!(norm > tol * r00) || !(r00 > 0)) return k;
-    if (best != k) {
-      std::swap_ranges(a + k * n, a + (k + 1) * n, a + best * n);
-      std::swap(perm[k], perm[best]);
-    }
-    double* v = a + k * n;
-    const double alpha = v[k] > 0 ? -norm : norm;
-    v[k] -= alpha;  // v = x - alpha e_k, |v|^2 = 2 norm (norm + |x_k|)
-    vnorm2[k] = 2 * norm * (norm + std::fabs(v[k] + alpha));
+    const double xk = a[k * P + k], alpha = xk > 0 ? -norm : norm;
+    a[k * P + k] = xk - alpha;  // v = x - alpha e_k, |v|^2 = 2 norm (norm + |x_k|)
+    vnorm2[k] = 2 * norm * (norm + std::fabs(xk));
     diag[k] = alpha;
-    for (int j = k + 1; j < P; ++j) {
-      double* c = a + j * n;
-      double dot = 0;
-      for (int i = k; i < n; ++i) dot += v[i] * c[i];
-      const double f = 2 * dot / vnorm2[k];
-      for (int i = k; i < n; ++i) c[i] -= f * v[i];
+    double dot[P] = {};
+    for (int i = k; i < n; ++i) {
+      const double vi = a[i * P + k];
+      for (int j = k + 1; j < P; ++j) dot[j] += vi * a[i * P + j];
+    }
+    for (int j = k + 1; j < P; ++j) dot[j] *= 2 / vnorm2[k];
+    for (int i = k; i < n; ++i) {
+      const double vi = a[i * P + k];
+      for (int j = k + 1; j < P; ++j) a[i * P + j] -= dot[j] * vi;
+    }
+    for (int j = k + 1; j < P; ++j) {  // downdate by R_kj^2
+      norm2[j] -= a[k * P + j] * a[k * P + j];
+      if (norm2[j] <= 1e-6 * exact2[j]) {
+        double s2 = 0;
+        for (int i = k + 1; i < n; ++i) s2 += a[i * P + j] * a[i * P + j];
+        norm2[j] = exact2[j] = s2;
+      }
     }
   }
   return P;
@@ -115,16 +129,15 @@ template <int P>
 void qr_solve(const double* a, int n, const double (&diag)[P], const double (&vnorm2)[P], const int (&perm)[P],
               double* b, double (&x)[P]) {
   for (int k = 0; k < P; ++k) {  // b = H_{P-1} ... H_0 b
-    const double* v = a + k * n;
     double dot = 0;
-    for (int i = k; i < n; ++i) dot += v[i] * b[i];
+    for (int i = k; i < n; ++i) dot += a[i * P + k] * b[i];
     const double f = 2 * dot / vnorm2[k];
-    for (int i = k; i < n; ++i) b[i] -= f * v[i];
+    for (int i = k; i < n; ++i) b[i] -= f * a[i * P + k];
   }
   double t[P];
-  for (int i = P - 1; i >= 0; --i) {  // R t = (Q^T b)[0..P), R[i][j] = a[j * n + i] for j > i
+  for (int i = P - 1; i >= 0; --i) {  // R t = (Q^T b)[0..P)
     double s = b[i];
-    for (int j = i + 1; j < P; ++j) s -= a[j * n + i] * t[j];
+    for (int j = i + 1; j < P; ++j) s -= a[i * P + j] * t[j];
     t[i] = s / diag[i];
   }
   for (int k = 0; k < P; ++k) x[perm[k]] = t[k];
@@ -135,7 +148,7 @@ void qr_solve(const double* a, int n, const double (&diag)[P], const double (&vn
 inline void basic_solution(const double* rows, const double* b, int n, int p, double tol, double* x) {
   Eigen::MatrixXd phi(n, p);
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < p; ++j) phi(i, j) = rows[j * n + i];
+    for (int j = 0; j < p; ++j) phi(i, j) = rows[i * p + j];
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
   qr.setThreshold(tol);
   qr.compute(phi);
