@@ -2,20 +2,21 @@
 // Derivatives d^m f at the vertices of a mesh, whatever the source (issue 3):
 //  - sample_derivatives: a SmoothFunction known in closed form (AnalyticFunction, parsed
 //    expression): exact to rounding;
-//  - recover_derivatives_p1 / _p2: discrete data of a P1 or P2 field on an unstructured
-//    triangle mesh (what a PDE solver gives).
+//  - recover_derivatives_p1 / _p2 / _p3: discrete data of a P1, P2 or P3 field on an
+//    unstructured triangle mesh (what a PDE solver gives), derivative order m = 2, 3 or 4.
 // All return a DerivativeField, the only thing metric code sees (item 4).
 //
 // Recovery method (local weighted least-squares polynomial fits on vertex patches):
-//  1. The patch of a vertex v is its k-ring of vertices (k = 1, 2, ...), plus, for P2 data,
-//     the midpoint nodes of every edge with both ends in the ring.
+//  1. The patch of a vertex v is its k-ring of vertices (k = 1, 2, ...), plus, for P2/P3 data,
+//     the nodes of every edge with both ends in the ring and (P3) the barycentre of every
+//     triangle with its three vertices in it.
 //  2. The offsets d_i = z_i - v are whitened, zeta_i = A d_i with A = C^(-1/2) and
 //     C = mean(d_i d_i^T): the fit is then invariant under affine maps (a patch of long
 //     thin triangles is as well conditioned as an isotropic one) and scale-free.
 //  3. A polynomial of degree q = order + extra_degree (default: one degree above the
 //     derivative order, so the m-th derivatives converge like h^2 instead of h) is fitted
 //     by column-pivoted Householder QR to the values, with weights 1/(1 + |zeta|^2/2)
-//     that favour the nearest nodes.
+//     that favour the nearest nodes (fixed-size, on the stack, one instantiation per q).
 //  4. The patch grows (next ring) until it holds at least points_ratio * dim(P_q) nodes
 //     (boundary_points_ratio, larger, at boundary vertices whose patches are one-sided) and
 //     the QR passes a rank test |R_jj| >= rank_tolerance |R_00|. If no patch up to
@@ -25,6 +26,8 @@
 //  5. The m-th derivatives of the fitted polynomial at v are pulled back by A
 //     (d^m f = d^m g o A, a tensor congruence).
 //  6. Optionally (smoothing_sweeps > 0) the field is averaged over vertex neighbourhoods.
+// Vertices are processed in parallel (OpenMP, see parallel.hpp); each result depends on its
+// patch only, so the field is bitwise the same for any number of threads.
 // Polynomials of degree <= q are reproduced exactly (up to rounding) on any patch that
 // passes the rank test, interior or boundary.
 //
