@@ -133,6 +133,9 @@ double predicted_triangle_count(const TriangleMesh& mesh, std::span<const Sym2> 
 
 namespace {
 
+// Below this many vertices the loops run on one thread: a parallel region costs more.
+constexpr std::size_t kParallelMinimum = 4096;
+
 // sum_v term(v) over 0..n-1 by fixed chunks whose partial sums are added in chunk order:
 // the same bits for any number of threads.
 template <class F>
@@ -140,7 +143,7 @@ double chunked_sum(std::size_t n, F&& term) {
   constexpr std::size_t kChunk = 4096;
   const std::size_t chunks = (n + kChunk - 1) / kChunk;
   std::vector<double> partial(chunks, 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (chunks > 1)
   for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(chunks); ++c) {
     double s = 0;
     const std::size_t b = static_cast<std::size_t>(c) * kChunk, e = std::min(n, b + kChunk);
@@ -220,7 +223,7 @@ ScaleSolution solve_scale(const TriangleMesh& mesh, const std::vector<Eigen2>& g
 std::vector<Sym2> apply_scale(const std::vector<Eigen2>& g, double scale, double hmin, double hmax) {
   const double lmin = 1 / (hmax * hmax), lmax = 1 / (hmin * hmin);
   std::vector<Sym2> metric(g.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (g.size() > kParallelMinimum)
   for (std::size_t v = 0; v < g.size(); ++v)
     metric[v] = from_eigen(std::clamp(scale * g[v].l1, lmin, lmax), std::clamp(scale * g[v].l2, lmin, lmax), g[v].cs,
                            g[v].sn);
@@ -250,7 +253,7 @@ MetricFieldResult build_metric_field(const TriangleMesh& mesh, const DerivativeF
   };
   std::vector<Eigen2> g(n);
   std::vector<std::uint8_t> failed(n, 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMinimum)
   for (std::size_t v = 0; v < n; ++v) {
     try {
       g[v] = unscaled_at(v);

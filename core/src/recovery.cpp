@@ -308,7 +308,7 @@ void smooth(const Csr& nbr, int sweeps, DerivativeField& field) {
   const auto nv = static_cast<std::ptrdiff_t>(nbr.start.size() - 1);
   std::vector<double> next(field.values.size());
   for (int sweep = 0; sweep < sweeps; ++sweep) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nv > static_cast<std::ptrdiff_t>(kChunk))
     for (std::ptrdiff_t v = 0; v < nv; ++v) {
       const auto row = nbr.row(static_cast<int>(v));
       for (int k = 0; k < m1; ++k) {
@@ -341,7 +341,7 @@ DerivativeField recover(const Layout& lay, const std::vector<double>& node_value
   DerivativeField field = make_field(nv, order);
   std::vector<VertexFit> fits(nv);
   const auto nchunks = static_cast<std::ptrdiff_t>((nv + kChunk - 1) / kChunk);
-#pragma omp parallel
+#pragma omp parallel if (nchunks > 1)
   {
     PatchBuilder patch(lay);
     Scratch s;
