@@ -14,6 +14,7 @@ void usage(std::FILE* out) {
                "  metric   the shape matrix of the optimal metric at one point, from its derivatives (JSON)\n"
                "  adapt    adapt a mesh to a function, a test case, or a user's mesh and nodal field\n"
                "  study    convergence studies of PDE solutions over several triangle counts\n"
+               "  measure  the four interpolation errors of a known function on a given mesh (JSON)\n"
                "  --help, --version\n"
                "examples:\n"
                "  anisometric metric --norm L2 --degree 2 --derivatives 6,0,-6,0\n"
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   if (cmd == "adapt") return anisometric::cli::run_adapt_command(argc - 1, argv + 1);
   if (cmd == "metric") return anisometric::cli::run_metric_command(argc - 1, argv + 1);
   if (cmd == "study") return anisometric::cli::run_study_command(argc - 1, argv + 1);
+  if (cmd == "measure") return anisometric::cli::run_measure_command(argc - 1, argv + 1);
   std::fprintf(stderr, "anisometric: unknown command '%s'\n", cmd.c_str());
   usage(stderr);
   return 2;

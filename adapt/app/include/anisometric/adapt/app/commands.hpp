@@ -6,5 +6,6 @@ namespace anisometric::cli {
 int run_metric_command(int argc, char** argv);   // anisometric metric ...  (command_metric.cpp)
 int run_adapt_command(int argc, char** argv);    // anisometric adapt ...   (command_adapt.cpp)
 int run_study_command(int argc, char** argv);    // anisometric study ...   (command_study.cpp)
+int run_measure_command(int argc, char** argv);  // anisometric measure ... (command_measure.cpp)
 
 }  // namespace anisometric::cli

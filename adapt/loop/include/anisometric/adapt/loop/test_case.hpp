@@ -57,5 +57,7 @@ const TestCaseRegistry& test_cases();
 std::shared_ptr<const SmoothFunction> reference_function();
 
 void register_pde_test_cases(TestCaseRegistry& registry);  // provided by pde_cases.cpp, if built
+// The gallery of analytic functions (gallery.cpp); each description ends "f = <expr> on <domain>".
+void register_gallery_test_cases(TestCaseRegistry& registry);
 
 }  // namespace anisometric
