@@ -1,0 +1,108 @@
+// The gallery of analytic test functions (adapt/src/gallery.cpp): listed by the registry and
+// by `adapt --case list`, finite with finite derivatives up to order 3 on their domains, the
+// expression of each description is the function itself, and `anisometric measure` refuses a
+// mesh of another domain.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+
+#include "anisometric/adapt/adaptation_loop.hpp"
+#include "anisometric/adapt/mesh_io.hpp"
+#include "anisometric/adapt/test_case.hpp"
+#include "anisometric/expression.hpp"
+#include "cli_runner.hpp"
+
+namespace {
+
+using namespace anisometric;
+
+const char* const kGalleryNames[] = {"line-thick", "line-thin",      "arc-thick", "arc-thin-x2y",   "radial-xy2",
+                                     "line-x3",    "layer-quadratic", "ridge",     "bump",           "boundary-layer",
+                                     "corner-lshape", "oscillation",  "multiscale-lshape"};
+
+bool finite(const Taylor3& t) {
+  bool ok = std::isfinite(t.f);
+  for (double v : t.d1) ok = ok && std::isfinite(v);
+  for (double v : t.d2) ok = ok && std::isfinite(v);
+  for (double v : t.d3) ok = ok && std::isfinite(v);
+  return ok;
+}
+
+std::string expression_of(const TestCase& c) {
+  const std::size_t f = c.description.find("; f = "), on = c.description.rfind(" on ");
+  REQUIRE(f != std::string::npos);
+  REQUIRE(on != std::string::npos);
+  return c.description.substr(f + 6, on - f - 6);
+}
+
+}  // namespace
+
+TEST_CASE("gallery: every function is registered, on at least two domains besides the square") {
+  std::set<std::string> domains;
+  for (const std::string name : kGalleryNames) {
+    CAPTURE(name);
+    const TestCase* c = test_cases().find(name);
+    REQUIRE(c != nullptr);
+    CHECK(c->exact != nullptr);
+    CHECK_FALSE(c->solve);
+    domains.insert(c->domain().describe());
+  }
+  CHECK(std::size(kGalleryNames) >= 12);
+  CHECK(domains.size() >= 3);  // the square, [0,1]^2 and the L-shape
+}
+
+TEST_CASE("gallery: finite values and derivatives (order 3) at every vertex and barycentre of a domain mesh") {
+  for (const std::string name : kGalleryNames) {
+    CAPTURE(name);
+    const TestCase& c = *test_cases().find(name);
+    const TriangleMesh mesh = initial_background(c.domain(), 4000);
+    for (const Vec2& v : mesh.vertices) REQUIRE(finite(c.exact->taylor(v.x, v.y, 3)));
+    for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
+      const Vec2 b = mesh.barycentre(t);
+      REQUIRE(finite(c.exact->taylor(b.x, b.y, 3)));
+    }
+  }
+}
+
+TEST_CASE("gallery: the expression in each description is the function (what bench/gallery.py gives FreeFem)") {
+  for (const std::string name : kGalleryNames) {
+    CAPTURE(name);
+    const TestCase& c = *test_cases().find(name);
+    const auto parsed = parse_expression(expression_of(c));
+    for (double x : {-0.9, -0.31, 0.0, 0.47}) {
+      for (double y : {-0.77, -0.2, 0.0, 0.05}) {
+        const Taylor3 a = c.exact->taylor(x, y, 3), b = parsed->taylor(x, y, 3);
+        CHECK(a.f == doctest::Approx(b.f).epsilon(1e-12));  // the same text (GiNaC may reorder sums)
+        CHECK(a.d3[2] == doctest::Approx(b.d3[2]).epsilon(1e-9).scale(1));
+      }
+    }
+  }
+}
+
+TEST_CASE("gallery: the corner singularity vanishes on both edges of the re-entrant corner and grows like r^(2/3)") {
+  const TestCase& c = *test_cases().find("corner-lshape");
+  CHECK(std::fabs(c.exact->value(1e-6, 0.5)) < 1e-5);  // the edge x = 0 (shifted by 1e-6)
+  CHECK(std::fabs(c.exact->value(0.5, 1e-6)) < 1e-5);
+  const double r1 = c.exact->value(-0.01, -0.01), r2 = c.exact->value(-0.08, -0.08);  // the bisector
+  CHECK(r2 / r1 == doctest::Approx(std::pow(8.0, 2.0 / 3)).epsilon(1e-3));
+}
+
+#ifdef ANISOMETRIC_EXE
+TEST_CASE("gallery: adapt --case list shows the gallery; measure refuses a mesh of another domain") {
+  using namespace anisometric::test;
+  const auto tmp = process_tmp("gallery");
+  const Run list = run_anisometric("adapt --case list", tmp);
+  REQUIRE(list.status == 0);
+  for (const char* name : kGalleryNames) CHECK(list.out.find(std::string("  ") + name + " ") != std::string::npos);
+  const std::string mesh = (tmp / "square.msh").string();
+  write_msh(mesh, initial_background(Domain::parse("square"), 200));
+  const Run ok = run_anisometric("measure --mesh " + mesh + " --case line-thick", tmp);
+  CHECK(ok.status == 0);
+  CHECK(ok.out.find("\"L2_P1\"") != std::string::npos);
+  const Run bad = run_anisometric("measure --mesh " + mesh + " --case corner-lshape", tmp);
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("area") != std::string::npos);
+}
+#endif
