@@ -219,7 +219,8 @@ class Bench:
 
     # --- one cell ----------------------------------------------------------------------
     def guess(self, method, target):
-        return {"plugin": target / 1.2, "metricpk": target / 2.0, "adaptmesh": 0.01 * 2000 / target}[method]
+        # measured first guesses (count / size of a plain loop): MetricPk realises ~3.2 mass
+        return {"plugin": target / 1.2, "metricpk": target / 3.2, "adaptmesh": 0.0006 * 2000 / target}[method]
 
     def scaled_guess(self, case, method, metric, target):
         """Start from a smaller target's tuned size, scaled linearly in the count."""

@@ -67,26 +67,34 @@ std::string norm_name(Norm norm, double p) {
   return norm == Norm::Lp ? "Lp" : "W1p";
 }
 
-Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> v) {
+Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> v) { return shape_matrix(spec, v, 0.0); }
+
+Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> v, double floor) {
   const std::size_t expected = static_cast<std::size_t>(spec.order() + 1);
   if (v.size() != expected)
     throw std::invalid_argument(fmt::format("degree {} needs {} derivative values (order {}), got {}", spec.degree,
                                             expected, spec.order(), v.size()));
   for (double x : v)
     if (!std::isfinite(x)) throw std::invalid_argument("non-finite derivative value");
+  if (!(floor >= 0) || !std::isfinite(floor)) throw std::invalid_argument("the diameter floor must be finite and >= 0");
   const double alpha = spec.alpha;
+  auto floored = [floor](const Sym2& m) {
+    if (floor == 0) return m;
+    const Eigen2 e = eigen(m);
+    return from_eigen(std::fmax(e.l1, floor), std::fmax(e.l2, floor), e.cs, e.sn);
+  };
   if (spec.degree == 1) {
     const Quadratic pi = Quadratic::from_derivatives(v[0], v[1], v[2]);
     if (spec.norm == Norm::Lp) {
-      // Diameter constraint (eq. family2) with the floor tied to the largest eigenvalue,
-      // so that cond <= alpha^2 and the construction stays homogeneous in pi.
-      if (alpha == 0) return shape_lp_p1(pi);
+      // Diameter constraint (eq. family2): the absolute floor, and the floor tied to the
+      // largest eigenvalue (cond <= alpha^2, homogeneous in pi).
+      if (alpha == 0) return floor > 0 ? shape_lp_p1(pi, floor) : shape_lp_p1(pi);
       const Eigen2 e = eigen(pi.matrix());  // one decomposition for both steps
       const double l1 = std::fabs(e.l1), l2 = std::fabs(e.l2);
-      const double floor = std::fmax(l1, l2) / (alpha * alpha);
-      return from_eigen(std::fmax(l1, floor), std::fmax(l2, floor), e.cs, e.sn);
+      const double f = std::fmax(std::fmax(l1, l2) / (alpha * alpha), floor);
+      return from_eigen(std::fmax(l1, f), std::fmax(l2, f), e.cs, e.sn);
     }
-    const Sym2 m = shape_w1p_p1(pi);
+    const Sym2 m = floored(shape_w1p_p1(pi));
     return alpha == 0 ? m : cap_anisotropy(m, alpha);
   }
   if (spec.degree == 3) return shape_matrix_p3(spec, v);
@@ -95,11 +103,14 @@ Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> v) {
     // h_{pi, floor} of Proposition family3 with floor = mu_pi / alpha^2 (the largest inscribed
     // disc's eigenvalue over alpha^2), then the cap so that cond <= alpha^2 always holds.
     // alpha = 0 ("no limit") still needs the constrained family, because the raw optimum
-    // does not exist for cubics with a double root (x^2 y): it uses the safety net kMaxAnisotropy.
+    // does not exist for cubics with a double root (x^2 y): the absolute floor when given,
+    // else the safety net kMaxAnisotropy.
+    if (alpha == 0 && floor > 0) return shape_lp_p2(pi, floor);
     const double a = alpha == 0 ? kMaxAnisotropy : alpha;
-    return cap_anisotropy(shape_lp_p2_relative(pi, 1 / (a * a)), a);
+    const Sym2 m = cap_anisotropy(shape_lp_p2_relative(pi, 1 / (a * a)), a);
+    return floor > 0 ? cap_anisotropy(floored(m), a) : m;
   }
-  const Sym2 m = shape_w1p_p2(pi);
+  const Sym2 m = floored(shape_w1p_p2(pi));
   return alpha == 0 ? m : cap_anisotropy(m, alpha);
 }
 
@@ -117,6 +128,8 @@ void MetricOptions::validate() const {
     throw std::invalid_argument(fmt::format("target must be a positive number of triangles, got {}", target_triangles));
   if (!(hmin > 0) || !(hmax > hmin) || !std::isfinite(hmax))
     throw std::invalid_argument(fmt::format("need 0 < hmin < hmax < inf, got hmin={} hmax={}", hmin, hmax));
+  if (!(max_diameter >= 0) || !std::isfinite(max_diameter))
+    throw std::invalid_argument(fmt::format("max_diameter must be finite and >= 0 (0 = off), got {}", max_diameter));
 }
 
 double predicted_triangle_count(const TriangleMesh& mesh, std::span<const Sym2> metric) {
@@ -230,6 +243,39 @@ std::vector<Sym2> apply_scale(const std::vector<Eigen2>& g, double scale, double
   return metric;
 }
 
+// The diameter constraint (eq. family2, Proposition family3) tied to the final scale: the
+// final metric is C (det h_v)^e h_v; with h_v >= delta_v Id its eigenvalues are >= 1/D^2 when
+// delta_v = 1 / (C (det h_v)^e D^2). delta_v depends on h_v (through det, with e < 0: a
+// contraction of rate |e| <= 1/4) and C on all of them: rounds of both until C settles (1e-4).
+ScaleSolution constrain_diameter(const TriangleMesh& mesh, const DerivativeField& derivatives,
+                                 const MetricOptions& options, double e, std::vector<Eigen2>& g, ScaleSolution sol) {
+  const double d2 = options.max_diameter * options.max_diameter;
+  std::vector<double> delta(g.size(), 0.0);
+  for (int round = 0; round < 30; ++round) {
+    const double previous = sol.scale;
+    // saturated at the clamps (e.g. no derivative anywhere: the count does not depend on C)
+    if (!(sol.scale > 0) || !(sol.scale < 1e300)) break;
+    for (std::size_t v = 0; v < g.size(); ++v) {
+      for (int inner = 0; inner < 3; ++inner) {
+        // (det h)^e = g.l1 / h.l1; a zero shape (no derivative) gives the fixed point of
+        // delta = 1 / (C delta^(2e) D^2) directly
+        double factor;
+        if (g[v].l1 > 0) {
+          const Eigen2 h = eigen(shape_matrix(options.spec, derivatives.at(v), delta[v]));
+          factor = g[v].l1 / h.l1;
+        } else {
+          factor = std::pow(1 / (sol.scale * d2), 2 * e / (1 + 2 * e));
+        }
+        delta[v] = 1 / (sol.scale * factor * d2);
+        g[v] = unscaled_metric(shape_matrix(options.spec, derivatives.at(v), delta[v]), e);
+      }
+    }
+    sol = solve_scale(mesh, g, options.target_triangles, options.hmin, options.hmax);
+    if (std::fabs(sol.scale / previous - 1) < 1e-4) break;
+  }
+  return sol;
+}
+
 }  // namespace
 
 MetricFieldResult build_metric_field(const TriangleMesh& mesh, const DerivativeField& derivatives,
@@ -269,7 +315,8 @@ MetricFieldResult build_metric_field(const TriangleMesh& mesh, const DerivativeF
         throw std::invalid_argument(fmt::format("vertex {}: {}", v, err.what()));
       }
     }
-  const ScaleSolution sol = solve_scale(mesh, g, options.target_triangles, options.hmin, options.hmax);
+  ScaleSolution sol = solve_scale(mesh, g, options.target_triangles, options.hmin, options.hmax);
+  if (options.max_diameter > 0) sol = constrain_diameter(mesh, derivatives, options, e, g, sol);
   MetricFieldResult result;
   result.metric = apply_scale(g, sol.scale, options.hmin, options.hmax);
   result.scale = sol.scale;

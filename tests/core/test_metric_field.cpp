@@ -172,3 +172,46 @@ TEST_CASE("shape_matrix with alpha: cond <= alpha^2 for all four generators, deg
         }
       }
 }
+
+TEST_CASE("diameter constraint tied to the final scale: rank-one and zero derivatives (eq. family2, Prop. family3)") {
+  // f = x^2 (P1: [pi] = diag(1, 0)) and f = x^2 y (P2: a double root): without the constraint
+  // the optimum is infinitely stretched along y; with it every final eigenvalue is >= 1/D^2
+  // (the fixed point of delta_v = 1/(C (det h)^e D^2)), the count is met, and where the
+  // constraint is inactive the metric is unchanged.
+  const TriangleMesh mesh = structured_rectangle(0, 1, 0, 1, 8, 8);
+  const double D = 0.05;
+  for (const auto& [spec, v] : {std::pair{MetricSpec{Norm::Lp, 2, 1, 0}, std::vector<double>{2, 0, 0}},
+                                std::pair{MetricSpec{Norm::W1p, 2, 1, 0}, std::vector<double>{2, 0, 0}},
+                                std::pair{MetricSpec{Norm::Lp, 2, 2, 0}, std::vector<double>{0, 2, 0, 0}},
+                                std::pair{MetricSpec{Norm::W1p, 2, 2, 0}, std::vector<double>{0, 2, 0, 0}}}) {
+    CAPTURE(spec.degree);
+    CAPTURE(v[0]);
+    MetricOptions opt;
+    opt.spec = spec;
+    opt.target_triangles = 3000;
+    opt.hmin = 1e-8;
+    opt.hmax = 10;
+    opt.max_diameter = D;
+    const auto r = build_metric_field(mesh, constant_field(mesh, v), opt);
+    CHECK(r.predicted_triangles == doctest::Approx(3000).epsilon(1e-6));
+    for (const Sym2& h : r.metric) {
+      REQUIRE(spd_bounded(h, opt.hmin, opt.hmax));
+      CHECK(eigen(h).l2 >= (1 - 1e-3) / (D * D));
+    }
+  }
+  // x^2 + y^2 at a count where the isotropic optimum's edges are far below D: no change
+  MetricOptions opt;
+  opt.spec = {Norm::Lp, 2, 1, 0};
+  opt.target_triangles = 3000;
+  opt.hmin = 1e-8;
+  opt.hmax = 10;
+  const auto raw = build_metric_field(mesh, constant_field(mesh, {2, 0, 2}), opt);
+  opt.max_diameter = 1;
+  const auto constrained = build_metric_field(mesh, constant_field(mesh, {2, 0, 2}), opt);
+  for (std::size_t i = 0; i < raw.metric.size(); ++i) CHECK(constrained.metric[i].a == doctest::Approx(raw.metric[i].a).epsilon(1e-12));
+  // no derivative anywhere: the count cannot depend on C, the clamps decide (as without it)
+  const auto flat = build_metric_field(mesh, constant_field(mesh, {0, 0, 0}), opt);
+  for (const Sym2& h : flat.metric) CHECK(eigen(h).l1 == doctest::Approx(1 / (opt.hmax * opt.hmax)));
+  opt.max_diameter = -1;
+  CHECK_THROWS_AS(build_metric_field(mesh, constant_field(mesh, {2, 0, 2}), opt), std::invalid_argument);
+}

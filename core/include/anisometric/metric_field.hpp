@@ -34,6 +34,10 @@ std::string norm_name(Norm norm, double p);
 // Applies the anisotropy limit alpha (see metric_field.cpp for how, per generator).
 // Throws std::invalid_argument on non-finite input.
 Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> derivatives);
+// The diameter-constrained shape matrix, >= floor * Id (floor > 0): L^p P1 eigenvalues
+// max(|lambda_i|, floor) (eq. family2), L^p P2 h_{pi,floor} (Proposition family3), W^{1,p}
+// eigenvalues max(lambda_i, floor); then the anisotropy limit alpha as in shape_matrix.
+Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> derivatives, double floor);
 
 // The equidistribution exponent e: h = C (det H)^e H.
 //   L^p:     e = -1 / (m p + 2)                 (p = inf: 0)
@@ -46,6 +50,11 @@ struct MetricOptions {
   double target_triangles = 2000;  // requested complexity
   double hmin = 1e-6;              // smallest edge length allowed (eigenvalues <= 1/hmin^2)
   double hmax = 1.0;               // largest edge length allowed (eigenvalues >= 1/hmax^2)
+  // > 0: the thesis' diameter constraint on the final metric, eigenvalues >= 1/max_diameter^2,
+  // reached through the constrained optimum h_{pi,delta} (not by clamping after the
+  // equidistribution): delta_v = 1 / (C (det h_v)^e max_diameter^2) per vertex, a fixed point
+  // with the global scale C. 0 = off (then only the hmax clamp bounds the diameter).
+  double max_diameter = 0;
   void validate() const;
 };
 
