@@ -8,9 +8,9 @@
 #include <set>
 #include <string>
 
-#include "anisometric/adapt/adaptation_loop.hpp"
-#include "anisometric/adapt/mesh_io.hpp"
-#include "anisometric/adapt/test_case.hpp"
+#include "anisometric/adapt/loop/adaptation_loop.hpp"
+#include "anisometric/adapt/io/mesh_io.hpp"
+#include "anisometric/adapt/loop/test_case.hpp"
 #include "anisometric/expression.hpp"
 #include "cli_runner.hpp"
 
