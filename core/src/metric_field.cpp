@@ -132,6 +132,12 @@ void MetricOptions::validate() const {
     throw std::invalid_argument(fmt::format("max_diameter must be finite and >= 0 (0 = off), got {}", max_diameter));
 }
 
+double diameter_bound(double factor, double area, double target_triangles) {
+  if (!(factor >= 0) || !std::isfinite(factor)) throw std::invalid_argument(fmt::format("diameter factor must be >= 0, got {}", factor));
+  if (!(area > 0) || !(target_triangles > 0)) throw std::invalid_argument("diameter_bound: area and count must be positive");
+  return factor * std::sqrt(4 * area / (std::sqrt(3.0) * target_triangles));
+}
+
 double predicted_triangle_count(const TriangleMesh& mesh, std::span<const Sym2> metric) {
   if (metric.size() != mesh.num_vertices()) throw std::invalid_argument("metric size differs from vertex count");
   std::vector<double> root(metric.size());

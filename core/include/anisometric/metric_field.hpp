@@ -58,6 +58,14 @@ struct MetricOptions {
   void validate() const;
 };
 
+// The default diameter constraint of the program and the plugin, in edges of the uniform mesh
+// of the requested count: max_diameter = factor * sqrt(4 |Omega| / (sqrt3 N)). Chosen on the
+// gallery (bench/gallery.py): without it the degenerate m-th derivatives of straight layers,
+// inflection curves and backgrounds such as x y^2 give slivers as long as hmax.
+constexpr double kDefaultDiameterFactor = 10;
+// factor * the edge of the equilateral triangle of area |Omega| / N; 0 when factor is 0.
+double diameter_bound(double factor, double area, double target_triangles);
+
 struct MetricFieldResult {
   std::vector<Sym2> metric;     // per vertex
   double scale = 1;             // the global constant C
