@@ -32,6 +32,7 @@ Examples:
   bench/gallery.py --jobs 2                     # everything (slow: hours of CPU)
   bench/gallery.py --targets 2000 --jobs 2      # the 2000 column
   bench/gallery.py --quick                      # CI smoke: one function, one metric, 2000
+  bench/gallery.py --targets 2000 --cached-only # the tables of what the cache holds
   bench/gallery.py --functions ridge,radial-xy2 --metrics L2-P2 --ours-flags="--alpha 30"
 """
 import argparse
@@ -132,6 +133,8 @@ class Bench:
         if os.path.exists(path) and not self.a.no_cache:
             with open(path) as f:
                 return json.load(f)
+        if self.a.cached_only:
+            return {"failed": "not in the cache (--cached-only)"}
         r = compute()
         r["key"] = key
         with open(path + ".tmp", "w") as f:
@@ -182,6 +185,8 @@ class Bench:
         for _ in range(self.a.max_loops):
             r = self.freefem_once(case, method, metric, float("%.6g" % size))
             if "failed" in r:
+                if self.a.cached_only:
+                    break
                 size *= 0.7 if gamma > 0 else 1.4
                 continue
             hist.append((size, r))
@@ -348,6 +353,7 @@ def main():
     p.add_argument("--jobs", type=int, default=2, help="runs in parallel")
     p.add_argument("--quick", action="store_true", help="CI smoke: line-thick, L2-P1, 2000; exit 1 unless ours < best peer")
     p.add_argument("--no-cache", action="store_true", help="recompute everything")
+    p.add_argument("--cached-only", action="store_true", help="tables from the cache only (nothing is run; partial tables)")
     p.add_argument("--keep-meshes", action="store_true", help="copy FreeFem's final meshes to <out>/meshes")
     a = p.parse_args()
     a.cache = a.cache or os.path.join(a.out, "cache")

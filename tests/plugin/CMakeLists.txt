@@ -52,3 +52,15 @@ anisometric_freefem_test(plugin_beats_metricpk_H1_P1_alpha100 anisometric_vs_met
   ARGS -degree 1 -norm H1 -alpha 100 -lipschitz 0.5 -target 2000 -check 1 TIMEOUT 600 LABELS slow)
 anisometric_freefem_test(plugin_reference_experiment reference_experiment.edp DIR ${_examples}
   ARGS -passes 3 -check 1 TIMEOUT 900 LABELS slow)
+
+# The gallery benchmark's smoke subset (bench/gallery.py --quick: one function, L2-P1, 2000
+# triangles, the program, the plugin, MetricPk and adaptmesh; fails unless the program's error
+# is below the best peer's). About 1.5 min of CPU without its cache.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND AND TARGET anisometric)
+  add_test(NAME gallery_quick
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/gallery.py --quick --no-cache --jobs 2
+            --exe $<TARGET_FILE:anisometric> --plugin-dir $<TARGET_FILE_DIR:AnisoMetric>
+            --out ${CMAKE_CURRENT_BINARY_DIR}/gallery_quick)
+  set_tests_properties(gallery_quick PROPERTIES TIMEOUT 900 LABELS "slow;plugin;freefem")
+endif()
