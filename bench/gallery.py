@@ -155,12 +155,16 @@ class Bench:
         norm, k = METRICS[metric] if metric else ("L2", 1)
         key = {"case": case, "expr": expr, "domain": domain, "method": method, "metric": metric,
                "size": size, "passes": self.a.passes, "so": self.so_hash if method == "plugin" else ""}
+        if method == "plugin" and self.a.plugin_args:
+            key["plugin_args"] = self.a.plugin_args
 
         def compute():
             with tempfile.TemporaryDirectory(prefix="gallery-") as d:
                 script = os.path.join(d, "loop.edp")
                 with open(script, "w") as f:
-                    f.write(self.template.replace("@FUNCTION@", expr).replace("@MESH@", freefem_mesh(domain)))
+                    extra = "".join(", " + x for x in self.a.plugin_args.split()) if method == "plugin" else ""
+                    f.write(self.template.replace("@FUNCTION@", expr).replace("@MESH@", freefem_mesh(domain))
+                            .replace("@PLUGIN_ARGS@", extra))
                 ffmsh, gm = os.path.join(d, "final.msh"), os.path.join(d, "final_gmsh.msh")
                 env = dict(os.environ, FF_LOADPATH=f"{self.a.plugin_dir};/usr/lib/freefem++")
                 cmd = ["nice", "FreeFem++", "-nw", "-ns", "-v", "0", script, "-method", method, "-degree", str(k),
@@ -347,6 +351,7 @@ def main():
     p.add_argument("--targets", default="2000,8000", help="comma list of triangle counts")
     p.add_argument("--methods", default="ours,plugin,metricpk,adaptmesh", help="comma list of the four methods")
     p.add_argument("--ours-flags", default="", help="extra flags for `anisometric adapt` (for trying candidate defaults)")
+    p.add_argument("--plugin-args", default="", help="extra anisoMetric arguments, space-separated, e.g. 'grading=1 diameter=5'")
     p.add_argument("--passes", type=int, default=8, help="FreeFem adaptmesh passes")
     p.add_argument("--max-loops", type=int, default=6, help="FreeFem loops per secant tuning")
     p.add_argument("--count-tolerance", type=float, default=0.03, help="relative tolerance on the count")
