@@ -137,6 +137,8 @@ class Bench:
             return {"failed": "not in the cache (--cached-only)"}
         r = compute()
         r["key"] = key
+        if "failed" in r:  # not cached: a failure may be transient
+            return r
         with open(path + ".tmp", "w") as f:
             json.dump(r, f)
         os.replace(path + ".tmp", path)
