@@ -50,8 +50,8 @@ class AnisoMetric : public E_F0mps {
  public:
   static basicAC_F0::name_and_type name_param[];
   typedef KN_<double> Result;
-  static const int n_name_param = 11;
-  enum Param { kDegree, kNorm, kP, kAlpha, kTarget, kHmin, kHmax, kDerivatives, kGrading, kLipschitz, kThreads };
+  static const int n_name_param = 12;
+  enum Param { kDegree, kNorm, kP, kAlpha, kTarget, kHmin, kHmax, kDerivatives, kGrading, kLipschitz, kThreads, kDiameter };
   Expression nargs[n_name_param];
   Expression expTh = nullptr;
   Expression expu = nullptr;   // u as a real expression (always)
@@ -84,7 +84,8 @@ basicAC_F0::name_and_type AnisoMetric::name_param[AnisoMetric::n_name_param] = {
     {"degree", &typeid(long)},   {"norm", &typeid(string*)},  {"p", &typeid(double)},
     {"alpha", &typeid(double)},  {"target", &typeid(double)}, {"hmin", &typeid(double)},
     {"hmax", &typeid(double)},   {"derivatives", &typeid(KN<double>*)},
-    {"grading", &typeid(double)}, {"lipschitz", &typeid(double)}, {"threads", &typeid(long)}};
+    {"grading", &typeid(double)}, {"lipschitz", &typeid(double)}, {"threads", &typeid(long)},
+    {"diameter", &typeid(double)}};
 
 // Where the values of u come from (see the file comment).
 enum class Data { Sampled, P1Dofs, P2Dofs };
@@ -200,7 +201,9 @@ AnyType AnisoMetric::compute(Stack stack) const {
   // ---- options: defaults and validation in the run settings (run_settings.hpp) ----
   am::RunRequest request;
   request.program = am::Program::Plugin;
-  request.extent = {xmax - xmin, ymax - ymin, (xmax - xmin) * (ymax - ymin)};
+  double area = 0;  // the mesh's own (the diameter constraint counts edges of the uniform mesh on it)
+  for (std::size_t t = 0; t < mesh.num_triangles(); ++t) area += mesh.area(t);
+  request.extent = {xmax - xmin, ymax - ymin, area};
   request.degree = static_cast<int>(arg(kDegree, stack, 1L));
   request.norm = arg(kNorm, stack, std::string("L2"));
   const auto given = [&](int i) { return nargs[i] ? std::optional<double>(arg(i, stack, 0.0)) : std::nullopt; };
@@ -211,6 +214,7 @@ AnyType AnisoMetric::compute(Stack stack) const {
   request.hmax = given(kHmax);
   request.grading = given(kGrading);
   request.lipschitz = given(kLipschitz);
+  request.diameter = given(kDiameter);
   const am::RunSettings settings = am::resolve_settings(request);
   const am::MetricOptions& options = settings.metric;
   const long degree = options.spec.degree;

@@ -97,7 +97,10 @@ Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> v, double floo
     const Sym2 m = floored(shape_w1p_p1(pi));
     return alpha == 0 ? m : cap_anisotropy(m, alpha);
   }
-  if (spec.degree == 3) return shape_matrix_p3(spec, v);
+  if (spec.degree == 3) {  // no constrained family for quartics: the floor on the eigenvalues
+    const Sym2 m = floored(shape_matrix_p3(spec, v));
+    return alpha == 0 || floor == 0 ? m : cap_anisotropy(m, alpha);
+  }
   const Cubic pi = Cubic::from_derivatives(v[0], v[1], v[2], v[3]);
   if (spec.norm == Norm::Lp) {
     // h_{pi, floor} of Proposition family3 with floor = mu_pi / alpha^2 (the largest inscribed

@@ -63,10 +63,14 @@ std::string option_help(Program p, std::string_view name) {
   if (name == "hmin") return fmt::format("smallest edge length, > 0 (default {:g})", d::hmin);
   if (name == "hmax") return "largest edge length, > 0 (default: the domain's size)";
   if (name == "gradation")
-    return fmt::format("BAMG gradation (gmsh Mesh.SmoothRatio, ffbamg -ratio), >= 0; < 1.1 disables (default: gmsh {:g}, "
-                       "ffbamg off, 0 with --lipschitz)", d::gmsh_gradation);
+    return fmt::format("BAMG gradation (gmsh Mesh.SmoothRatio, ffbamg -ratio), >= 0; < 1.1 disables (default {:g} = off; "
+                       "gmsh's own is {:g})", d::gradation, d::gmsh_gradation);
   if (name == "smoothing")
-    return fmt::format("gmsh Mesh.Smoothing passes, 0..100 (default {}, 0 with --lipschitz)", d::gmsh_smoothing);
+    return fmt::format("gmsh Mesh.Smoothing passes, 0..100 (default {}; gmsh's own is {})", d::smoothing, d::gmsh_smoothing);
+  if (name == "diameter")
+    return fmt::format("diameter constraint: triangles at most this many edges of the uniform mesh of the target count,\n"
+                       "through the constrained optimum h_{{pi,delta}} (thesis eq. family2, Proposition family3); 0 = off "
+                       "(default {:g}, chosen on the gallery, bench/gallery.py)", d::diameter);
   if (name == "initial-resolution")
     return fmt::format("squares per side of the first background grid (0: auto; at most {})", d::max_initial_resolution);
   if (name == "background-refinement")

@@ -77,6 +77,9 @@ MetricOptions resolve_metric(const RunRequest& r) {
   if (!(m.hmin < m.hmax))
     throw SettingsError(fmt::format("need 0 < {} < {} (got {} and {})", option_name(pr, "hmin"), option_name(pr, "hmax"),
                                     m.hmin, m.hmax));
+  const double factor = checked(pr, "diameter", r.diameter, defaults::diameter, 0, kHuge, ">= 0 (0 = off)");
+  if (pr != Program::Study && factor > 0 && r.extent.area > 0)
+    m.max_diameter = diameter_bound(factor, r.extent.area, m.target_triangles);
   return m;
 }
 
@@ -88,9 +91,9 @@ void resolve_regularisation(const RunRequest& r, RunSettings& s) {
   // A Lipschitz-bounded metric is already graded: BAMG's own isotropic gradation and gmsh's
   // smoothing then only spoil it (H1-P1 alpha=100, lipschitz 0.5: 1.45 -> 1.35, median of 5;
   // ffbamg's default is already "-ratio 0"), so they are off unless asked for.
-  const bool off = s.lipschitz > 0;
-  s.remesh.gradation = checked(r.program, "gradation", r.gradation, off ? 0.0 : -1.0, 0, kHuge, ">= 0 (< 1.1 disables)");
-  s.remesh.smoothing = checked(r.program, "smoothing", r.smoothing, off ? 0 : -1, 0, 100);
+  // With the diameter constraint they are off for every metric (defaults::gradation).
+  s.remesh.gradation = checked(r.program, "gradation", r.gradation, defaults::gradation, 0, kHuge, ">= 0 (< 1.1 disables)");
+  s.remesh.smoothing = checked(r.program, "smoothing", r.smoothing, defaults::smoothing, 0, 100);
 }
 
 void resolve_optimiser(const RunRequest& r, RunSettings& s) {
@@ -124,6 +127,7 @@ void resolve_loop(const RunRequest& r, RunSettings& s) {
                                   : defaults::quadrature;
   l.quadrature_subdivisions = checked(pr, "quadrature", r.quadrature, auto_quadrature, 1, defaults::max_quadrature);
   s.hmax_factor = checked(pr, "hmax-factor", r.hmax_factor, defaults::hmax_factor, 0, kHuge, ">= 0 (0: the domain's size)");
+  s.diameter_factor = checked(pr, "diameter", r.diameter, defaults::diameter, 0, kHuge, ">= 0 (0 = off)");
 }
 
 }  // namespace

@@ -45,8 +45,10 @@ TEST_CASE("adapt defaults: L2-P1 on a 2 x 1 box") {
   CHECK(s.metric.hmax == 2);  // the box's larger side
   CHECK(s.grading == 1);
   CHECK(s.lipschitz == 0);
-  CHECK(s.remesh.gradation == -1);
-  CHECK(s.remesh.smoothing == -1);
+  CHECK(s.remesh.gradation == 0);  // off for every metric (chosen on the gallery)
+  CHECK(s.remesh.smoothing == 0);
+  // the diameter constraint: 10 edges of the uniform mesh of 2000 triangles on the 2 x 1 box
+  CHECK(s.metric.max_diameter == doctest::Approx(10 * std::sqrt(4 * 2.0 / (std::sqrt(3.0) * 2000))));
   CHECK(s.optimize);
   CHECK(s.sliverness_weight == 0.003);
   CHECK(s.loop.iterations == 3);
@@ -54,6 +56,20 @@ TEST_CASE("adapt defaults: L2-P1 on a 2 x 1 box") {
   CHECK(s.loop.retries == 6);
   CHECK(s.loop.background_refinement == 1);
   CHECK(s.loop.quadrature_subdivisions == 4);
+}
+
+TEST_CASE("diameter: 0 turns the constraint off, negative or NaN is refused; study keeps the factor per target") {
+  RunRequest r = request(Program::Adapt, "L2", 2);
+  r.diameter = 0;
+  CHECK(resolve_settings(r).metric.max_diameter == 0);
+  r.diameter = -1;
+  CHECK_THROWS_WITH_AS(resolve_settings(r), doctest::Contains("--diameter must be >= 0"), SettingsError);
+  r.diameter = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(resolve_settings(r), SettingsError);
+  RunRequest st = request(Program::Study, "H1", 1);
+  const RunSettings s = resolve_settings(st);
+  CHECK(s.diameter_factor == 10);
+  CHECK(s.metric.max_diameter == 0);  // decided per target by the study
 }
 
 TEST_CASE("adapt: lipschitz > 0 turns BAMG's gradation and gmsh's smoothing off unless given") {

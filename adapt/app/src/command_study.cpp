@@ -29,6 +29,7 @@ struct StudyCommandLine {
   RunRequest request;
   // typed values of the options whose defaults resolve_settings decides
   double alpha = 0, tolerance = 0, hmax_factor = 0, grading = 0, lipschitz = 0, sliverness_weight = 0, gradation = 0;
+  double diameter = 0;
   int iterations = 0, quadrature = 0, smoothing = 0;
 };
 
@@ -45,6 +46,7 @@ void add_study_options(CLI::App& app, StudyCommandLine& c) {
   app.add_option("--quadrature", c.quadrature, help("quadrature"));
   app.add_flag("--no-uniform", c.no_uniform, "skip the uniform meshes");
   app.add_option("--hmax-factor", c.hmax_factor, help("hmax-factor"));
+  app.add_option("--diameter", c.diameter, help("diameter"));
   app.add_option("--grading", c.grading, help("grading"));
   app.add_option("--lipschitz", c.lipschitz, help("lipschitz"));
   app.add_option("--optimize", r.optimize, help("optimize"))->check(CLI::IsMember({"on", "off"}));
@@ -72,6 +74,7 @@ void read_study_options(const CLI::App& app, StudyCommandLine& c) {
   r.program = Program::Study;
   r.alpha = given("--alpha", c.alpha), r.tolerance = given("--tolerance", c.tolerance);
   r.hmax_factor = given("--hmax-factor", c.hmax_factor), r.grading = given("--grading", c.grading);
+  r.diameter = given("--diameter", c.diameter);
   r.lipschitz = given("--lipschitz", c.lipschitz), r.sliverness_weight = given("--sliverness-weight", c.sliverness_weight);
   r.gradation = given("--gradation", c.gradation), r.smoothing = given("--smoothing", c.smoothing);
   r.iterations = given("--iterations", c.iterations), r.quadrature = given("--quadrature", c.quadrature);
@@ -92,6 +95,7 @@ StudyOptions study_options(const StudyCommandLine& c) {
   o.tolerance = rs.loop.tolerance;
   o.uniform = !c.no_uniform;
   o.hmax_factor = rs.hmax_factor;
+  o.diameter_factor = rs.diameter_factor;
   o.quadrature.subdivisions = rs.loop.quadrature_subdivisions;
   o.grading = rs.grading;
   o.lipschitz = rs.lipschitz;

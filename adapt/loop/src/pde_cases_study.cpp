@@ -83,6 +83,9 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
     ao.metric.spec.alpha = options.alpha;
     ao.metric.target_triangles = target;
     ao.metric.hmax = study_hmax({box.width(), box.height(), problem.domain.area()}, target, options.hmax_factor);
+    if (options.diameter_factor > 0)
+      ao.metric.max_diameter = diameter_bound(options.diameter_factor,
+                                              problem.domain.area() > 0 ? problem.domain.area() : box.width() * box.height(), target);
     ao.iterations = options.iterations;
     ao.target_tolerance = options.tolerance;
     ao.compute_errors = false;  // interpolation errors are not wanted here; true errors below

@@ -58,12 +58,8 @@ struct MetricOptions {
   void validate() const;
 };
 
-// The default diameter constraint of the program and the plugin, in edges of the uniform mesh
-// of the requested count: max_diameter = factor * sqrt(4 |Omega| / (sqrt3 N)). Chosen on the
-// gallery (bench/gallery.py): without it the degenerate m-th derivatives of straight layers,
-// inflection curves and backgrounds such as x y^2 give slivers as long as hmax.
-constexpr double kDefaultDiameterFactor = 10;
-// factor * the edge of the equilateral triangle of area |Omega| / N; 0 when factor is 0.
+// The diameter constraint in edges of the uniform mesh of N triangles on |Omega|:
+// factor * sqrt(4 |Omega| / (sqrt3 N)), the edge of the equilateral triangle of area |Omega|/N.
 double diameter_bound(double factor, double area, double target_triangles);
 
 struct MetricFieldResult {

@@ -60,8 +60,19 @@ inline constexpr int max_background_refinement = 4;
 inline constexpr int quadrature = 4, quadrature_large = 2, max_quadrature = 64;
 inline constexpr double quadrature_large_from = 10000;
 inline constexpr int max_initial_resolution = 4000;
-inline constexpr double gmsh_gradation = 1.8;     // BAMG's own (Mesh.SmoothRatio)
+inline constexpr double gmsh_gradation = 1.8;     // BAMG's own (Mesh.SmoothRatio), on request only
 inline constexpr int gmsh_smoothing = 1;
+// The thesis' diameter constraint (eq. family2, Proposition family3) tied to the final scale,
+// in edges of the uniform mesh of the requested count (MetricOptions::max_diameter), for adapt,
+// study and the plugin. Chosen on the gallery (bench/gallery.py, bench/results/gallery/): without
+// it the degenerate m-th derivatives of straight layers, inflection curves and backgrounds such
+// as x y^2 give slivers as long as hmax (radial-xy2 L2-P2: 71x MetricPk's error -> 0.57x).
+inline constexpr double diameter = 10;
+// BAMG gradation and gmsh smoothing: off for every metric by default (the diameter constraint
+// and the regularisation grade the metric; on the reference L2-P1 0.77 -> 0.71); the mesher's
+// own values (1.8, 1) only when asked for.
+inline constexpr double gradation = 0;
+inline constexpr int smoothing = 0;
 inline constexpr double hmax_factor = 10;         // study: hmax = factor * sqrt(|domain| / N)
 }  // namespace defaults
 
@@ -93,6 +104,7 @@ struct RunRequest {
   std::optional<double> sliverness_weight;
   std::optional<int> iterations, retries, quadrature, initial_resolution, background_refinement;
   std::optional<double> tolerance, hmax_factor;
+  std::optional<double> diameter;            // in edges of the uniform mesh; 0 = off
 };
 
 struct RemeshSettings {
@@ -117,6 +129,7 @@ struct RunSettings {
   double sliverness_weight = 0;
   LoopSettings loop;
   double hmax_factor = 0;                   // study: see study_hmax
+  double diameter_factor = 0;               // study: max_diameter per target (diameter_bound)
 };
 
 // Every default decided and every value checked; throws SettingsError.

@@ -29,6 +29,8 @@ struct StudyOptions {
   // dual solution curves), and where u is flat the metric alone would keep elements of the
   // domain's size at every N, capping the L2 slope at the H1 one.
   double hmax_factor = 10;
+  // The diameter constraint in edges of the uniform mesh of each target (diameter_bound; 0 = off).
+  double diameter_factor = 10;
   QuadratureOptions quadrature;   // for the true errors
   // Metric regularisation before each remeshing (thesis Part III, issue 7: AdaptOptions::grading
   // and ::lipschitz, 0 = off). `anisometric study` sets them per metric with
