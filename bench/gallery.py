@@ -54,7 +54,7 @@ ROOT = os.path.dirname(HERE)
 METRICS = {"L2-P1": ("L2", 1), "L2-P2": ("L2", 2), "H1-P1": ("H1", 1), "H1-P2": ("H1", 2)}
 KEY = {"L2-P1": "L2_P1", "L2-P2": "L2_P2", "H1-P1": "H1_P1", "H1-P2": "H1_P2"}
 PEERS = ("metricpk", "adaptmesh")
-QUICK = (["line-thick"], ["L2-P1"], [2000])
+QUICK = (["ridge"], ["L2-P1"], [2000])
 LOCK = threading.Lock()
 
 
@@ -358,7 +358,7 @@ def main():
     p.add_argument("--max-loops", type=int, default=6, help="FreeFem loops per secant tuning")
     p.add_argument("--count-tolerance", type=float, default=0.03, help="relative tolerance on the count")
     p.add_argument("--jobs", type=int, default=2, help="runs in parallel")
-    p.add_argument("--quick", action="store_true", help="CI smoke: line-thick, L2-P1, 2000; exit 1 unless ours < best peer")
+    p.add_argument("--quick", action="store_true", help="CI smoke: ridge, L2-P1, 2000; exit 1 unless ours < best peer")
     p.add_argument("--no-cache", action="store_true", help="recompute everything")
     p.add_argument("--cached-only", action="store_true", help="tables from the cache only (nothing is run; partial tables)")
     p.add_argument("--keep-meshes", action="store_true", help="copy FreeFem's final meshes to <out>/meshes")

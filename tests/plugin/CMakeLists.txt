@@ -53,7 +53,7 @@ anisometric_freefem_test(plugin_beats_metricpk_H1_P1_alpha100 anisometric_vs_met
 anisometric_freefem_test(plugin_reference_experiment reference_experiment.edp DIR ${_examples}
   ARGS -passes 3 -check 1 TIMEOUT 900 LABELS slow)
 
-# The gallery benchmark's smoke subset (bench/gallery.py --quick: one function, L2-P1, 2000
+# The gallery benchmark's smoke subset (bench/gallery.py --quick: the curved ridge, L2-P1, 2000
 # triangles, the program, the plugin, MetricPk and adaptmesh; fails unless the program's error
 # is below the best peer's). About 1.5 min of CPU without its cache.
 find_package(Python3 COMPONENTS Interpreter)
