@@ -23,9 +23,6 @@ foreach(part ${ANISOMETRIC_ADAPT_PARTS})
   list(APPEND ANISOMETRIC_ADAPT_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/${part}/include)
 endforeach()
 list(REMOVE_ITEM ANISOMETRIC_ADAPT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/src/main.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/loop/src/pde_cases.cpp)
-  set(ANISOMETRIC_HAVE_PDE_CASES 1)
-endif()
 
 # Static, so that the interposed gmsh symbol (gmsh_metric_fix.cpp) lands in each executable;
 # every executable linking it must export its symbols (anisometric_enable_gmsh_fix below).
@@ -35,12 +32,8 @@ target_include_directories(anisometric_adapt PUBLIC ${ANISOMETRIC_ADAPT_INCLUDES
 target_link_libraries(anisometric_adapt
   PUBLIC anisometric::core anisometric::settings gmsh_sdk Eigen3::Eigen fmt::fmt
   PRIVATE ${VTK_LIBRARIES} PkgConfig::CAIRO CLI11::CLI11 nlohmann_json::nlohmann_json anisometric_warnings)
-if(TARGET anisometric_fem)
-  target_link_libraries(anisometric_adapt PUBLIC anisometric_fem)
-endif()
-target_compile_definitions(anisometric_adapt PRIVATE
-  ANISOMETRIC_VERSION="${PROJECT_VERSION}"
-  $<$<BOOL:${ANISOMETRIC_HAVE_PDE_CASES}>:ANISOMETRIC_HAVE_PDE_CASES=1>)
+target_link_libraries(anisometric_adapt PUBLIC anisometric_fem)
+target_compile_definitions(anisometric_adapt PRIVATE ANISOMETRIC_VERSION="${PROJECT_VERSION}")
 find_program(FFBAMG_EXECUTABLE ffbamg)
 if(FFBAMG_EXECUTABLE)
   target_compile_definitions(anisometric_adapt PRIVATE ANISOMETRIC_FFBAMG="${FFBAMG_EXECUTABLE}")

@@ -24,7 +24,7 @@ ROOT = os.path.dirname(HERE)
 # rows: errors (with the thesis' scaling), columns: meshes
 ROWS = [("|f - I1 f|_H1", "H1_P1", 1.0), ("10 |f - I2 f|_H1", "H1_P2", 10.0),
         ("100 ||f - I1 f||_L2", "L2_P1", 100.0), ("1e4 ||f - I2 f||_L2", "L2_P2", 1e4)]
-METRICS = [  # name, adapt options (gmsh settings from notes/reference-experiment.md)
+METRICS = [  # name, adapt options (gmsh settings: see reference_experiment.md)
     ("H1-P1", ["--norm", "H1", "--degree", "1", "--alpha", "100"]),
     ("H1-P2", ["--norm", "H1", "--degree", "2", "--gradation", "0", "--smoothing", "0"]),
     ("L2-P1", ["--norm", "L2", "--degree", "1", "--gradation", "0", "--smoothing", "0"]),

@@ -8,7 +8,7 @@ W * (mean error) * S(T)^2); in --part pde-study every configuration is metric on
 row "default + optimiser" (the optimiser driven by the recovered derivatives' local models).
 
 Each configuration is run at 5 nearby targets (1900..2100) and the median of each quantity
-is reported (the scatter of one configuration is +-2-4%, notes/reference-experiment.md).
+is reported (the scatter of one configuration is +-2-4%, measured over 5 runs).
 
 Usage:
   examples/regularisation_study.py [--exe build/adapt/anisometric] [--out DIR] [--jobs 2]

@@ -9,7 +9,7 @@
 // The result has MetricPk's layout: [m11, m12, m22] per vertex, in the units adaptmesh
 // expects with IsMetric=1 (an edge has length 1 in the metric). The metric is the thesis'
 // optimal metric for the Lagrange interpolation of degree `degree` measured in the norm
-// `norm` (spec "From shape matrix to metric"), scaled so that (4/sqrt 3) int sqrt(det m)
+// `norm` (shape matrix, equidistribution exponent, thesis eq. optMetric), scaled so that (4/sqrt 3) int sqrt(det m)
 // = target (the predicted number of triangles), then clamped to [1/hmax^2, 1/hmin^2].
 //
 // Data: `u` is any real expression (a func, a formula, an FE function).
@@ -31,7 +31,7 @@
 #include "anisometric/metric_field.hpp"
 #include "anisometric/parallel.hpp"
 #include "anisometric/recovery.hpp"
-#include "anisometric/regularisation.hpp"
+#include "anisometric/regularised_metric_field.hpp"
 #include "anisometric/settings/run_settings.hpp"
 
 using namespace Fem2D;
@@ -235,17 +235,11 @@ AnyType AnisoMetric::compute(Stack stack) const {
   am::MetricFieldResult field = am::build_metric_field(mesh, derivatives, options);
   stage("metric");
 
-  // Optional thesis Part III regularisation (graded / Lipschitz-size metrics), then rescaled
-  // to the same target: only ever refines, so the clamps and SPD-ness are kept.
-  if (settings.grading > 0 || settings.lipschitz > 0) {
-    am::RegularisationOptions reg;
-    reg.grading = settings.grading;
-    reg.lipschitz = settings.lipschitz;
-    reg.target_triangles = options.target_triangles;
-    reg.hmin = options.hmin;
-    reg.hmax = options.hmax;
-    am::regularise_metric(mesh, field.metric, reg);
-    field.predicted_triangles = am::predicted_triangle_count(mesh, field.metric);
+  // Optional thesis Part III regularisation (graded / Lipschitz-size metrics), rescaled to the
+  // same target: only ever refines, so the clamps and SPD-ness are kept.
+  const am::MetricRegularisation regularisation{settings.grading, settings.lipschitz};
+  if (regularisation.enabled()) {
+    am::regularise_metric_field(mesh, field, options, regularisation);
     stage("regularisation");
   }
 

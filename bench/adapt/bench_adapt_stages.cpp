@@ -1,11 +1,11 @@
-// Per-stage timing of `anisometric adapt` passes at 2k, 20k and 200k triangles (issue 4):
+// Per-stage timing of `anisometric adapt` passes at 2k, 20k and 200k triangles:
 // derivatives, metric, remesh (gmsh BAMG, plus the error-driven optimisation of the final
 // pass where it is on), errors, output. Runs the real command (cli::run_adapt_command) on
 // the thesis' reference function and reads its summary.json.
 //
 // Usage: bench_adapt_stages [--norm L2|H1] [--degree 1|2] [--iterations 2]
 //                           [--grading G] [--lipschitz L] [--remesher gmsh|ffbamg] [--no-errors] [N ...]
-//        (default N: 2000 20000 200000). "reg" is the metric regularisation (issue 7), counted
+//        (default N: 2000 20000 200000). "reg" is the metric regularisation (thesis Part III), counted
 //        in the non-remesh share "other%"; "reg%" is its share of the pass (the issue's "Cost"
 //        check: < 10% at 200k). The regularisation alone: bench/core/bench_regularisation.
 #include <cstdio>

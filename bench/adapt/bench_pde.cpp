@@ -1,4 +1,4 @@
-// Timing of the PDE adaptation loop per pass, by stage (issue 6): finite element solve
+// Timing of the PDE adaptation loop per pass, by stage: finite element solve
 // (setup, assembly, CHOLMOD/UMFPACK factorisation + solve), derivative recovery from u_h,
 // metric, remeshing (gmsh BAMG) and the true errors.
 //   bench_pde [case] [targets...]      default: interior_layer 20000 200000
@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
         auto observer = [&](PassResult& p) {
           const auto& rec = *solver->last();
           const auto t0 = std::chrono::steady_clock::now();
-          const TrueErrors e = solver->errors(p.mesh, rec.u);
+          const SolutionErrors e = solver->errors(p.mesh, rec.u);
           const double te = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           const double recover = p.seconds.derivatives - rec.seconds;
           std::printf("%-15s %2d %4s %4d %8zu %8d | %7.3f %7.3f %7.3f %7.3f | %7.3f %7.3f %7.3f %7.3f | %7.3f   (H1 %.3e)\n",

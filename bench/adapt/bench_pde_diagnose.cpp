@@ -1,4 +1,4 @@
-// Diagnostics of FE vs interpolation errors on adapted meshes of a PDE case (issue 6):
+// Diagnostics of FE vs interpolation errors on adapted meshes of a PDE case:
 // where (inside / outside the layer) the L2 error of u_h lives.
 //   bench_pde_diagnose [case] [norm L2|H1] [degree] [target] [hmax]
 #include <cmath>
@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     ao.compute_errors = false;
     ao.optimize_edges = ao.relocate_vertices = false;
     AdaptResult res = run_adaptation(problem, ao, *remesher, [&](PassResult& p) {
-      const TrueErrors e = solver->errors(p.mesh, solver->last()->u);
+      const SolutionErrors e = solver->errors(p.mesh, solver->last()->u);
       std::printf("pass %d: %zu triangles  FE L2 %.4e H1 %.4e  I L2 %.4e H1 %.4e\n", p.index, p.triangles, e.l2, e.h1, e.interp_l2, e.interp_h1);
     });
     const TriangleMesh& mesh = res.passes.back().mesh;

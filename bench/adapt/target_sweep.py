@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Triangle count against the requested --target, 500 to 200,000 (issue 4: within +-3%).
+"""Triangle count against the requested --target, 500 to 200,000 (within +-3%).
 
 Usage: bench/adapt/target_sweep.py [--exe build/adapt/anisometric] [targets...]
 Runs `anisometric adapt --case reference` for the L2-P1 and H1-P1 (alpha = 100) metrics.

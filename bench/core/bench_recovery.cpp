@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "../../tests/core/recovery_meshes.hpp"
+#include "anisometric/perturbed_mesh.hpp"
 #include "anisometric/expression.hpp"
 #include "anisometric/jet.hpp"
 #include "anisometric/recovery.hpp"

@@ -1,4 +1,4 @@
-// Cost of the metric regularisation (issue 7, "Cost"): regularise_metric on the first-pass
+// Cost of the metric regularisation : regularise_metric on the first-pass
 // background of `anisometric adapt --case reference --norm H1 --degree 1 --alpha 100
 // --target N` (the auto grid, 400x400 at 200k), with the default quasi-acute bound
 // (lipschitz 0.5), rescaled to N. Prints the median CPU time of the repeats, the work

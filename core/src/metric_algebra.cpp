@@ -10,11 +10,6 @@ Sym2 inverse_sqrt(const Sym2& m) {
   return from_eigen(1 / std::sqrt(e.l1), 1 / std::sqrt(e.l2), e.cs, e.sn);
 }
 
-Sym2 inverse_square(const Sym2& s) {
-  const Eigen2 e = eigen_fast(s);
-  return from_eigen(1 / (e.l1 * e.l1), 1 / (e.l2 * e.l2), e.cs, e.sn);
-}
-
 namespace {
 
 // Eigen-decomposition of P = M^(-1/2) N M^(-1/2) and the factor M^(1/2) (or M^(-1/2)).

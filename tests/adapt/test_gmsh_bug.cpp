@@ -1,4 +1,4 @@
-// Evidence for the gmsh < 4.9 bug the fix works around (notes/gmsh-4.8-bamg.md): libgmsh's
+// Evidence for the gmsh < 4.9 bug the fix works around (SMetric3::eig() returns transposed eigenvectors): libgmsh's
 // own intersection(SMetric3, SMetric3), reached past our interposed definition with
 // dlsym(RTLD_NEXT), does not return a rotated metric intersected with a tiny isotropic one.
 #include <doctest/doctest.h>
@@ -23,8 +23,9 @@ struct Metric6 {
 using IntersectionFn = Metric6 (*)(const Metric6&, const Metric6&);
 }  // namespace
 
-TEST_CASE("libgmsh's own SMetric3 intersection scrambles rotated metrics (gmsh < 4.9)") {
-  if (!anisometric::gmsh_fix::compiled_in()) return;  // gmsh >= 4.9: nothing to work around
+// gmsh >= 4.9: nothing to work around, the test is reported as skipped
+TEST_CASE("libgmsh's own SMetric3 intersection scrambles rotated metrics (gmsh < 4.9)" *
+          doctest::skip(!anisometric::gmsh_fix::compiled_in())) {
   REQUIRE(anisometric::gmsh_fix::active());
   void* next = dlsym(RTLD_NEXT, "_Z12intersectionRK8SMetric3S1_");
   REQUIRE(next != nullptr);

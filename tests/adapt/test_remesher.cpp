@@ -1,4 +1,4 @@
-// The gmsh BAMG backend: rotated constant metrics (the gmsh < 4.9 bug, notes/gmsh-4.8-bamg.md),
+// The gmsh BAMG backend: rotated constant metrics (the gmsh < 4.9 bug: SMetric3::eig() returns transposed eigenvectors),
 // polygon domains, and error reporting.
 #include <doctest/doctest.h>
 

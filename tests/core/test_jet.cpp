@@ -1,4 +1,4 @@
-// Jets: exact Taylor arithmetic up to order 3 (issue 3, item 1).
+// Jets: exact Taylor arithmetic up to order 3.
 #include <doctest/doctest.h>
 
 #include <cmath>

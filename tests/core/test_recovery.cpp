@@ -1,5 +1,5 @@
 // Derivative recovery: exactness on polynomials, convergence, anisotropic meshes, degenerate
-// patches, and the common DerivativeField interface (issue 3).
+// patches, and the common DerivativeField interface.
 #include <doctest/doctest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// The regularisation's scale solve (issue 7, "Cost"): the homogeneity R_L(c H) = c R_(L sqrt c)(H)
+// The regularisation's scale solve: the homogeneity R_L(c H) = c R_(L sqrt c)(H)
 // it rests on, the eigen-free dominance test of the propagation, and regularise_metric's
 // result (count, bounds, idempotence, rotation equivariance, few evaluations).
 #include <doctest/doctest.h>

@@ -11,14 +11,13 @@
 #include <fmt/format.h>
 
 #include "anisometric/recovery.hpp"
-#include "anisometric/regularisation.hpp"
+#include "anisometric/regularised_metric_field.hpp"
+#include "anisometric/stopwatch.hpp"
 
 namespace anisometric {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Linear interpolation of vertex data from a mesh at arbitrary points (bucket grid search).
 class PointLocator {
@@ -260,15 +259,8 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
         // graded / quasi-acute (thesis Part III) on the background, then back to the request,
         // so the count correction below keeps working on the regularised field
         t0 = Clock::now();
-        RegularisationOptions ro;
-        ro.grading = options.grading;
-        ro.lipschitz = options.lipschitz;
-        ro.target_triangles = mo.target_triangles;
-        ro.hmin = mo.hmin;
-        ro.hmax = mo.hmax;
-        ro.rounds = options.regularisation_rounds;
-        const RegularisationReport rep = regularise_metric(current, field.metric, ro);
-        field.predicted_triangles = predicted_triangle_count(current, field.metric);
+        const RegularisationReport rep =
+            regularise_metric_field(current, field, mo, {options.grading, options.lipschitz, options.regularisation_rounds});
         pass.seconds.regularise += since(t0);
         if (std::getenv("ANISOMETRIC_TIMING"))
           std::fprintf(stderr, "regularise: %zu vertices, %d sweeps, %zu updates, %.3f s\n", current.num_vertices(), rep.sweeps,

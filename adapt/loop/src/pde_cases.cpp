@@ -1,4 +1,4 @@
-// PDE cases as `anisometric adapt --case` entries (issue 6, item 2).
+// PDE cases as `anisometric adapt --case` entries.
 #include "anisometric/adapt/loop/pde_cases.hpp"
 
 #include <chrono>
@@ -84,7 +84,7 @@ FeFunction PdeCaseSolver::solve(const TriangleMesh& mesh, int degree) {
   return std::move(rec.u);
 }
 
-TrueErrors PdeCaseSolver::errors(const TriangleMesh& mesh, const FeFunction& uh, const QuadratureOptions& q) const {
+SolutionErrors PdeCaseSolver::errors(const TriangleMesh& mesh, const FeFunction& uh, const QuadratureOptions& q) const {
   const EdgeTable edges = build_edges(mesh);
   const FeFunction iu = interpolate(mesh, edges, *case_.exact, uh.degree);
   const ErrorRequest requests[] = {{&uh, ErrorNorm::Lp}, {&uh, ErrorNorm::W1p}, {&iu, ErrorNorm::Lp}, {&iu, ErrorNorm::W1p}};
@@ -111,8 +111,7 @@ TestCase make_pde_test_case(std::shared_ptr<PdeCaseSolver> solver) {
   t.solution_errors = [solver](const TriangleMesh& mesh, const QuadratureOptions& q) -> std::optional<SolutionErrors> {
     const auto& rec = solver->last();
     if (!rec || rec->vertices != mesh.num_vertices() || rec->triangles != mesh.num_triangles()) return std::nullopt;
-    const TrueErrors e = solver->errors(mesh, rec->u, q);
-    return SolutionErrors{e.l2, e.h1};
+    return solver->errors(mesh, rec->u, q);
   };
   return t;
 }

@@ -20,12 +20,10 @@
 #include "anisometric/adapt/remesh/remesher.hpp"
 #include "anisometric/quality.hpp"
 #include "anisometric/settings/run_settings.hpp"
+#include "anisometric/stopwatch.hpp"
 
 namespace anisometric {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 const char* norm_label(Norm n) { return n == Norm::Lp ? "L2" : "H1"; }
 
@@ -99,7 +97,7 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
       if (!rec || rec->vertices != p.vertices || rec->triangles != p.triangles)
         throw std::logic_error("study: the last solve is not on the pass's mesh");
       const auto t0 = Clock::now();
-      const TrueErrors e = solver->errors(p.mesh, rec->u, options.quadrature);
+      const SolutionErrors e = solver->errors(p.mesh, rec->u, options.quadrature);
       row.triangles = p.triangles;
       row.vertices = p.vertices;
       row.dofs = rec->stats.num_dofs;
@@ -139,7 +137,7 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
       const FeFunction uh = solver->solve(mesh, options.degree);
       u.solve = since(t0);
       t0 = Clock::now();
-      const TrueErrors e = solver->errors(mesh, uh, options.quadrature);
+      const SolutionErrors e = solver->errors(mesh, uh, options.quadrature);
       u.errors = since(t0);
       u.triangles = mesh.num_triangles();
       u.vertices = mesh.num_vertices();

@@ -40,9 +40,7 @@ TestCaseRegistry make_registry() {
          [] { return Domain::rectangle(0, 1, 0, 1); },
          std::shared_ptr<const SmoothFunction>(make_analytic([](auto x, auto y) { return x * x + 100.0 * y * y; })),
          {}, {}});
-#ifdef ANISOMETRIC_HAVE_PDE_CASES
   register_pde_test_cases(r);
-#endif
   return r;
 }
 }  // namespace

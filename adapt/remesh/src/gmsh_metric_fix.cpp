@@ -1,5 +1,5 @@
 // Symbol interposition of gmsh's `intersection(const SMetric3&, const SMetric3&)`; see
-// gmsh_metric_fix.hpp and notes/gmsh-4.8-bamg.md.
+// gmsh_metric_fix.hpp and the README ("gmsh 4.8.4").
 #include "anisometric/adapt/remesh/gmsh_metric_fix.hpp"
 
 #include <dlfcn.h>

@@ -1,5 +1,5 @@
 // Optional second backend: FreeFem's standalone BAMG (`ffbamg -b background.mesh -M metric.mtr
-// -o out.mesh`, notes/gmsh-4.8-bamg.md), as a cross-check of gmsh's copy. ffbamg remeshes the
+// -o out.mesh`), as a cross-check of gmsh's copy. ffbamg remeshes the
 // domain of its background mesh, so the background must be a mesh of the domain: when it is
 // not (the bounding-box grid of a first pass on a non-rectangular domain), a gmsh BAMG
 // remeshing with the same metric provides one.
@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "anisometric/adapt/remesh/remesher.hpp"
+#include "anisometric/stopwatch.hpp"
 
 namespace anisometric {
 
@@ -28,8 +29,6 @@ constexpr const char* kFfbamg = ANISOMETRIC_FFBAMG;
 constexpr const char* kFfbamg = "";
 #endif
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 double mesh_area(const TriangleMesh& m) {
   double a = 0;

@@ -1,4 +1,4 @@
-// gmsh BAMG backend (notes/gmsh-4.8-bamg.md): the metric becomes a 9-component NodeData
+// gmsh BAMG backend: the metric becomes a 9-component NodeData
 // view on a separate background model, a PostView field on the model being meshed is set
 // as background mesh, and Mesh.Algorithm = 7 (BAMG) meshes the domain, boundary included.
 #include <gmsh.h>
@@ -13,25 +13,12 @@
 #include "anisometric/adapt/remesh/gmsh_metric_fix.hpp"
 #include "anisometric/adapt/remesh/gmsh_session.hpp"
 #include "anisometric/adapt/remesh/remesher.hpp"
+#include "anisometric/stopwatch.hpp"
 
 namespace anisometric {
 
-void check_metric_input(const TriangleMesh& background, std::span<const Sym2> metric) {
-  if (metric.size() != background.num_vertices())
-    throw std::invalid_argument(fmt::format("remesh: {} metric values for {} background vertices", metric.size(),
-                                            background.num_vertices()));
-  if (background.triangles.empty()) throw std::invalid_argument("remesh: empty background mesh");
-  for (std::size_t i = 0; i < metric.size(); ++i) {
-    const Sym2& m = metric[i];
-    if (!m.finite() || !(m.a > 0) || !(m.det() > 0))
-      throw std::invalid_argument(fmt::format("remesh: metric at vertex {} is not SPD ({}, {}, {})", i, m.a, m.b, m.c));
-  }
-}
-
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 void add_domain_geometry(const Domain& domain) {
   if (domain.kind() == Domain::Kind::GeoFile) {

@@ -1,5 +1,5 @@
 #pragma once
-// Functions typed by a user as text (command line, configuration files), issue 3 item 2.
+// Functions typed by a user as text (command line, configuration files).
 //
 // Method: the text is parsed by GiNaC (libginac, a PRIVATE dependency of the core) after a
 // lexical check that names the position of unknown identifiers, bad characters, malformed

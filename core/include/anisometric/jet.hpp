@@ -1,6 +1,6 @@
 #pragma once
 // Truncated bivariate Taylor arithmetic ("jets"): exact derivatives up to total order N <= 3
-// of any function written once as a template f(T x, T y) (issue 3, item 1).
+// of any function written once as a template f(T x, T y).
 //
 // A Jet<N> at a point z0 stores the Taylor coefficients t_ij of
 //   f(z0 + (dx, dy)) = sum_{i+j <= N} t_ij dx^i dy^j + O(|d|^(N+1)),

@@ -31,9 +31,8 @@ double log_distance(const Sym2& m, const Sym2& n);
 // d_+(M, N) = ||M^(-1/2) - N^(-1/2)|| (spectral norm).
 double size_distance(const Sym2& m, const Sym2& n);
 
-// M^(-1/2) and its inverse map, S^(-2).
+// M^(-1/2).
 Sym2 inverse_sqrt(const Sym2& m);
-Sym2 inverse_square(const Sym2& s);
 
 // eigen() (sym2.hpp) without std::hypot, and with the small eigenvalue of an SPD matrix
 // from det / l1 (no cancellation at large condition numbers).

@@ -1,7 +1,7 @@
 #pragma once
 // From derivatives to a Riemannian metric: shape matrix -> equidistribution exponent ->
 // global scaling to a requested number of triangles -> h_min/h_max clamps.
-// Spec "From shape matrix to metric"; thesis sections secOptAniso4p2 and eq. optMetric.
+// Thesis section secOptAniso4p2 and eq. optMetric.
 #include <limits>
 #include <span>
 #include <string>
@@ -52,13 +52,7 @@ struct MetricOptions {
 struct MetricFieldResult {
   std::vector<Sym2> metric;     // per vertex
   double scale = 1;             // the global constant C
-  double predicted_triangles = 0;  // Multiply a metric field by the constant that brings its predicted triangle count to
-// `target`, with eigenvalues clamped to [1/hmax^2, 1/hmin^2] (the same solver as
-// build_metric_field). Returns the factor applied.
-double rescale_to_target(const TriangleMesh& mesh, std::vector<Sym2>& metric, double target, double hmin,
-                         double hmax);
-
-// (4/sqrt 3) * integral of sqrt(det h) after clamps
+  double predicted_triangles = 0;  // (4/sqrt 3) * integral of sqrt(det h) after clamps
 };
 
 // Metric at every vertex of `mesh`, scaled so that the predicted triangle count

@@ -1,10 +1,10 @@
 #pragma once
-// Derivatives d^m f at the vertices of a mesh, whatever the source (issue 3):
+// Derivatives d^m f at the vertices of a mesh, whatever the source:
 //  - sample_derivatives: a SmoothFunction known in closed form (AnalyticFunction, parsed
 //    expression): exact to rounding;
 //  - recover_derivatives_p1 / _p2 / _p3: discrete data of a P1, P2 or P3 field on an
 //    unstructured triangle mesh (what a PDE solver gives), derivative order m = 2, 3 or 4.
-// All return a DerivativeField, the only thing metric code sees (item 4).
+// All return a DerivativeField, the only thing metric code sees.
 //
 // Recovery method (local weighted least-squares polynomial fits on vertex patches):
 //  1. The patch of a vertex v is its k-ring of vertices (k = 1, 2, ...), plus, for P2/P3 data,

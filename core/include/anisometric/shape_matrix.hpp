@@ -1,6 +1,6 @@
 #pragma once
 // Shape matrices: the ellipse (or metric) that the local m-th derivative pi_z asks for,
-// before equidistribution and scaling. See spec "Shape matrices" and the thesis sections
+// before equidistribution and scaling. See the thesis sections
 // secOptAniso4 (L^p) and subSecOptMet (W^{1,p}).
 //
 // Every generator is rotation-equivariant: shape(pi o U) = U^T shape(pi) U for U in O(2).

@@ -115,9 +115,4 @@ constexpr Sym2 square(const Sym2& h) {
   return {h.a * h.a + h.b * h.b, h.b * (h.a + h.c), h.b * h.b + h.c * h.c};
 }
 
-inline double condition_number(const Sym2& h) {
-  const Eigen2 e = eigen(h);
-  return e.l1 / e.l2;
-}
-
 }  // namespace anisometric

@@ -51,7 +51,7 @@ TEST_CASE("PdeCaseSolver on a grid covering more than the domain: solves on the 
       CHECK(on_box.vertex_values[j * 17 + i] == doctest::Approx(on_l.vertex_values[v]).epsilon(1e-9));
     }
     for (double x : on_box.edge_values) CHECK(std::isfinite(x));
-    const TrueErrors e = solver.errors(inside, on_l);
+    const SolutionErrors e = solver.errors(inside, on_l);
     CHECK(e.h1 > 0);
     CHECK(e.h1 < 0.3);
   }

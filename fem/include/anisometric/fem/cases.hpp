@@ -1,5 +1,5 @@
 #pragma once
-// PDE test cases with exact solutions (issue 6, item 2). Each case gives its domain, the
+// PDE test cases with exact solutions. Each case gives its domain, the
 // exact solution u (a SmoothFunction with derivatives up to order 3), the source
 // f = L u written in closed form, the boundary conditions and the PDE coefficients.
 //

@@ -1,6 +1,6 @@
 #pragma once
-// A PNG picture of a triangle mesh drawn with cairo (no display or OpenGL needed,
-// notes/pictures.md): triangles filled by a per-triangle value through a colour map, thin
+// A PNG picture of a triangle mesh drawn with cairo (no display or OpenGL needed, unlike
+// VTK's renderer): triangles filled by a per-triangle value through a colour map, thin
 // edges, a colour bar and a title. Written atomically.
 #include <filesystem>
 #include <span>

@@ -1,6 +1,6 @@
 #pragma once
 // summary.json: the run's parameters and, per pass, counts, the four interpolation errors,
-// the quality measures and the per-stage timings (issue 4, item 5). Written atomically.
+// the quality measures and the per-stage timings. Written atomically.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -15,7 +15,7 @@ struct RunInfo {
   int degree = 1;
   double target = 2000;
   double alpha = 0, hmin = 0, hmax = 0;
-  double grading = 0, lipschitz = 0;  // metric regularisation (issue 7; 0 = off)
+  double grading = 0, lipschitz = 0;  // metric regularisation (thesis Part III; 0 = off)
   double sliverness_weight = 0;       // the optimiser's S(T)^2 penalty (0 = off or no optimiser)
   std::string optimize;               // error-driven post-processing: on / off
   std::string function, domain, derivatives, remesher;

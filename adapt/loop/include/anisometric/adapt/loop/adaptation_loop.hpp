@@ -1,5 +1,5 @@
 #pragma once
-// The adaptation loop (issue 4, item 3): derivatives (sampled from the exact function, or
+// The adaptation loop: derivatives (sampled from the exact function, or
 // recovered from discrete nodal data) -> metric (core build_metric_field) -> remesh, for a
 // number of passes or until the mesh stops changing. The requested triangle count is met
 // to a tolerance by correcting the metric's scaling constant with the ratio of predicted to
@@ -46,7 +46,7 @@ struct AdaptOptions {
   // user's field): the objective is then each triangle's local-model error (edge_optimizer.hpp).
   bool optimize_from_derivatives = false;
   bool compute_errors = true;        // the four interpolation errors (needs the exact function)
-  // Metrics that meshers can realise (thesis Part III, issue 7): before each remeshing the
+  // Metrics that meshers can realise (thesis Part III): before each remeshing the
   // metric on the background is graded (eq. eqLipMult, strength `grading`) and/or its size
   // tensor H^(-1/2) made Lipschitz (quasi-acute bound, eq. eqLipAdd, constant `lipschitz`),
   // then rescaled to the pass' request (core regularise_metric). 0 = off. The measures of a

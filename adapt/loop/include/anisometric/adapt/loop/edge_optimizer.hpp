@@ -6,8 +6,8 @@
 // own norm X (L^p or the W^{1,p} semi-norm) and degree k -- of the exact function, or of the
 // local model of recovered derivatives when f is unknown -- plus an optional sliverness
 // penalty w S(T)^2. The triangle count does not change and the total cost only decreases.
-// This repairs BAMG's obtuse slivers along layers (notes/reference-experiment.md: with
-// alpha = 100 they carry most of the H1-P1 error) without making new ones (issue 7).
+// This repairs BAMG's obtuse slivers along layers (measured in the reference experiment: with
+// alpha = 100 they carry most of the H1-P1 error) without making new ones.
 #include <cstddef>
 
 #include "anisometric/derivative_field.hpp"

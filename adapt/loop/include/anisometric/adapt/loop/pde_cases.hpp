@@ -1,6 +1,6 @@
 #pragma once
 // The PDE cases of fem/ (interior layer, convection-diffusion boundary layer, L-shape corner
-// singularity) as `anisometric adapt --case NAME` entries (issue 6, item 2), and the pieces
+// singularity) as `anisometric adapt --case NAME` entries, and the pieces
 // the study command shares with them: a solver object that remembers its last solution so
 // that the true errors ||u - u_h||_L2, |u - u_h|_H1 are measured on the mesh of each pass
 // without solving twice.
@@ -16,14 +16,6 @@
 #include "anisometric/interpolation_error.hpp"
 
 namespace anisometric {
-
-struct TrueErrors {
-  double l2 = 0;  // ||u - u_h||_L2
-  double h1 = 0;  // |u - u_h|_H1
-  // the same norms of u - I_h u (Lagrange interpolant of the same degree on the same mesh),
-  // for comparison: the FE error is bounded below by the best approximation, not by these
-  double interp_l2 = 0, interp_h1 = 0;
-};
 
 // The case's domain polygon as an adapt Domain.
 Domain pde_domain(const fem::PdeCase& c);
@@ -49,7 +41,7 @@ class PdeCaseSolver {
   const std::optional<Record>& last() const { return last_; }
 
   // True errors of a solution on `mesh` (p = 2), and the interpolation errors.
-  TrueErrors errors(const TriangleMesh& mesh, const FeFunction& uh, const QuadratureOptions& q = {}) const;
+  SolutionErrors errors(const TriangleMesh& mesh, const FeFunction& uh, const QuadratureOptions& q = {}) const;
 
   const fem::PdeCase& pde_case() const { return case_; }
 

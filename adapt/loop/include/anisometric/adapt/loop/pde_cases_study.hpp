@@ -1,5 +1,5 @@
 #pragma once
-// Convergence studies of the PDE cases (issue 6, item 3): for a sequence of triangle counts,
+// Convergence studies of the PDE cases: for a sequence of triangle counts,
 // the adaptation loop with the finite element solve inside (derivatives recovered from u_h),
 // and uniform meshes of about the same counts; true errors ||u - u_h||_L2, |u - u_h|_H1,
 // least-squares slopes of log(error) against log(triangles), a CSV and a log-log PNG.
@@ -30,7 +30,7 @@ struct StudyOptions {
   // domain's size at every N, capping the L2 slope at the H1 one.
   double hmax_factor = 10;
   QuadratureOptions quadrature;   // for the true errors
-  // Metric regularisation before each remeshing (thesis Part III, issue 7: AdaptOptions::grading
+  // Metric regularisation before each remeshing (thesis Part III: AdaptOptions::grading
   // and ::lipschitz, 0 = off). `anisometric study` sets them per metric with
   // default_regularisation() unless given; here they are exactly what the loop gets.
   double grading = 0, lipschitz = 0;

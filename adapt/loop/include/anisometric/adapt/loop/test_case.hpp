@@ -3,11 +3,8 @@
 // known) and, for PDE cases, a `solve` callback that computes the discrete solution on a
 // given mesh (the adaptation loop then recovers derivatives from it and measures the true
 // error against `exact`).
-//
-// Adding cases from another part of the project: define
-//   void anisometric::register_pde_test_cases(TestCaseRegistry&);
-// in adapt/loop/src/pde_cases.cpp; adapt/CMakeLists.txt compiles it in when the file exists
-// (compile definition ANISOMETRIC_HAVE_PDE_CASES) and the registry calls it once.
+// The PDE cases (pde_cases.hpp) register themselves through register_pde_test_cases, which
+// the registry calls once.
 #include <functional>
 #include <memory>
 #include <optional>
@@ -25,6 +22,9 @@ namespace anisometric {
 struct SolutionErrors {
   double l2 = 0;  // ||u - u_h||_L2
   double h1 = 0;  // |u - u_h|_H1
+  // the same norms of u - I_h u (Lagrange interpolant of the same degree on the same mesh),
+  // for comparison: the FE error is bounded below by the best approximation, not by these
+  double interp_l2 = 0, interp_h1 = 0;
 };
 
 struct TestCase {

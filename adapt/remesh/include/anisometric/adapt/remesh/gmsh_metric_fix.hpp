@@ -1,5 +1,5 @@
 #pragma once
-// Work-around for the rotated-metric bug of gmsh < 4.9 (notes/gmsh-4.8-bamg.md): in those
+// Work-around for the rotated-metric bug of gmsh < 4.9 (gmsh 4.8.4 is Debian 12's): in those
 // builds SMetric3::eig() returns transposed eigenvectors, so gmsh's exported
 // `intersection(const SMetric3&, const SMetric3&)`, applied by BGM_MeshMetric to every
 // background metric, scrambles any metric whose axes are not at 0, 45 or 90 degrees.

@@ -2,7 +2,7 @@
 // Metric-driven remeshing of a domain: the metric is given at the vertices of a background
 // mesh that covers the domain; the result is a triangulation whose edges have length about
 // 1 in the metric. Primary backend: gmsh's BAMG (Mesh.Algorithm = 7) through a PostView
-// background field (notes/gmsh-4.8-bamg.md); optional cross-check: the standalone ffbamg.
+// background field; optional cross-check: the standalone ffbamg.
 #include <memory>
 #include <span>
 #include <stdexcept>
