@@ -1,4 +1,4 @@
-// `anisometric adapt`: the standalone adaptation program (issue 4).
+// `anisometric adapt`: the standalone adaptation program.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -30,13 +30,13 @@
 #include "anisometric/metric_field.hpp"
 #include "anisometric/parallel.hpp"
 #include "anisometric/settings/run_settings.hpp"
+#include "anisometric/stopwatch.hpp"
 
 namespace anisometric::cli {
 
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 struct BadInput : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
@@ -111,62 +111,79 @@ std::string caret_message(const std::string& text, const ExpressionError& e) {
   return fmt::format("malformed --function: {}\n  {}\n  {}^", e.what(), text, std::string(std::min(e.position(), text.size()), ' '));
 }
 
-int run(const Settings& s, std::ostream& log) {
-  // ---- everything is validated before the output folder is touched -----------------
+using SolutionErrorsFn = std::function<std::optional<SolutionErrors>(const TriangleMesh&, const QuadratureOptions&)>;
+
+// What the run adapts to, validated.
+struct Source {
   AdaptProblem problem;
-  std::string function_label;
-  // PDE cases: the true errors of u_h on a mesh (empty otherwise)
-  std::function<std::optional<SolutionErrors>(const TriangleMesh&, const QuadratureOptions&)> solution_errors;
+  std::string label;
+  SolutionErrorsFn solution_errors;  // PDE cases: the true errors of u_h on a mesh (empty otherwise)
+};
+
+Source from_function(const Settings& s) {
+  Source src;
+  try {
+    src.problem.exact = parse_expression(s.function);
+  } catch (const ExpressionError& e) {
+    throw BadInput(caret_message(s.function, e));
+  }
+  src.label = s.function;
+  src.problem.domain = Domain::parse(s.domain_text.empty() ? "square" : s.domain_text);
+  return src;
+}
+
+Source from_case(const Settings& s) {
+  const TestCase* c = test_cases().find(s.case_name);
+  if (!c) {
+    std::string names;
+    for (const TestCase& t : test_cases().all()) names += (names.empty() ? "" : ", ") + t.name;
+    throw BadInput(fmt::format("unknown case '{}' (known: {}; --case list describes them)", s.case_name, names));
+  }
+  Source src;
+  src.problem.exact = c->exact;
+  src.problem.solve = c->solve;
+  src.solution_errors = c->solution_errors;
+  src.problem.domain = s.domain_text.empty() ? c->domain() : Domain::parse(s.domain_text);
+  src.label = "case " + c->name + ": " + c->description;
+  return src;
+}
+
+Source from_mesh(const Settings& s) {
+  MeshData data;
+  try {
+    data = read_mesh(s.mesh_file);
+  } catch (const std::exception& e) {
+    throw BadInput(e.what());
+  }
+  auto it = data.point_fields.find(s.field_name);
+  if (it == data.point_fields.end()) {
+    std::string names;
+    for (const auto& [n, v] : data.point_fields) names += (names.empty() ? "" : ", ") + n;
+    throw BadInput(fmt::format("mesh '{}' has no scalar nodal field '{}' (fields: {})", s.mesh_file, s.field_name,
+                               names.empty() ? "none" : names));
+  }
+  for (double v : it->second)
+    if (!std::isfinite(v)) throw BadInput(fmt::format("field '{}' of '{}' has missing or non-finite values", s.field_name, s.mesh_file));
+  Source src;
+  src.problem.domain = s.domain_text.empty() ? Domain::mesh_boundary(data.mesh) : Domain::parse(s.domain_text);
+  src.problem.input_field = it->second;
+  src.problem.input_mesh = std::move(data.mesh);
+  src.label = fmt::format("field '{}' of {}", s.field_name, s.mesh_file);
+  return src;
+}
+
+Source read_source(const Settings& s) {
   const int chosen = !s.function.empty() + !s.case_name.empty() + !s.mesh_file.empty();
   if (chosen != 1) throw BadInput("give exactly one of --function EXPR, --case NAME or --mesh FILE --field NAME");
   if (!s.mesh_file.empty() && s.field_name.empty()) throw BadInput("--mesh needs --field NAME (a nodal field of the mesh)");
   if (s.mesh_file.empty() && !s.field_name.empty()) throw BadInput("--field only goes with --mesh");
-  if (!s.function.empty()) {
-    try {
-      problem.exact = parse_expression(s.function);
-    } catch (const ExpressionError& e) {
-      throw BadInput(caret_message(s.function, e));
-    }
-    function_label = s.function;
-    problem.domain = Domain::parse(s.domain_text.empty() ? "square" : s.domain_text);
-  } else if (!s.case_name.empty()) {
-    const TestCase* c = test_cases().find(s.case_name);
-    if (!c) {
-      std::string names;
-      for (const TestCase& t : test_cases().all()) names += (names.empty() ? "" : ", ") + t.name;
-      throw BadInput(fmt::format("unknown case '{}' (known: {}; --case list describes them)", s.case_name, names));
-    }
-    problem.exact = c->exact;
-    problem.solve = c->solve;
-    solution_errors = c->solution_errors;
-    problem.domain = s.domain_text.empty() ? c->domain() : Domain::parse(s.domain_text);
-    function_label = "case " + c->name + ": " + c->description;
-  } else {
-    MeshData data;
-    try {
-      data = read_mesh(s.mesh_file);
-    } catch (const std::exception& e) {
-      throw BadInput(e.what());
-    }
-    auto it = data.point_fields.find(s.field_name);
-    if (it == data.point_fields.end()) {
-      std::string names;
-      for (const auto& [n, v] : data.point_fields) names += (names.empty() ? "" : ", ") + n;
-      throw BadInput(fmt::format("mesh '{}' has no scalar nodal field '{}' (fields: {})", s.mesh_file, s.field_name,
-                                 names.empty() ? "none" : names));
-    }
-    for (double v : it->second)
-      if (!std::isfinite(v)) throw BadInput(fmt::format("field '{}' of '{}' has missing or non-finite values", s.field_name, s.mesh_file));
-    problem.domain = s.domain_text.empty() ? Domain::mesh_boundary(data.mesh) : Domain::parse(s.domain_text);
-    problem.input_field = it->second;
-    problem.input_mesh = std::move(data.mesh);
-    function_label = fmt::format("field '{}' of {}", s.field_name, s.mesh_file);
-  }
+  if (!s.function.empty()) return from_function(s);
+  if (!s.case_name.empty()) return from_case(s);
+  return from_mesh(s);
+}
 
-  const BoundingBox& box = problem.domain.bounds();
-  RunRequest request = s.request;
-  request.extent = {box.width(), box.height(), problem.domain.area()};
-  const RunSettings rs = resolve_settings(request);
+// The loop's options from the resolved settings and the command's own flags.
+AdaptOptions adapt_options(const Settings& s, const RunSettings& rs) {
   AdaptOptions options;
   options.metric = rs.metric;
   options.iterations = rs.loop.iterations;
@@ -187,27 +204,32 @@ int run(const Settings& s, std::ostream& log) {
   options.grading = rs.grading;
   options.lipschitz = rs.lipschitz;
   options.quadrature.subdivisions = rs.loop.quadrature_subdivisions;
-  const double target = options.metric.target_triangles;
-  const int degree = options.metric.spec.degree;
-  const double alpha = options.metric.spec.alpha;
-  if (!problem.input_mesh && !problem.solve && problem.exact) {
-    // the function must be finite on the first background (catches log(x) on x < 0, ...)
-    const TriangleMesh bg = initial_background(problem.domain, target, options.initial_resolution);
-    try {
-      (void)sample_values(bg, *problem.exact);
-    } catch (const std::exception& e) {
-      throw BadInput(fmt::format("--function cannot be evaluated on the domain: {}", e.what()));
-    }
+  return options;
+}
+
+// The function must be finite on the first background (catches log(x) on x < 0, ...).
+void check_function_on_domain(const AdaptProblem& problem, const AdaptOptions& options) {
+  if (problem.input_mesh || problem.solve || !problem.exact) return;
+  const TriangleMesh bg = initial_background(problem.domain, options.metric.target_triangles, options.initial_resolution);
+  try {
+    (void)sample_values(bg, *problem.exact);
+  } catch (const std::exception& e) {
+    throw BadInput(fmt::format("--function cannot be evaluated on the domain: {}", e.what()));
   }
+}
+
+std::unique_ptr<Remesher> make_remesher(const Settings& s, const RunSettings& rs) {
   RemeshOptions ro;
   ro.gradation = rs.remesh.gradation;
   ro.smoothing = rs.remesh.smoothing;
   ro.verbosity = s.gmsh_verbosity;
-  std::unique_ptr<Remesher> remesher;
-  if (s.remesher == "gmsh") remesher = make_gmsh_bamg_remesher(ro);
-  else if (s.remesher == "ffbamg") remesher = make_ffbamg_remesher(ro);
-  else throw BadInput(fmt::format("unknown --remesher '{}' (gmsh or ffbamg)", s.remesher));
+  if (s.remesher == "gmsh") return make_gmsh_bamg_remesher(ro);
+  if (s.remesher == "ffbamg") return make_ffbamg_remesher(ro);
+  throw BadInput(fmt::format("unknown --remesher '{}' (gmsh or ffbamg)", s.remesher));
+}
 
+// --output-mesh and --out checked, the output folder created.
+void prepare_outputs(const Settings& s) {
   if (!s.output_mesh.empty()) {
     const std::string ext = fs::path(s.output_mesh).extension().string();
     if (ext != ".msh" && ext != ".vtu") throw BadInput(fmt::format("--output-mesh '{}': use a .msh or .vtu name", s.output_mesh));
@@ -219,128 +241,186 @@ int run(const Settings& s, std::ostream& log) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw BadInput(fmt::format("cannot create --out folder '{}': {}", s.out, ec.message()));
+}
 
+RunInfo run_info(const Settings& s, const Source& src, const AdaptOptions& options, const Remesher& remesher) {
   RunInfo info;
-  info.norm = norm_name(options.metric.spec.norm, options.metric.spec.p);
-  info.p = options.metric.spec.p;
-  info.degree = degree;
-  info.target = target;
-  info.alpha = alpha;
+  const MetricSpec& spec = options.metric.spec;
+  info.norm = norm_name(spec.norm, spec.p);
+  info.p = spec.p;
+  info.degree = spec.degree;
+  info.target = options.metric.target_triangles;
+  info.alpha = spec.alpha;
   info.hmin = options.metric.hmin;
   info.hmax = options.metric.hmax;
   info.grading = options.grading;
   info.lipschitz = options.lipschitz;
   info.optimize = options.optimize_edges || options.relocate_vertices ? "on" : "off";
   info.sliverness_weight = info.optimize == "on" ? options.sliverness_weight : 0;
-  info.function = function_label;
-  info.domain = problem.domain.describe();
-  info.derivatives = problem.input_mesh || problem.solve || s.recover ? "recovered" : "exact";
-  info.remesher = remesher->name();
+  info.function = src.label;
+  info.domain = src.problem.domain.describe();
+  info.derivatives = src.problem.input_mesh || src.problem.solve || s.recover ? "recovered" : "exact";
+  info.remesher = remesher.name();
   info.gmsh_fix = gmsh_fix::active();
+  return info;
+}
 
-  if (!s.quiet) {
-    log << fmt::format("anisometric adapt: {} | {} | metric {} P{}{} | target {} triangles | {} pass(es)\n", function_label,
-                       info.domain, info.norm == "Lp" || info.norm == "W1p" ? fmt::format("{} p={}", info.norm, info.p) : info.norm,
-                       degree, alpha > 0 ? fmt::format(" alpha={}", alpha) : "", target,
-                       problem.input_mesh ? 1 : options.iterations);
-    log << fmt::format("  derivatives {}, remesher {}, regularisation {}{}\n", info.derivatives, remesher->name(),
-                       options.grading > 0 || options.lipschitz > 0
-                           ? fmt::format("grading {} lipschitz {}", options.grading, options.lipschitz)
-                           : std::string("off"),
-                       gmsh_fix::compiled_in() ? (info.gmsh_fix ? " (rotated-metric fix for gmsh < 4.9 active)"
-                                                                : " (WARNING: gmsh < 4.9 fix NOT active: link with -rdynamic)")
-                                               : "");
-    if (info.optimize == "on")
-      log << fmt::format("  error-driven optimiser on the final mesh, sliverness weight {}\n", options.sliverness_weight);
-    log.flush();
-  }
+void print_header(std::ostream& log, const RunInfo& info, const AdaptOptions& options, bool one_pass) {
+  log << fmt::format("anisometric adapt: {} | {} | metric {} P{}{} | target {} triangles | {} pass(es)\n", info.function,
+                     info.domain, info.norm == "Lp" || info.norm == "W1p" ? fmt::format("{} p={}", info.norm, info.p) : info.norm,
+                     info.degree, info.alpha > 0 ? fmt::format(" alpha={}", info.alpha) : "", info.target,
+                     one_pass ? 1 : options.iterations);
+  log << fmt::format("  derivatives {}, remesher {}, regularisation {}{}\n", info.derivatives, info.remesher,
+                     options.grading > 0 || options.lipschitz > 0
+                         ? fmt::format("grading {} lipschitz {}", options.grading, options.lipschitz)
+                         : std::string("off"),
+                     gmsh_fix::compiled_in() ? (info.gmsh_fix ? " (rotated-metric fix for gmsh < 4.9 active)"
+                                                              : " (WARNING: gmsh < 4.9 fix NOT active: link with -rdynamic)")
+                                             : "");
+  if (info.optimize == "on")
+    log << fmt::format("  error-driven optimiser on the final mesh, sliverness weight {}\n", options.sliverness_weight);
+  log.flush();
+}
 
-  std::vector<PassResult> done;  // without meshes, for the summary
-  std::vector<PvdEntry> series;
-  const int order = options.metric.spec.order();
-  auto observer = [&](PassResult& p) {
-    if (solution_errors) {  // PDE case: the true error of the pass' u_h (timed as "errors")
-      const auto t1 = Clock::now();
-      if (const auto e = solution_errors(p.mesh, options.quadrature)) {
-        p.has_solution_errors = true;
-        p.solution_l2 = e->l2, p.solution_h1 = e->h1;
-      }
-      p.seconds.errors += std::chrono::duration<double>(Clock::now() - t1).count();
-    }
-    const auto t0 = Clock::now();
-    const std::string name = fmt::format("iter_{:03d}.vtu", p.index);
-    write_vtu(out / name, p.mesh, point_arrays(p, order), cell_arrays(p));
-    series.push_back({static_cast<double>(p.index), name});
-    write_pvd(out / "adapt.pvd", series);
-    PassResult light;
-    light.index = p.index, light.triangles = p.triangles, light.vertices = p.vertices, light.requested = p.requested;
-    light.remeshings = p.remeshings, light.has_errors = p.has_errors, light.errors = p.errors, light.quality = p.quality;
-    light.has_solution_errors = p.has_solution_errors, light.solution_l2 = p.solution_l2, light.solution_h1 = p.solution_h1;
-    light.remesh_timings = p.remesh_timings;
-    light.edge_swaps = p.edge_swaps, light.swap_seconds = p.swap_seconds, light.vertex_moves = p.vertex_moves;
-    light.seconds = p.seconds;
-    light.seconds.output += std::chrono::duration<double>(Clock::now() - t0).count();
-    done.push_back(light);
-    write_summary(out / "summary.json", info, done);
-    p.seconds.output += std::chrono::duration<double>(Clock::now() - t0).count();
-    done.back().seconds.output = p.seconds.output;
-    if (!s.quiet) log << format_pass(p, target, static_cast<bool>(problem.exact), degree) << "\n" << std::flush;
-  };
-  AdaptResult result = run_adaptation(problem, options, *remesher, observer);
-  info.converged = result.converged;
+// A pass without its meshes and fields, for the summary.
+PassResult pass_summary(const PassResult& p) {
+  PassResult light;
+  light.index = p.index, light.triangles = p.triangles, light.vertices = p.vertices, light.requested = p.requested;
+  light.remeshings = p.remeshings, light.has_errors = p.has_errors, light.errors = p.errors, light.quality = p.quality;
+  light.has_solution_errors = p.has_solution_errors, light.solution_l2 = p.solution_l2, light.solution_h1 = p.solution_h1;
+  light.remesh_timings = p.remesh_timings;
+  light.edge_swaps = p.edge_swaps, light.swap_seconds = p.swap_seconds, light.vertex_moves = p.vertex_moves;
+  light.seconds = p.seconds;
+  return light;
+}
 
-  // final outputs
-  const auto t0 = Clock::now();
-  PassResult& last = result.passes.back();
-  std::map<std::string, std::vector<double>> fields;
-  if (!last.field.empty()) fields[problem.input_mesh ? s.field_name : "field"] = last.field;
-  write_msh(out / "final.msh", last.mesh, fields);
-  if (!s.output_mesh.empty()) {
-    if (s.output_mesh.ends_with(".msh")) write_msh(s.output_mesh, last.mesh, fields);
-    else write_vtu(s.output_mesh, last.mesh, point_arrays(last, order), cell_arrays(last));
-  }
-  const double msh_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::vector<double> colour;
-  PictureOptions po;
-  std::string by = s.colour_by;
+// The per-triangle values and the legend of final.png (--colour-by).
+std::vector<double> picture_values(const PassResult& last, const std::string& colour_by, PictureOptions& po) {
+  std::string by = colour_by;
   if (by == "auto") by = last.field.empty() ? "sliverness" : "field";
   if (by == "field" && !last.field.empty()) {
-    colour.resize(last.mesh.num_triangles());
+    std::vector<double> colour(last.mesh.num_triangles());
     for (std::size_t t = 0; t < colour.size(); ++t) {
       const auto& tri = last.mesh.triangles[t];
       colour[t] = (last.field[static_cast<std::size_t>(tri[0])] + last.field[static_cast<std::size_t>(tri[1])] +
                    last.field[static_cast<std::size_t>(tri[2])]) / 3;
     }
     po.value_label = "field (mean of the vertex values)";
-  } else if (by == "error" && !last.local_error.empty()) {
-    colour = last.local_error;
-    po.log_scale = true;
+    return colour;
+  }
+  po.log_scale = true;
+  if (by == "error" && !last.local_error.empty()) {
     po.value_label = "local error in the metric's norm";
-  } else {
-    colour = last.triangle_quality.sliverness;
-    po.log_scale = true;
-    po.value_label = "sliverness S(T)";
+    return last.local_error;
   }
-  po.title = fmt::format("{} P{} metric, {} triangles (pass {})", info.norm, degree, last.triangles, last.index);
-  write_mesh_png(out / "final.png", last.mesh, colour, po);
-  if (std::getenv("ANISOMETRIC_TIMING"))
-    std::cerr << fmt::format("final outputs: msh {:.3f} s, png {:.3f} s\n", msh_seconds,
-                             std::chrono::duration<double>(Clock::now() - t0).count() - msh_seconds);
-  // stale passes of an earlier, longer run in the same folder
-  for (int k = static_cast<int>(result.passes.size()) + 1; k < 1000; ++k) {
-    const fs::path stale = out / fmt::format("iter_{:03d}.vtu", k);
-    if (!fs::exists(stale)) break;
-    fs::remove(stale, ec);
-  }
-  // final.msh and the picture belong to the run, not to a pass: reported apart
-  info.final_output_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  write_summary(out / "summary.json", info, done);
-  if (!s.quiet)
-    log << fmt::format("wrote {}/: iter_001..{:03d}.vtu, adapt.pvd, final.msh, final.png, summary.json{}\n", s.out,
-                       result.passes.size(), result.converged ? " (stopped: the mesh settled)" : "");
-  return 0;
+  po.value_label = "sliverness S(T)";
+  return last.triangle_quality.sliverness;
 }
 
+// The output observer: after each pass iter_NNN.vtu, adapt.pvd and summary.json; at the end
+// final.msh (and --output-mesh), final.png and the summary with the final outputs' time.
+class OutputWriter {
+ public:
+  OutputWriter(const Settings& s, const Source& src, const AdaptOptions& options, RunInfo info, std::ostream& log)
+      : s_(s), src_(src), options_(options), info_(std::move(info)), log_(log), out_(s.out) {}
+
+  void on_pass(PassResult& p) {
+    if (src_.solution_errors) {  // PDE case: the true error of the pass' u_h (timed as "errors")
+      const auto t1 = Clock::now();
+      if (const auto e = src_.solution_errors(p.mesh, options_.quadrature)) {
+        p.has_solution_errors = true;
+        p.solution_l2 = e->l2, p.solution_h1 = e->h1;
+      }
+      p.seconds.errors += since(t1);
+    }
+    const auto t0 = Clock::now();
+    const std::string name = fmt::format("iter_{:03d}.vtu", p.index);
+    write_vtu(out_ / name, p.mesh, point_arrays(p, order()), cell_arrays(p));
+    series_.push_back({static_cast<double>(p.index), name});
+    write_pvd(out_ / "adapt.pvd", series_);
+    PassResult light = pass_summary(p);
+    light.seconds.output += since(t0);
+    done_.push_back(light);
+    write_summary(out_ / "summary.json", info_, done_);
+    p.seconds.output += since(t0);
+    done_.back().seconds.output = p.seconds.output;
+    if (!s_.quiet)
+      log_ << format_pass(p, info_.target, static_cast<bool>(src_.problem.exact), info_.degree) << "\n" << std::flush;
+  }
+
+  void finish(const AdaptResult& result) {
+    info_.converged = result.converged;
+    const auto t0 = Clock::now();
+    const PassResult& last = result.passes.back();
+    write_final_meshes(last);
+    const double msh_seconds = since(t0);
+    PictureOptions po;
+    const std::vector<double> colour = picture_values(last, s_.colour_by, po);
+    po.title = fmt::format("{} P{} metric, {} triangles (pass {})", info_.norm, info_.degree, last.triangles, last.index);
+    write_mesh_png(out_ / "final.png", last.mesh, colour, po);
+    if (std::getenv("ANISOMETRIC_TIMING"))
+      std::cerr << fmt::format("final outputs: msh {:.3f} s, png {:.3f} s\n", msh_seconds, since(t0) - msh_seconds);
+    remove_stale_passes(static_cast<int>(result.passes.size()));
+    // final.msh and the picture belong to the run, not to a pass: reported apart
+    info_.final_output_seconds = since(t0);
+    write_summary(out_ / "summary.json", info_, done_);
+    if (!s_.quiet)
+      log_ << fmt::format("wrote {}/: iter_001..{:03d}.vtu, adapt.pvd, final.msh, final.png, summary.json{}\n", s_.out,
+                          result.passes.size(), result.converged ? " (stopped: the mesh settled)" : "");
+  }
+
+ private:
+  int order() const { return options_.metric.spec.order(); }
+
+  void write_final_meshes(const PassResult& last) {
+    std::map<std::string, std::vector<double>> fields;
+    if (!last.field.empty()) fields[src_.problem.input_mesh ? s_.field_name : "field"] = last.field;
+    write_msh(out_ / "final.msh", last.mesh, fields);
+    if (s_.output_mesh.empty()) return;
+    if (s_.output_mesh.ends_with(".msh")) write_msh(s_.output_mesh, last.mesh, fields);
+    else write_vtu(s_.output_mesh, last.mesh, point_arrays(last, order()), cell_arrays(last));
+  }
+
+  // stale passes of an earlier, longer run in the same folder
+  void remove_stale_passes(int passes) {
+    std::error_code ec;
+    for (int k = passes + 1; k < 1000; ++k) {
+      const fs::path stale = out_ / fmt::format("iter_{:03d}.vtu", k);
+      if (!fs::exists(stale)) break;
+      fs::remove(stale, ec);
+    }
+  }
+
+  const Settings& s_;
+  const Source& src_;
+  const AdaptOptions& options_;
+  RunInfo info_;
+  std::ostream& log_;
+  fs::path out_;
+  std::vector<PassResult> done_;  // without meshes, for the summary
+  std::vector<PvdEntry> series_;
+};
+
+// Everything is validated before the output folder is touched; then the loop runs with the
+// output observer.
+int run(const Settings& s, std::ostream& log) {
+  const Source src = read_source(s);
+  const BoundingBox& box = src.problem.domain.bounds();
+  RunRequest request = s.request;
+  request.extent = {box.width(), box.height(), src.problem.domain.area()};
+  const RunSettings rs = resolve_settings(request);
+  const AdaptOptions options = adapt_options(s, rs);
+  check_function_on_domain(src.problem, options);
+  const std::unique_ptr<Remesher> remesher = make_remesher(s, rs);
+  prepare_outputs(s);
+  RunInfo info = run_info(s, src, options, *remesher);
+  if (!s.quiet) print_header(log, info, options, src.problem.input_mesh.has_value());
+  OutputWriter writer(s, src, options, std::move(info), log);
+  const AdaptResult result =
+      run_adaptation(src.problem, options, *remesher, [&](PassResult& p) { writer.on_pass(p); });
+  writer.finish(result);
+  return 0;
+}
 
 // The options whose defaults resolve_settings decides: typed into `v`, read back into the
 // request once parsed (an option not given stays std::nullopt).
