@@ -502,14 +502,7 @@ int run_adapt_command(int argc, char** argv) {
   add_program_options(app, s);
   int threads = 0;
   add_threads_option(app, threads);
-  try {
-    app.parse(argc, argv);
-    refuse_empty_values(app);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::cerr << "anisometric adapt: " << e.what() << " (see --help)\n";  // bad arguments: one line, status 2
-    return 2;
-  }
+  if (const auto done = parse_command_line(app, argc, argv, "anisometric adapt")) return *done;
   read_setting_options(app, typed, s.request);
   set_thread_count(threads);
   if (s.case_name == "list") {

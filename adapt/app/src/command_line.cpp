@@ -23,6 +23,18 @@ void refuse_empty_values(const CLI::App& app) {
   }
 }
 
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* command) {
+  try {
+    app.parse(argc, argv);
+    refuse_empty_values(app);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::cerr << command << ": " << e.what() << " (see --help)\n";  // bad arguments: one line, status 2
+    return 2;
+  }
+  return std::nullopt;
+}
+
 int run_reporting(const char* command, const std::function<int()>& body) {
   try {
     return body();

@@ -143,14 +143,7 @@ int run_study_command(int argc, char** argv) {
   add_study_options(app, c);
   int threads = 0;
   add_threads_option(app, threads);
-  try {
-    app.parse(argc, argv);
-    refuse_empty_values(app);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::cerr << "anisometric study: " << e.what() << " (see --help)\n";  // bad arguments: one line, status 2
-    return 2;
-  }
+  if (const auto done = parse_command_line(app, argc, argv, "anisometric study")) return *done;
   read_study_options(app, c);
   set_thread_count(threads);
   if (c.case_name == "list") {

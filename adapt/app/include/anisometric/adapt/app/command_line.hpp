@@ -4,6 +4,7 @@
 // status: 2 for bad input (std::invalid_argument, including SettingsError), 1 for a run
 // that failed (the mesher, the file system, ...), 0 otherwise; and the --threads option.
 #include <functional>
+#include <optional>
 
 namespace CLI {
 class App;
@@ -18,6 +19,10 @@ void refuse_empty_values(const CLI::App& app);
 // --threads N (0..4096, 0 = all cores, the default) into `threads`; apply it with
 // set_thread_count (parallel.hpp) after parsing. Results do not depend on it.
 void add_threads_option(CLI::App& app, int& threads);
+
+// Parses the command line (empty values refused). Returns the exit status when the command
+// is done already: 0 after --help, 2 after a bad argument (one line on stderr); nullopt to go on.
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const char* command);
 
 // Runs `body` and returns its status; an exception becomes one line on stderr,
 // "<command>: <what>", and the status above.
