@@ -14,6 +14,24 @@ option(ANISOMETRIC_BUILD_ADAPT "Build the gmsh/VTK adaptation program" ON)
 option(ANISOMETRIC_BUILD_PLUGIN "Build the FreeFem++ plugin" ON)
 option(ANISOMETRIC_BUILD_TESTS "Build the tests" ON)
 
+# The Python module (python/): Debian's interpreter, whose python3-numpy / python3-meshio /
+# python3-pytest the module is built and tested for (a pyenv or venv python3 first on PATH
+# would have neither); -DPython_EXECUTABLE=... chooses another. ON when pybind11 is found.
+set(ANISOMETRIC_PYTHON_DEFAULT OFF)
+if(ANISOMETRIC_BUILD_ADAPT)
+  if(EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the anisometric module")
+  endif()
+  find_package(Python 3.8 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+    if(pybind11_FOUND)
+      set(ANISOMETRIC_PYTHON_DEFAULT ON)
+    endif()
+  endif()
+endif()
+option(ANISOMETRIC_BUILD_PYTHON "Build the anisometric Python module (pybind11)" ${ANISOMETRIC_PYTHON_DEFAULT})
+
 add_library(anisometric_warnings INTERFACE)
 target_compile_options(anisometric_warnings INTERFACE -Wall -Wextra $<$<BOOL:${ANISOMETRIC_WERROR}>:-Werror>)
 
@@ -33,4 +51,7 @@ add_subdirectory(bench)
 if(ANISOMETRIC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ANISOMETRIC_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()

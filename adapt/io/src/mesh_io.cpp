@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "anisometric/adapt/io/atomic_file.hpp"
+#include "anisometric/adapt/io/vtk_output.hpp"
 #include "anisometric/adapt/remesh/gmsh_session.hpp"
 
 namespace anisometric {
@@ -145,24 +146,10 @@ MeshData read_vtu(const std::filesystem::path& path, const std::string& where) {
   return finish(std::move(raw), std::move(fields), where);
 }
 
-}  // namespace
-
-MeshData read_mesh(const std::filesystem::path& path) {
-  const std::string where = fmt::format("cannot read mesh '{}'", path.string());
-  if (!std::filesystem::exists(path)) throw std::runtime_error(where + ": no such file");
-  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(where + ": not a regular file");
-  const std::string ext = lower_extension(path);
-  try {
-    if (ext == ".msh") return read_msh(path, where);
-    if (ext == ".vtu") return read_vtu(path, where);
-  } catch (const GmshError& e) {
-    throw std::runtime_error(where + ": " + e.what());
-  }
-  throw std::runtime_error(where + ": unknown format (expected .msh or .vtu)");
-}
-
-void write_msh(const std::filesystem::path& path, const TriangleMesh& mesh,
-               const std::map<std::string, std::vector<double>>& point_fields, bool msh2) {
+// gmsh chooses the format from the file name's extension (.msh: 2.2 if `msh2`, else 4.1;
+// .mesh: medit).
+void write_through_gmsh(const std::filesystem::path& path, const TriangleMesh& mesh,
+                        const std::map<std::string, std::vector<double>>& point_fields, bool msh2) {
   write_atomically(path, [&](const std::filesystem::path& temp) {
     gmsh_session::guarded("writing " + path.string(), [&] {
       gmsh::clear();
@@ -195,6 +182,51 @@ void write_msh(const std::filesystem::path& path, const TriangleMesh& mesh,
       gmsh::clear();
     });
   });
+}
+
+}  // namespace
+
+MeshData read_mesh(const std::filesystem::path& path) {
+  const std::string where = fmt::format("cannot read mesh '{}'", path.string());
+  if (!std::filesystem::exists(path)) throw std::runtime_error(where + ": no such file");
+  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(where + ": not a regular file");
+  const std::string ext = lower_extension(path);
+  try {
+    // gmsh reads medit .mesh files too (vertices and triangles; no nodal fields)
+    if (ext == ".msh" || ext == ".mesh") return read_msh(path, where);
+    if (ext == ".vtu") return read_vtu(path, where);
+  } catch (const GmshError& e) {
+    throw std::runtime_error(where + ": " + e.what());
+  }
+  throw std::runtime_error(where + ": unknown format (expected .msh, .vtu or .mesh)");
+}
+
+void write_msh(const std::filesystem::path& path, const TriangleMesh& mesh,
+               const std::map<std::string, std::vector<double>>& point_fields, bool msh2) {
+  write_through_gmsh(path, mesh, point_fields, msh2);
+}
+
+void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh,
+                const std::map<std::string, std::vector<double>>& point_fields) {
+  const std::string ext = lower_extension(path);
+  if (ext == ".msh") return write_msh(path, mesh, point_fields);
+  if (ext == ".mesh") {
+    if (!point_fields.empty())
+      throw std::invalid_argument(fmt::format("cannot write '{}': medit .mesh files hold no nodal fields", path.string()));
+    return write_through_gmsh(path, mesh, {}, false);
+  }
+  if (ext == ".vtu") {
+    std::vector<DataArray> arrays;
+    for (const auto& [name, values] : point_fields) {
+      if (values.size() != mesh.num_vertices())
+        throw std::invalid_argument(fmt::format("cannot write '{}': field '{}' has {} values for {} vertices", path.string(),
+                                                name, values.size(), mesh.num_vertices()));
+      arrays.push_back({name, 1, values, {}});
+    }
+    return write_vtu(path, mesh, arrays, {});
+  }
+  throw std::invalid_argument(
+      fmt::format("cannot write '{}': unknown format (expected .msh, .vtu or .mesh)", path.string()));
 }
 
 }  // namespace anisometric

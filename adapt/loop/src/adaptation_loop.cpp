@@ -107,6 +107,14 @@ double own_error(const InterpolationErrors& e, const MetricSpec& s) {
 
 }  // namespace
 
+std::vector<double> transfer_vertex_data(const TriangleMesh& from, const std::vector<double>& data, int width,
+                                         const TriangleMesh& to) {
+  if (width < 1 || data.size() != from.num_vertices() * static_cast<std::size_t>(width))
+    throw std::invalid_argument(fmt::format("transfer: {} values for {} vertices x {} per vertex", data.size(),
+                                            from.num_vertices(), width));
+  return transfer(from, data, width, to);
+}
+
 std::vector<double> sample_values(const TriangleMesh& mesh, const SmoothFunction& f) {
   std::vector<double> v(mesh.num_vertices());
   for (std::size_t i = 0; i < v.size(); ++i) {

@@ -125,6 +125,13 @@ TriangleMesh initial_background(const Domain& domain, double target, int resolut
 // Each triangle split into 4 by its edge midpoints, `levels` times.
 TriangleMesh refine_uniformly(const TriangleMesh& mesh, int levels);
 
+// Linear (P1) interpolation of per-vertex data (`width` values per vertex, interleaved) from
+// `from` to the vertices of `to`; a vertex outside `from` takes the values at the closest point
+// of the nearest triangle. Throws std::invalid_argument if data does not have
+// width * from.num_vertices() values.
+std::vector<double> transfer_vertex_data(const TriangleMesh& from, const std::vector<double>& data, int width,
+                                         const TriangleMesh& to);
+
 // Per-vertex P1 values of f (throws std::domain_error naming the point where not finite).
 std::vector<double> sample_values(const TriangleMesh& mesh, const SmoothFunction& f);
 

@@ -1,0 +1,30 @@
+#pragma once
+// The Python `Mesh`: a shared, immutable TriangleMesh and the nodal fields read with it.
+// Bindings of the module live in one file per part (bind_*.cpp), registered by module.cpp.
+#include <pybind11/pybind11.h>
+
+#include <memory>
+
+#include "anisometric/mesh.hpp"
+
+namespace anisometric::python {
+
+namespace py = pybind11;
+
+struct Mesh {
+  std::shared_ptr<const TriangleMesh> mesh;
+  py::dict point_data;  // name -> (N,) float64 array (from Mesh.read, or set by the user)
+
+  const TriangleMesh& operator*() const { return *mesh; }
+  const TriangleMesh* operator->() const { return mesh.get(); }
+};
+
+Mesh wrap(TriangleMesh&& mesh);
+// The largest side of the mesh's bounding box: the programs' default h_max (the domain's size).
+double mesh_size(const TriangleMesh& mesh);
+
+void bind_mesh(py::module_& m);
+void bind_metric(py::module_& m);
+void bind_adapt(py::module_& m);
+
+}  // namespace anisometric::python
