@@ -10,6 +10,9 @@ packages=(
   libsuitesparse-dev                             # fem: UMFPACK / CHOLMOD sparse direct solvers
   freefem++ libfreefem++-dev                     # plugin: FreeFem++ headers, and the peer MetricPk
   python3                                        # examples: the reference-experiment driver
+  python3-dev pybind11-dev python3-numpy         # python/: the anisometric module
+  python3-pytest python3-meshio                  # python/tests
+  python3-dolfinx                                # examples/python/dolfinx_poisson.py (DOLFINx 0.5)
 )
 missing=()
 for p in "${packages[@]}"; do

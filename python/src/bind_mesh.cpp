@@ -129,6 +129,11 @@ range or a zero-area triangle.)")
       .def("write", &write, py::arg("path"), py::arg("point_data") = py::none(),
            "Write .msh (4.1), .vtu or medit .mesh (no fields) with the program's writer; point_data defaults to "
            "self.point_data.")
+      .def_static(
+          "rectangle",
+          [](double x0, double x1, double y0, double y1, int nx, int ny) { return wrap(structured_rectangle(x0, x1, y0, y1, nx, ny)); },
+          py::arg("x0"), py::arg("x1"), py::arg("y0"), py::arg("y1"), py::arg("nx"), py::arg("ny"),
+          "Uniform mesh of [x0,x1]x[y0,y1]: nx*ny rectangles cut into two triangles each.")
       .def("__repr__", [](const Mesh& m) {
         return fmt::format("anisometric.Mesh({} vertices, {} triangles)", m->num_vertices(), m->num_triangles());
       });
