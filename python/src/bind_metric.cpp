@@ -76,7 +76,10 @@ std::vector<OptionName> with(std::vector<OptionName> a, const std::vector<Option
   return a;
 }
 
-py::array_t<double> metric_field(const Mesh& mesh, const py::kwargs& kwargs) {
+// The metric, and the remeshing options the programs use with it: a Lipschitz-bounded metric
+// is already graded, so `anisometric adapt` turns BAMG's gradation and gmsh's smoothing off
+// (command_adapt.cpp; measured there: H1-P1 alpha=100 1.45 -> 1.35).
+py::tuple metric_field(const Mesh& mesh, const py::kwargs& kwargs) {
   const Options o("metric_field", kwargs,
                   with(kSpecOptions, {{{"values"}}, {{"derivatives"}}, {{"data"}}, {{"target", "target_complexity"}},
                                       {{"h_min"}}, {{"h_max"}}, {{"grading"}}, {{"lipschitz"}}}));
@@ -115,7 +118,9 @@ py::array_t<double> metric_field(const Mesh& mesh, const py::kwargs& kwargs) {
       regularise_metric(*mesh, metric, ro);
     }
   }
-  return to_numpy(std::move(metric));
+  py::dict remesh;
+  if (ro.lipschitz > 0) remesh["gradation"] = 0.0, remesh["smoothing"] = 0;
+  return py::make_tuple(to_numpy(std::move(metric)), remesh);
 }
 
 py::array_t<double> shape_matrix_of(const DoubleArray& derivatives, const py::kwargs& kwargs) {
@@ -233,7 +238,7 @@ void bind_metric(py::module_& m) {
 program's least-squares fits from P1 values (N,) or P2 nodes (N + E,): vertices, then the
 midpoints of mesh.edges in order. order: 2 (Hessian) or 3.)");
   m.def("metric_field", &metric_field, py::arg("mesh"),
-        R"(The optimal metric at the vertices, (N, 3) = m11, m12, m22, as `anisometric adapt` builds it.
+        R"((metric, remesh options): the optimal metric at the vertices, (N, 3) = m11, m12, m22, as `anisometric adapt` builds it.
 Keywords: values= (P1 (N,) or, with data='P2', (N+E,)) or derivatives= ((N, degree+2)); norm='L2'|'Lp'|
 'H1'|'W1p', p=, degree=1|2, target= (alias target_complexity; triangles), h_min=, h_max=, a_max=,
 grading=, lipschitz= (defaults: the program's). Raises ValueError on bad input.)");
