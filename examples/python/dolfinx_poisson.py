@@ -12,7 +12,7 @@ slopes of log(error) against log(N) next to the optimal ones (L2 -(k+1)/2, H1 -k
 `anisometric study --case interior_layer --norm H1 --degree k --optimize off` does.
 
   PYTHONPATH=build/python /usr/bin/python3 examples/python/dolfinx_poisson.py [--degree 1|2]
-      [--targets 1000,2000,4000,8000] [--passes 4] [--ci]
+      [--targets N1,N2,...] [--passes 4] [--ci]
 
 Exit status: 0 when the adapted mesh beats the uniform one at every N (and, without --ci, the
 H1 slope is within 0.15 of optimal); 1 otherwise; 77 (skipped) when DOLFINx is not installed.
@@ -124,13 +124,19 @@ def slope(n, e):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--degree", type=int, choices=[1, 2], action="append")
-    parser.add_argument("--targets", default="1000,2000,4000,8000")
+    parser.add_argument("--targets", help="comma-separated triangle counts (default: P1 2000..16000, P2 4000..32000, "
+                        "where the H1 slopes have left the pre-asymptotic range)")
     parser.add_argument("--passes", type=int, default=4)
     parser.add_argument("--ci", action="store_true", help="small sizes (targets 400,800,1600), no slope check")
     args = parser.parse_args()
-    targets = [400, 800, 1600] if args.ci else [int(t) for t in args.targets.split(",")]
     ok = True
     for degree in args.degree or [1, 2]:
+        if args.ci:
+            targets = [400, 800, 1600]
+        elif args.targets:
+            targets = [int(t) for t in args.targets.split(",")]
+        else:
+            targets = [2000, 4000, 8000, 16000] if degree == 1 else [4000, 8000, 16000, 32000]
         print(f"DOLFINx {dolfinx.__version__} P{degree}, interior_layer (delta {DELTA}), H1 metric, {args.passes} passes")
         final = [adapt_to(t, degree, args.passes, print)[-1] for t in targets]
         n = [r[1] for r in final]
