@@ -48,16 +48,20 @@ def test_meshio_round_trip_in_memory(square):
     np.testing.assert_array_equal(back.point_data["u"], square.point_data["u"])
 
 
-@pytest.mark.parametrize("ext", [".msh", ".vtu"])
+@pytest.mark.parametrize("ext", [".msh", ".vtu", ".mesh"])
 def test_files_written_by_meshio_are_read_by_the_program_reader(square, tmp_path, ext):
     m = square.to_meshio()
-    m.point_data = {"u": np.sin(square.points[:, 1])}
+    if ext != ".mesh":  # medit files hold no nodal fields
+        m.point_data = {"u": np.sin(square.points[:, 1])}
     path = str(tmp_path / ("m" + ext))
-    meshio.write(path, m, file_format="gmsh22" if ext == ".msh" else None, binary=False) if ext == ".msh" \
-        else meshio.write(path, m)
+    if ext == ".msh":
+        meshio.write(path, m, file_format="gmsh22", binary=False)
+    else:
+        meshio.write(path, m)
     back = am.Mesh.read(path)
     to_square = same_mesh(square, back)
-    np.testing.assert_allclose(back.point_data["u"], np.sin(square.points[to_square, 1]), rtol=0, atol=1e-12)
+    if ext != ".mesh":
+        np.testing.assert_allclose(back.point_data["u"], np.sin(square.points[to_square, 1]), rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize("ext", [".msh", ".vtu", ".mesh"])
