@@ -61,8 +61,8 @@ def adapt(mesh, metric, **options):
 
 
 def _from_meshio(m):
-    """Mesh from a meshio.Mesh: its 'triangle' cells (or the corners of 'triangle6'), points'
-    x and y, and its scalar point_data."""
+    """Mesh from a meshio.Mesh: its 'triangle' cells (or the corners of 'triangle6'), the x and
+    y of the points they use (in their order), and the scalar point_data of those points."""
     import numpy as np
 
     blocks = [c.data[:, :3] for c in m.cells if c.type in ("triangle", "triangle6")]
@@ -71,8 +71,11 @@ def _from_meshio(m):
     points = np.asarray(m.points, dtype=float)
     if points.ndim != 2 or points.shape[1] < 2:
         raise ValueError(f"from_meshio: points must have shape (N, 2) or (N, 3), got {points.shape}")
-    mesh = Mesh(np.ascontiguousarray(points[:, :2]), np.concatenate(blocks))
-    mesh.point_data = {k: np.asarray(v, dtype=float) for k, v in m.point_data.items()
+    triangles = np.concatenate(blocks)
+    # points no triangle uses (gmsh's geometry points, ...) are dropped, as the program's reader does
+    used, triangles = np.unique(triangles, return_inverse=True)
+    mesh = Mesh(np.ascontiguousarray(points[used, :2]), triangles.reshape(-1, 3))
+    mesh.point_data = {k: np.asarray(v, dtype=float)[used] for k, v in m.point_data.items()
                        if np.ndim(v) == 1}
     return mesh
 

@@ -48,6 +48,15 @@ def test_meshio_round_trip_in_memory(square):
     np.testing.assert_array_equal(back.point_data["u"], square.point_data["u"])
 
 
+def test_from_meshio_drops_unused_points():
+    m = meshio.Mesh(np.array([[9.0, 9.0, 0], [0, 0, 0], [1, 0, 0], [0, 1, 0]]), [("vertex", np.array([[0]])),
+                    ("triangle", np.array([[1, 2, 3]]))], point_data={"u": np.array([5.0, 1, 2, 3])})
+    mesh = am.Mesh.from_meshio(m)
+    np.testing.assert_array_equal(mesh.points, [[0, 0], [1, 0], [0, 1]])
+    np.testing.assert_array_equal(mesh.triangles, [[0, 1, 2]])
+    np.testing.assert_array_equal(mesh.point_data["u"], [1, 2, 3])
+
+
 @pytest.mark.parametrize("ext", [".msh", ".vtu", ".mesh"])
 def test_files_written_by_meshio_are_read_by_the_program_reader(square, tmp_path, ext):
     m = square.to_meshio()
