@@ -3,7 +3,7 @@
 # into the interpreter's dist-packages/site-packages under the install prefix.
 file(GLOB ANISOMETRIC_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 pybind11_add_module(_anisometric MODULE ${ANISOMETRIC_PYTHON_SOURCES})
-target_link_libraries(_anisometric PRIVATE anisometric_adapt anisometric_warnings)
+target_link_libraries(_anisometric PRIVATE anisometric_adapt anisometric_settings anisometric_warnings)
 set(ANISOMETRIC_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/anisometric)
 set_target_properties(_anisometric PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${ANISOMETRIC_PYTHON_PACKAGE_DIR})
 

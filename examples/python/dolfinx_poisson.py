@@ -95,17 +95,19 @@ def adapt_to(target, degree, passes, log):
     """The adaptation loop; returns the rows (pass, triangles, L2, H1) of the adapted meshes."""
     # the settings of `anisometric study`: anisotropy limit 10 for P1 (none for P2), largest
     # edge 10 sqrt(|domain| / N); grading/lipschitz: metric_field's (the program's) defaults
-    options = dict(norm="H1", degree=degree, a_max=10 if degree == 1 else 0, h_max=10 * np.sqrt(AREA / target))
+    d = am.program_defaults
+    options = dict(norm="H1", degree=degree, a_max=d["study_a_max_p1"] if degree == 1 else 0,
+                   h_max=d["study_hmax_factor"] * np.sqrt(AREA / target))
     mesh, correction, rows = uniform(target), 1.0, []
     V, uh, _ = solve(mesh, degree)
     for k in range(1, passes + 1):
         values = nodal_values(mesh, V, uh, degree)
-        for attempt in range(4):  # the last pass retries to meet N within 5%, like the program
+        for attempt in range(4):  # the last pass retries to meet N within the study's 5%
             request = target / correction
             metric = am.metric_field(mesh, values=values, data=f"P{degree}", target=request, **options)
             new = am.adapt(mesh, metric)
             correction = new.num_triangles / request
-            if k < passes or abs(new.num_triangles / target - 1) <= 0.05:
+            if k < passes or abs(new.num_triangles / target - 1) <= d["study_tolerance"]:
                 break
         mesh = new
         V, uh, (l2, h1) = solve(mesh, degree)  # the errors of this pass, and the next pass' data

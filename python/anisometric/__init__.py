@@ -13,6 +13,7 @@ from ._anisometric import (  # noqa: F401
     interpolate,
     interpolation_errors,
     intersect,
+    program_defaults,
     quality,
     recover_derivatives,
     shape_matrix,
@@ -20,7 +21,7 @@ from ._anisometric import (  # noqa: F401
 
 __all__ = [
     "Mesh", "Metric", "adapt", "average", "complexity", "enforce_spd", "interpolate", "interpolation_errors",
-    "intersect", "metric_field", "quality", "recover_derivatives", "shape_matrix",
+    "intersect", "metric_field", "program_defaults", "quality", "recover_derivatives", "shape_matrix",
 ]
 
 

@@ -19,11 +19,15 @@ using IndexArray = py::array_t<std::int64_t, py::array::c_style | py::array::for
 
 Mesh wrap(TriangleMesh&& mesh) { return Mesh{std::make_shared<const TriangleMesh>(std::move(mesh)), py::dict()}; }
 
-double mesh_size(const TriangleMesh& mesh) {
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  for (const Vec2& p : mesh.vertices) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
-  return std::max(x1 - x0, y1 - y0);
+double mesh_width(const TriangleMesh& mesh) {
+  const auto [lo, hi] = std::minmax_element(mesh.vertices.begin(), mesh.vertices.end(), [](Vec2 a, Vec2 b) { return a.x < b.x; });
+  return hi->x - lo->x;
 }
+double mesh_height(const TriangleMesh& mesh) {
+  const auto [lo, hi] = std::minmax_element(mesh.vertices.begin(), mesh.vertices.end(), [](Vec2 a, Vec2 b) { return a.y < b.y; });
+  return hi->y - lo->y;
+}
+double mesh_size(const TriangleMesh& mesh) { return std::max(mesh_width(mesh), mesh_height(mesh)); }
 
 namespace {
 

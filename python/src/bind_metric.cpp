@@ -7,12 +7,12 @@
 
 #include <fmt/format.h>
 
-#include "anisometric/adapt/loop/adaptation_loop.hpp"
 #include "anisometric/metric_algebra.hpp"
 #include "anisometric/metric_field.hpp"
 #include "anisometric/quality.hpp"
 #include "anisometric/recovery.hpp"
 #include "anisometric/regularisation.hpp"
+#include "anisometric/settings/run_settings.hpp"
 #include "anisometric/shape_matrix.hpp"
 #include "arrays.hpp"
 #include "options.hpp"
@@ -53,20 +53,35 @@ py::array_t<double> derivatives_to_numpy(DerivativeField&& d) {
   return to_numpy(std::move(d.values), {n, static_cast<py::ssize_t>(d.order + 1)});
 }
 
-// norm / p / degree / a_max as the programs read them (L2 and H1 fix p = 2).
-MetricSpec read_spec(const Options& o) {
-  MetricSpec spec;
-  const std::string norm = o.text("norm").value_or("L2");
-  double fixed_p = NAN;
-  spec.norm = parse_norm(norm, &fixed_p);
-  const std::optional<double> p = o.number_or_inf("p");
-  if (!std::isnan(fixed_p) && p && *p != fixed_p)
-    o.fail(fmt::format("norm '{}' means p = 2; use norm='{}' with p={}", norm, spec.norm == Norm::Lp ? "Lp" : "W1p", *p));
-  spec.p = !std::isnan(fixed_p) ? fixed_p : p.value_or(2.0);
-  spec.degree = o.integer("degree").value_or(spec.degree);
-  spec.alpha = o.number("a_max").value_or(spec.alpha);
-  spec.validate();
-  return spec;
+// The settings of `anisometric adapt` (settings/run_settings.hpp: its defaults and checks) for
+// the options given; its messages name the options as this module spells them.
+RunSettings program_settings(const Options& o, const TriangleMesh* mesh) {
+  RunRequest r;
+  r.program = Program::Adapt;
+  if (mesh) {
+    double area = 0;
+    for (std::size_t t = 0; t < mesh->num_triangles(); ++t) area += mesh->area(t);
+    r.extent = {mesh_width(*mesh), mesh_height(*mesh), area};
+  }
+  r.norm = o.text("norm").value_or("L2");
+  r.p = o.number_or_inf("p");
+  r.degree = o.integer("degree").value_or(1);
+  r.alpha = o.number("a_max");
+  r.target = o.number("target");
+  r.hmin = o.number("h_min");
+  r.hmax = o.number("h_max");
+  r.grading = o.number("grading");
+  r.lipschitz = o.number("lipschitz");
+  try {
+    return resolve_settings(r);
+  } catch (const SettingsError& e) {
+    std::string m = e.what();
+    for (auto [from, to] : {std::pair{"--hmin", "h_min"}, {"--hmax", "h_max"}, {"--alpha", "a_max"}, {"--norm", "norm"},
+                            {"--p ", "p "}, {"--", ""}}) {
+      for (std::size_t at; (at = m.find(from)) != std::string::npos;) m.replace(at, std::string(from).size(), to);
+    }
+    o.fail(m);
+  }
 }
 
 const std::vector<OptionName> kSpecOptions = {{{"norm"}}, {{"p"}}, {{"degree"}}, {{"a_max"}}};
@@ -76,24 +91,17 @@ std::vector<OptionName> with(std::vector<OptionName> a, const std::vector<Option
   return a;
 }
 
-// The metric, and the remeshing options the programs use with it: a Lipschitz-bounded metric
-// is already graded, so `anisometric adapt` turns BAMG's gradation and gmsh's smoothing off
-// (command_adapt.cpp; measured there: H1-P1 alpha=100 1.45 -> 1.35).
+// The metric, and the remeshing options the program uses with it (gradation and smoothing off
+// for a Lipschitz-bounded metric).
 py::tuple metric_field(const Mesh& mesh, const py::kwargs& kwargs) {
   const Options o("metric_field", kwargs,
                   with(kSpecOptions, {{{"values"}}, {{"derivatives"}}, {{"data"}}, {{"target", "target_complexity"}},
                                       {{"h_min"}}, {{"h_max"}}, {{"grading"}}, {{"lipschitz"}}}));
-  MetricOptions mo;
-  mo.spec = read_spec(o);
-  mo.target_triangles = o.number("target").value_or(mo.target_triangles);
-  mo.hmin = o.number("h_min").value_or(mo.hmin);
-  mo.hmax = o.number("h_max").value_or(mesh_size(*mesh));
-  mo.validate();
-  const RegularisationDefaults defaults = default_regularisation(mo.spec);
+  const RunSettings settings = program_settings(o, &*mesh);
+  const MetricOptions& mo = settings.metric;
   RegularisationOptions ro;
-  ro.grading = o.number("grading").value_or(defaults.grading);
-  ro.lipschitz = o.number("lipschitz").value_or(defaults.lipschitz);
-  if (ro.grading < 0 || ro.lipschitz < 0) o.fail("grading and lipschitz must be >= 0 (0 = off)");
+  ro.grading = settings.grading;
+  ro.lipschitz = settings.lipschitz;
   if (o.has("values") == o.has("derivatives")) o.fail("give exactly one of values= or derivatives=");
   DerivativeField d;
   if (o.has("values")) {
@@ -118,14 +126,15 @@ py::tuple metric_field(const Mesh& mesh, const py::kwargs& kwargs) {
       regularise_metric(*mesh, metric, ro);
     }
   }
-  py::dict remesh;
-  if (ro.lipschitz > 0) remesh["gradation"] = 0.0, remesh["smoothing"] = 0;
+  py::dict remesh;  // what `anisometric adapt` hands the remesher with this metric
+  if (settings.remesh.gradation >= 0) remesh["gradation"] = settings.remesh.gradation;
+  if (settings.remesh.smoothing >= 0) remesh["smoothing"] = settings.remesh.smoothing;
   return py::make_tuple(to_numpy(std::move(metric)), remesh);
 }
 
 py::array_t<double> shape_matrix_of(const DoubleArray& derivatives, const py::kwargs& kwargs) {
   const Options o("shape_matrix", kwargs, kSpecOptions);
-  const MetricSpec spec = read_spec(o);
+  const MetricSpec spec = program_settings(o, nullptr).metric.spec;
   check_shape(derivatives, fmt::format("derivatives (order {} for degree {})", spec.order(), spec.degree),
               static_cast<std::size_t>(spec.order() + 1), 0, "derivatives");
   const Sym2 h = shape_matrix(spec, {derivatives.data(), static_cast<std::size_t>(derivatives.size())});
@@ -183,8 +192,7 @@ py::array_t<double> average(const py::args& args, const py::object& weights_obj)
 
 py::array_t<double> enforce_spd(const Mesh& mesh, const DoubleArray& metric, const py::kwargs& kwargs) {
   const Options o("enforce_spd", kwargs, {{{"h_min"}}, {{"h_max"}}, {{"a_max"}}});
-  MetricOptions defaults;
-  const double hmin = o.number("h_min").value_or(defaults.hmin), hmax = o.number("h_max").value_or(mesh_size(*mesh));
+  const double hmin = o.number("h_min").value_or(defaults::hmin), hmax = o.number("h_max").value_or(mesh_size(*mesh));
   const double a_max = o.number("a_max").value_or(0);
   if (!(hmin > 0) || !(hmin < hmax)) o.fail(fmt::format("need 0 < h_min < h_max, got {} and {}", hmin, hmax));
   if (a_max != 0 && !(a_max >= 1)) o.fail(fmt::format("a_max must be >= 1 (or 0 for no limit), got {}", a_max));
@@ -228,6 +236,11 @@ py::tuple quality(const Mesh& mesh, const py::object& metric) {
 }  // namespace
 
 void bind_metric(py::module_& m) {
+  py::dict d;  // the programs' defaults (settings/run_settings.hpp), for clients that mimic them
+  d["target"] = defaults::target, d["h_min"] = defaults::hmin;
+  d["study_a_max_p1"] = defaults::study_alpha_p1, d["study_hmax_factor"] = defaults::hmax_factor;
+  d["study_iterations"] = defaults::study_iterations, d["study_tolerance"] = defaults::study_tolerance;
+  m.attr("program_defaults") = d;
   m.def(
       "recover_derivatives",
       [](const Mesh& mesh, const DoubleArray& values, int order, const std::string& data) {

@@ -30,14 +30,7 @@ Options::Options(std::string function, const py::kwargs& kwargs, std::vector<Opt
 
 void Options::fail(const std::string& message) const { throw std::invalid_argument(function_ + ": " + message); }
 
-const OptionName& Options::entry(const std::string& name) const {
-  for (const OptionName& o : known_)
-    if (o.names.front() == name) return o;
-  throw std::logic_error(function_ + ": option '" + name + "' is not declared");
-}
-
 py::handle Options::find(const std::string& name) const {
-  (void)entry(name);
   for (const auto& [canonical, v] : given_)
     if (canonical == name && !v.is_none()) return v;
   return nullptr;

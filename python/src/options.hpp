@@ -24,7 +24,8 @@ class Options {
   Options(std::string function, const py::kwargs& kwargs, std::vector<OptionName> known);
 
   bool has(const std::string& name) const { return static_cast<bool>(find(name)); }
-  // The object given for `name` (or an alias), or nullptr (None counts as not given).
+  // The object given for `name` (or an alias), or nullptr (None and options the function does
+  // not take count as not given).
   py::handle find(const std::string& name) const;
   std::optional<double> number(const std::string& name) const;  // finite, or "inf" when allow_inf
   std::optional<double> number_or_inf(const std::string& name) const;
@@ -35,7 +36,6 @@ class Options {
 
  private:
   std::optional<double> read_number(const std::string& name, bool allow_inf) const;
-  const OptionName& entry(const std::string& name) const;
   std::string function_;
   std::vector<OptionName> known_;
   std::vector<std::pair<std::string, py::object>> given_;  // canonical name -> value

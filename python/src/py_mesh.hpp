@@ -20,7 +20,9 @@ struct Mesh {
 };
 
 Mesh wrap(TriangleMesh&& mesh);
-// The largest side of the mesh's bounding box: the programs' default h_max (the domain's size).
+// The sides of the mesh's bounding box; mesh_size is the larger (the programs' default h_max).
+double mesh_width(const TriangleMesh& mesh);
+double mesh_height(const TriangleMesh& mesh);
 double mesh_size(const TriangleMesh& mesh);
 
 void bind_mesh(py::module_& m);

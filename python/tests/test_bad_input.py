@@ -53,14 +53,17 @@ def test_non_spd_metrics_name_the_vertex(square):
 @pytest.mark.parametrize("kwargs,message", [
     ({"nrom": "L2"}, r"metric_field: unknown option 'nrom' \(known: .*norm"),
     ({"norm": "L3"}, r"unknown norm 'L3'"),
-    ({"norm": "H1", "p": 3}, r"norm 'H1' means p = 2; use norm='W1p' with p=3"),
-    ({"degree": 3}, r"degree must be 1 or 2"),
+    ({"norm": "H1", "p": 3}, r"norm H1 means p = 2; use norm W1p with p 3"),
+    ({"degree": 3}, r"degree must be 1 \(P1\) or 2 \(P2\), got 3"),
     ({"target": float("nan")}, r"option 'target' must be a finite number"),
     ({"target": "many"}, r"option 'target' must be a number, got 'many'"),
     ({"target": 100, "target_complexity": 200}, r"option 'target' given twice"),
-    ({"h_min": 1, "h_max": 0.5}, r"hmin"),
-    ({"a_max": 0.5}, r"alpha must be >= 1"),
-    ({"grading": -1}, r"grading and lipschitz must be >= 0"),
+    ({"h_min": 1, "h_max": 0.5}, r"need 0 < h_min < h_max \(got 1 and 0.5\)"),
+    ({"target": 5}, r"target must be in \[10, 5e7\], got 5"),
+    ({"h_max": -1}, r"h_max must be > 0"),
+    ({"a_max": 0.5}, r"a_max must be 0 \(no anisotropy limit\) or in \[1, 1e6\]"),
+    ({"grading": -1}, r"grading must be >= 0 \(0 = off\), got -1"),
+    ({"lipschitz": -0.5}, r"lipschitz must be >= 0"),
     ({"data": "P3"}, r"data must be 'P1' or 'P2'"),
 ])
 def test_bad_options_name_the_option(square, kwargs, message):
