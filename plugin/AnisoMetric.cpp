@@ -19,6 +19,8 @@
 //    P2 recovery (order 3 for degree 2, order 2 for degree 1).
 #include <cmath>
 #include <exception>
+#include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -29,12 +31,14 @@
 #include "anisometric/metric_field.hpp"
 #include "anisometric/recovery.hpp"
 #include "anisometric/regularisation.hpp"
+#include "metricpk_names.hpp"
 
 using namespace Fem2D;
 
 namespace {
 
 namespace am = anisometric;
+namespace amp = anisometric::plugin;
 
 constexpr double kDefaultAlphaLpP2 = 1000;
 
@@ -44,12 +48,46 @@ std::string num(double v) {
   return o.str();
 }
 
+double bounding_box_diagonal(const am::TriangleMesh& mesh) {
+  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
+  for (const auto& z : mesh.vertices) {
+    xmin = std::min(xmin, z.x), xmax = std::max(xmax, z.x);
+    ymin = std::min(ymin, z.y), ymax = std::max(ymax, z.y);
+  }
+  return std::hypot(xmax - xmin, ymax - ymin);
+}
+
+// [m11, m12, m22] per vertex, freed by FreeFem with the stack. Never lets a NaN out.
+AnyType metric_array(Stack stack, const std::vector<am::Sym2>& metric) {
+  KN<double>* pm = new KN<double>(3 * static_cast<long>(metric.size()));
+  KN<double>& m = *pm;
+  for (std::size_t i = 0; i < metric.size(); ++i) {
+    const am::Sym2& h = metric[i];
+    if (!h.finite()) {
+      delete pm;
+      ExecError("anisoMetric: internal error, non-finite metric at vertex " + std::to_string(i));
+    }
+    const long j = 3 * static_cast<long>(i);
+    m[j] = h.a, m[j + 1] = h.b, m[j + 2] = h.c;
+  }
+  Add2StackOfPtr2Free(stack, pm);
+  return SetAny<KN<double>>(m);
+}
+
+// Where the values of u come from (see the file comment).
+enum class Data { Sampled, P1Dofs, P2Dofs };
+
 class AnisoMetric : public E_F0mps {
  public:
   static basicAC_F0::name_and_type name_param[];
   typedef KN_<double> Result;
-  static const int n_name_param = 10;
-  enum Param { kDegree, kNorm, kP, kAlpha, kTarget, kHmin, kHmax, kDerivatives, kGrading, kLipschitz };
+  static const int n_name_param = 20;
+  // Our names, then MetricPk's (metricpk_names.hpp gives their meaning).
+  enum Param {
+    kDegree, kNorm, kP, kAlpha, kTarget, kHmin, kHmax, kDerivatives, kGrading, kLipschitz,
+    kKDeg, kRDeg, kPExp, kMass, kDerivativesPk, kMetricType, kTriangulationType,
+    kIterJacobiDeriv, kIterJacobiMetric, kRmax
+  };
   Expression nargs[n_name_param];
   Expression expTh = nullptr;
   Expression expu = nullptr;   // u as a real expression (always)
@@ -67,6 +105,14 @@ class AnisoMetric : public E_F0mps {
   AnyType operator()(Stack stack) const;
 
  private:
+  // The options of one call, resolved (both spellings) and validated.
+  struct Call {
+    am::MetricOptions metric;
+    double grading = 0, lipschitz = 0;
+    KN<double>* derivatives_out = nullptr;
+    bool derivatives_sized = false;  // MetricPk's Derivatives=: the array must have (m+1) nv entries
+  };
+
   double arg(int i, Stack s, double a) const { return nargs[i] ? GetAny<double>((*nargs[i])(s)) : a; }
   long arg(int i, Stack s, long a) const { return nargs[i] ? GetAny<long>((*nargs[i])(s)) : a; }
   std::string arg(int i, Stack s, const std::string& a) const {
@@ -75,6 +121,15 @@ class AnisoMetric : public E_F0mps {
   KN<double>* arg(int i, Stack s, KN<double>* a) const {
     return nargs[i] ? GetAny<KN<double>*>((*nargs[i])(s)) : a;
   }
+  template <class T>
+  std::optional<T> given(int i, Stack s) const {
+    if (!nargs[i]) return std::nullopt;
+    return arg(i, s, T{});
+  }
+
+  amp::PluginNames read_names(Stack stack) const;
+  Call read_options(Stack stack, const am::TriangleMesh& mesh) const;
+  void set_norm(Stack stack, const amp::ResolvedNames& names, am::MetricSpec& spec) const;
   AnyType compute(Stack stack) const;
 };
 
@@ -82,10 +137,95 @@ basicAC_F0::name_and_type AnisoMetric::name_param[AnisoMetric::n_name_param] = {
     {"degree", &typeid(long)},   {"norm", &typeid(string*)},  {"p", &typeid(double)},
     {"alpha", &typeid(double)},  {"target", &typeid(double)}, {"hmin", &typeid(double)},
     {"hmax", &typeid(double)},   {"derivatives", &typeid(KN<double>*)},
-    {"grading", &typeid(double)}, {"lipschitz", &typeid(double)}};
+    {"grading", &typeid(double)}, {"lipschitz", &typeid(double)},
+    // MetricPk's names
+    {"kDeg", &typeid(long)},     {"rDeg", &typeid(long)},     {"pExp", &typeid(double)},
+    {"mass", &typeid(double)},   {"Derivatives", &typeid(KN<double>*)},
+    {"MetricType", &typeid(long)}, {"TriangulationType", &typeid(long)},
+    {"iterJacobiDeriv", &typeid(long)}, {"iterJacobiMetric", &typeid(long)}, {"rmax", &typeid(double)}};
 
-// Where the values of u come from (see the file comment).
-enum class Data { Sampled, P1Dofs, P2Dofs };
+amp::PluginNames AnisoMetric::read_names(Stack s) const {
+  amp::PluginNames n;
+  n.degree = given<long>(kDegree, s);
+  if (nargs[kNorm]) n.norm = arg(kNorm, s, std::string());
+  n.p = given<double>(kP, s);
+  n.target = given<double>(kTarget, s);
+  n.derivatives = nargs[kDerivatives] != nullptr;
+  n.kDeg = given<long>(kKDeg, s);
+  n.rDeg = given<long>(kRDeg, s);
+  n.pExp = given<double>(kPExp, s);
+  n.mass = given<double>(kMass, s);
+  n.Derivatives = nargs[kDerivativesPk] != nullptr;
+  n.MetricType = given<long>(kMetricType, s);
+  n.TriangulationType = given<long>(kTriangulationType, s);
+  n.iterJacobiDeriv = given<long>(kIterJacobiDeriv, s);
+  n.iterJacobiMetric = given<long>(kIterJacobiMetric, s);
+  n.rmax = given<double>(kRmax, s);
+  return n;
+}
+
+// norm (or rDeg) and p (or pExp) -> spec.norm, spec.p.
+void AnisoMetric::set_norm(Stack, const amp::ResolvedNames& names, am::MetricSpec& spec) const {
+  const std::string norm_name = names.norm.value_or("L2");
+  double p_fixed = NAN;
+  try {
+    spec.norm = am::parse_norm(norm_name, &p_fixed);
+  } catch (const std::exception&) {
+    ExecError("anisoMetric: unknown norm \"" + norm_name + "\" (use \"L2\", \"H1\", \"Lp\" or \"W1p\")");
+  }
+  if (!names.p) {
+    spec.p = std::isfinite(p_fixed) ? p_fixed : 2.0;
+    return;
+  }
+  const double p = *names.p;
+  if (std::isfinite(p_fixed) && p != p_fixed)
+    ExecError("anisoMetric: norm=\"" + norm_name + "\" means p=2; use norm=\"Lp\" or \"W1p\" for p=" + num(p));
+  if (!(p >= 1)) ExecError("anisoMetric: p must be >= 1 (or 1e300 for infinity), got " + num(p));
+  spec.p = p >= 1e300 ? std::numeric_limits<double>::infinity() : p;
+}
+
+AnisoMetric::Call AnisoMetric::read_options(Stack stack, const am::TriangleMesh& mesh) const {
+  amp::ResolvedNames names;
+  try {
+    names = amp::resolve_names(read_names(stack));
+  } catch (const std::exception& e) {
+    ExecError(std::string("anisoMetric: ") + e.what());
+  }
+  for (const std::string& note : names.notes) cout << "  -- anisoMetric note: " << note << endl;
+  Call call;
+  am::MetricOptions& options = call.metric;
+  const long degree = names.degree.value_or(1L);
+  if (degree < 1 || degree > 3)
+    ExecError("anisoMetric: degree must be 1 (P1), 2 (P2) or 3 (P3), got " + num(degree));
+  options.spec.degree = static_cast<int>(degree);
+  set_norm(stack, names, options.spec);
+  // The raw L^p-P2 shape (Proposition propEllipseMax) has no bounded optimum when disc(pi) = 0
+  // (x^3, x^2 y: every cubic polynomial f with a double root); the default is then the
+  // well-posed diameter-constrained family h_{pi,alpha} (Proposition family3) with a limit
+  // far beyond what meshes realise. alpha=0 asks for the raw form explicitly.
+  const double default_alpha = (degree == 2 && options.spec.norm == am::Norm::Lp) ? kDefaultAlphaLpP2 : 0.0;
+  options.spec.alpha = arg(kAlpha, stack, default_alpha);
+  if (!(options.spec.alpha == 0 || options.spec.alpha >= 1))
+    ExecError("anisoMetric: alpha must be 0 (no anisotropy limit) or >= 1, got " + num(options.spec.alpha));
+  options.target_triangles = names.target.value_or(1000.0);
+  if (!(options.target_triangles > 0 && std::isfinite(options.target_triangles)))
+    ExecError("anisoMetric: target (number of triangles) must be > 0, got " + num(options.target_triangles));
+  const double diameter = bounding_box_diagonal(mesh);
+  options.hmax = arg(kHmax, stack, diameter);
+  options.hmin = arg(kHmin, stack, 1e-6 * diameter);
+  if (!(options.hmin > 0 && options.hmin < options.hmax && std::isfinite(options.hmax)))
+    ExecError("anisoMetric: need 0 < hmin < hmax, got hmin=" + num(options.hmin) + " hmax=" + num(options.hmax));
+  options.validate();
+  call.grading = arg(kGrading, stack, 0.0), call.lipschitz = arg(kLipschitz, stack, 0.0);
+  if (!(call.grading >= 0 && std::isfinite(call.grading)) || !(call.lipschitz >= 0 && std::isfinite(call.lipschitz)))
+    ExecError("anisoMetric: grading and lipschitz must be >= 0 (0 = off), got grading=" + num(call.grading) +
+              " lipschitz=" + num(call.lipschitz));
+  KN<double>* none = nullptr;
+  call.derivatives_out = names.derivatives == amp::DerivativesArray::MetricPk ? arg(kDerivativesPk, stack, none)
+                                                                              : arg(kDerivatives, stack, none);
+  call.derivatives_sized = names.derivatives == amp::DerivativesArray::MetricPk;
+  return call;
+}
 
 Data classify(Stack stack, Expression expfe, const Mesh& Th, std::size_t num_edges) {
   if (!expfe) return Data::Sampled;
@@ -96,6 +236,52 @@ Data classify(Stack stack, Expression expfe, const Mesh& Th, std::size_t num_edg
   if (Vh.NbOfDF == Th.nv && Vh.MaximalNbOfDF() == 3) return Data::P1Dofs;
   if (Vh.NbOfDF == Th.nv + static_cast<long>(num_edges) && Vh.MaximalNbOfDF() == 6) return Data::P2Dofs;
   return Data::Sampled;
+}
+
+am::TriangleMesh to_core_mesh(const Mesh& Th) {
+  am::TriangleMesh mesh;
+  mesh.vertices.resize(Th.nv);
+  for (int i = 0; i < Th.nv; ++i) mesh.vertices[i] = {Th(i).x, Th(i).y};
+  mesh.triangles.resize(Th.nt);
+  for (int k = 0; k < Th.nt; ++k) mesh.triangles[k] = {int(Th(k, 0)), int(Th(k, 1)), int(Th(k, 2))};
+  mesh.validate();
+  return mesh;
+}
+
+// Values of u at the P2 Lagrange nodes (vertices; edge midpoints unless only vertex values
+// are needed), evaluated triangle-locally. Non-finite values are an execution error.
+struct NodalValues {
+  std::vector<double> vertex, edge;
+};
+
+NodalValues sample_p2_nodes(Stack stack, Expression expu, const Mesh& Th, const am::EdgeTable& edges, bool need_edges) {
+  const std::size_t ne = edges.edges.size();
+  NodalValues values{std::vector<double>(Th.nv, NAN), std::vector<double>(need_edges ? ne : 0, NAN)};
+  MeshPoint* mp = MeshPointStack(stack);
+  const MeshPoint saved = *mp;
+  std::vector<char> vdone(Th.nv, 0), edone(ne, 0);
+  auto eval = [&](const Triangle& K, int k, const R2& Phat) {
+    mp->set(Th, K(Phat), Phat, K, K.lab);
+    const double v = GetAny<double>((*expu)(stack));
+    if (!std::isfinite(v)) {
+      const R2 P = K(Phat);
+      *mp = saved;
+      ExecError("anisoMetric: u is not finite at (" + num(P.x) + ", " + num(P.y) + ") in triangle " + std::to_string(k));
+    }
+    return v;
+  };
+  for (int k = 0; k < Th.nt; ++k) {
+    const Triangle& K = Th[k];
+    for (int j = 0; j < 3; ++j) {
+      const int v = Th(k, j);
+      if (!vdone[v]) values.vertex[v] = eval(K, k, TriangleHat[j]), vdone[v] = 1;
+      const int e = edges.triangle_edges[k][j];  // edge opposite local vertex j
+      if (need_edges && !edone[e])
+        values.edge[e] = eval(K, k, (TriangleHat[(j + 1) % 3] + TriangleHat[(j + 2) % 3]) * 0.5), edone[e] = 1;
+    }
+  }
+  *mp = saved;
+  return values;
 }
 
 AnyType AnisoMetric::operator()(Stack stack) const {
@@ -110,151 +296,56 @@ AnyType AnisoMetric::operator()(Stack stack) const {
   return AnyType();
 }
 
+// The recovered derivatives into the script's array: derivatives= is resized; MetricPk's
+// Derivatives= must already have (m+1) entries per vertex (an FE function's array, D1[]).
+void export_derivatives(KN<double>* out, bool sized, const am::DerivativeField& d) {
+  if (!out) return;
+  const long n = static_cast<long>(d.values.size());
+  if (sized && out->N() != n)
+    ExecError("anisoMetric: Derivatives= needs an array of " + std::to_string(n) + " = " +
+              std::to_string(d.order + 1) + " x nv values (derivatives of order " + std::to_string(d.order) +
+              "), got " + std::to_string(out->N()));
+  if (!sized) out->resize(n);
+  for (long i = 0; i < n; ++i) (*out)[i] = d.values[static_cast<std::size_t>(i)];
+}
+
 AnyType AnisoMetric::compute(Stack stack) const {
   const Mesh* pTh = GetAny<pmesh>((*expTh)(stack));
   if (!pTh) ExecError("anisoMetric: the mesh is empty");
   const Mesh& Th = *pTh;
-  const int nv = Th.nv;
-
-  // ---- options ----
-  const long degree = arg(kDegree, stack, 1L);
-  if (degree != 1 && degree != 2)
-    ExecError("anisoMetric: degree must be 1 (P1) or 2 (P2), got " + num(degree));
-  const std::string norm_name = arg(kNorm, stack, std::string("L2"));
-  double p_fixed = NAN;
-  am::MetricOptions options;
-  try {
-    options.spec.norm = am::parse_norm(norm_name, &p_fixed);
-  } catch (const std::exception&) {
-    ExecError("anisoMetric: unknown norm \"" + norm_name + "\" (use \"L2\", \"H1\", \"Lp\" or \"W1p\")");
-  }
-  if (nargs[kP]) {
-    const double p = arg(kP, stack, 2.0);
-    if (std::isfinite(p_fixed) && p != p_fixed)
-      ExecError("anisoMetric: norm=\"" + norm_name + "\" means p=2; use norm=\"Lp\" or \"W1p\" for p=" +
-                num(p));
-    if (!(p >= 1)) ExecError("anisoMetric: p must be >= 1 (or 1e300 for infinity), got " + num(p));
-    options.spec.p = p >= 1e300 ? std::numeric_limits<double>::infinity() : p;
-  } else {
-    options.spec.p = std::isfinite(p_fixed) ? p_fixed : 2.0;
-  }
-  options.spec.degree = static_cast<int>(degree);
-  // The raw L^p-P2 shape (Proposition propEllipseMax) has no bounded optimum when disc(pi) = 0
-  // (x^3, x^2 y: every cubic polynomial f with a double root); the default is then the
-  // well-posed diameter-constrained family h_{pi,alpha} (Proposition family3) with a limit
-  // far beyond what meshes realise. alpha=0 asks for the raw form explicitly.
-  const double default_alpha = (degree == 2 && options.spec.norm == am::Norm::Lp) ? kDefaultAlphaLpP2 : 0.0;
-  options.spec.alpha = arg(kAlpha, stack, default_alpha);
-  if (!(options.spec.alpha == 0 || options.spec.alpha >= 1))
-    ExecError("anisoMetric: alpha must be 0 (no anisotropy limit) or >= 1, got " +
-              num(options.spec.alpha));
-  options.target_triangles = arg(kTarget, stack, 1000.0);
-  if (!(options.target_triangles > 0 && std::isfinite(options.target_triangles)))
-    ExecError("anisoMetric: target (number of triangles) must be > 0, got " +
-              num(options.target_triangles));
-
-  // ---- the mesh ----
-  am::TriangleMesh mesh;
-  mesh.vertices.resize(nv);
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  for (int i = 0; i < nv; ++i) {
-    mesh.vertices[i] = {Th(i).x, Th(i).y};
-    xmin = std::min(xmin, Th(i).x), xmax = std::max(xmax, Th(i).x);
-    ymin = std::min(ymin, Th(i).y), ymax = std::max(ymax, Th(i).y);
-  }
-  mesh.triangles.resize(Th.nt);
-  for (int k = 0; k < Th.nt; ++k) mesh.triangles[k] = {int(Th(k, 0)), int(Th(k, 1)), int(Th(k, 2))};
-  mesh.validate();
-  const double diameter = std::hypot(xmax - xmin, ymax - ymin);
-  options.hmax = arg(kHmax, stack, diameter);
-  options.hmin = arg(kHmin, stack, 1e-6 * diameter);
-  if (!(options.hmin > 0 && options.hmin < options.hmax && std::isfinite(options.hmax)))
-    ExecError("anisoMetric: need 0 < hmin < hmax, got hmin=" + num(options.hmin) +
-              " hmax=" + num(options.hmax));
-  options.validate();
+  const am::TriangleMesh mesh = to_core_mesh(Th);
+  const Call call = read_options(stack, mesh);
+  const am::MetricOptions& options = call.metric;
   const am::EdgeTable edges = am::build_edges(mesh);
-  const std::size_t ne = edges.edges.size();
-
-  // ---- the values of u at the P2 Lagrange nodes (triangle-local evaluation) ----
-  const Data data = classify(stack, expfe, Th, ne);
-  const bool need_edges = data != Data::P1Dofs;
-  std::vector<double> vertex_values(nv, NAN), edge_values(need_edges ? ne : 0, NAN);
-  {
-    MeshPoint* mp = MeshPointStack(stack);
-    const MeshPoint saved = *mp;
-    std::vector<char> vdone(nv, 0), edone(ne, 0);
-    auto eval = [&](const Triangle& K, int k, const R2& Phat) {
-      mp->set(Th, K(Phat), Phat, K, K.lab);
-      const double v = GetAny<double>((*expu)(stack));
-      if (!std::isfinite(v)) {
-        const R2 P = K(Phat);
-        *mp = saved;
-        ExecError("anisoMetric: u is not finite at (" + num(P.x) + ", " + num(P.y) +
-                  ") in triangle " + std::to_string(k));
-      }
-      return v;
-    };
-    for (int k = 0; k < Th.nt; ++k) {
-      const Triangle& K = Th[k];
-      for (int j = 0; j < 3; ++j) {
-        const int v = Th(k, j);
-        if (!vdone[v]) vertex_values[v] = eval(K, k, TriangleHat[j]), vdone[v] = 1;
-        if (need_edges) {
-          const int e = edges.triangle_edges[k][j];  // edge opposite local vertex j
-          if (!edone[e])
-            edge_values[e] = eval(K, k, (TriangleHat[(j + 1) % 3] + TriangleHat[(j + 2) % 3]) * 0.5), edone[e] = 1;
-        }
-      }
-    }
-    *mp = saved;
-  }
 
   // ---- derivatives (core recovery) and metric (core metric field) ----
-  const int order = static_cast<int>(degree) + 1;
+  const Data data = classify(stack, expfe, Th, edges.edges.size());
+  const NodalValues values = sample_p2_nodes(stack, expu, Th, edges, data != Data::P1Dofs);
+  const int order = options.spec.order();
   const am::DerivativeField derivatives =
-      data == Data::P1Dofs ? am::recover_derivatives_p1(mesh, vertex_values, order)
-                           : am::recover_derivatives_p2(mesh, edges, vertex_values, edge_values, order);
+      data == Data::P1Dofs ? am::recover_derivatives_p1(mesh, values.vertex, order)
+                           : am::recover_derivatives_p2(mesh, edges, values.vertex, values.edge, order);
   am::MetricFieldResult field = am::build_metric_field(mesh, derivatives, options);
 
   // Optional thesis Part III regularisation (graded / Lipschitz-size metrics), then rescaled
   // to the same target: only ever refines, so the clamps and SPD-ness are kept.
-  const double grading = arg(kGrading, stack, 0.0), lipschitz = arg(kLipschitz, stack, 0.0);
-  if (!(grading >= 0 && std::isfinite(grading)) || !(lipschitz >= 0 && std::isfinite(lipschitz)))
-    ExecError("anisoMetric: grading and lipschitz must be >= 0 (0 = off), got grading=" + num(grading) +
-              " lipschitz=" + num(lipschitz));
-  if (grading > 0 || lipschitz > 0) {
+  if (call.grading > 0 || call.lipschitz > 0) {
     am::RegularisationOptions reg;
-    reg.grading = grading;
-    reg.lipschitz = lipschitz;
+    reg.grading = call.grading;
+    reg.lipschitz = call.lipschitz;
     reg.target_triangles = options.target_triangles;
     reg.hmin = options.hmin;
     reg.hmax = options.hmax;
     am::regularise_metric(mesh, field.metric, reg);
     field.predicted_triangles = am::predicted_triangle_count(mesh, field.metric);
   }
-
-  if (KN<double>* out = arg(kDerivatives, stack, static_cast<KN<double>*>(nullptr))) {
-    out->resize(static_cast<long>(derivatives.values.size()));
-    for (std::size_t i = 0; i < derivatives.values.size(); ++i) (*out)[static_cast<long>(i)] = derivatives.values[i];
-  }
+  export_derivatives(call.derivatives_out, call.derivatives_sized, derivatives);
   if (verbosity > 1)
-    cout << "  -- anisoMetric: " << am::norm_name(options.spec.norm, options.spec.p) << "-P" << degree
+    cout << "  -- anisoMetric: " << am::norm_name(options.spec.norm, options.spec.p) << "-P" << options.spec.degree
          << ", data " << (data == Data::P1Dofs ? "P1 dofs" : data == Data::P2Dofs ? "P2 dofs" : "sampled")
          << ", target " << options.target_triangles << ", predicted " << field.predicted_triangles
          << ", scale " << field.scale << endl;
-
-  KN<double>* pm = new KN<double>(3 * nv);
-  KN<double>& m = *pm;
-  for (int i = 0; i < nv; ++i) {
-    const am::Sym2& h = field.metric[i];
-    if (!h.finite()) {
-      delete pm;
-      ExecError("anisoMetric: internal error, non-finite metric at vertex " + std::to_string(i));
-    }
-    m[3 * i] = h.a, m[3 * i + 1] = h.b, m[3 * i + 2] = h.c;
-  }
-  Add2StackOfPtr2Free(stack, pm);
-  return SetAny<KN<double>>(m);
+  return metric_array(stack, field.metric);
 }
 
 void Load_Init() {

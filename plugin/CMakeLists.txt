@@ -7,6 +7,12 @@
 # Or `ninja install-freefem-plugin` / `cmake --install . --component freefem-plugin`, which
 # copies AnisoMetric.so into ANISOMETRIC_FREEFEM_PLUGIN_DIR (default: the folder holding
 # Debian's MetricPk.so, /usr/lib/freefem++).
+# MetricPk's parameter names -> ours: plain C++ (no FreeFem), so it is unit-tested anywhere.
+add_library(anisometric_plugin_names STATIC metricpk_names.cpp)
+target_include_directories(anisometric_plugin_names PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(anisometric_plugin_names PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(anisometric_plugin_names PRIVATE anisometric_warnings)
+
 find_path(FREEFEM_INCLUDE_DIR ff++.hpp
   HINTS ENV FREEFEM_INCLUDE_DIR
   PATHS /usr/include/freefem++ /usr/local/include/freefem++ /usr/local/lib/ff++/4.11/include
@@ -36,7 +42,7 @@ target_include_directories(AnisoMetric SYSTEM PRIVATE ${FREEFEM_INCLUDE_DIR})
 target_compile_definitions(AnisoMetric PRIVATE BAMG_LONG_LONG NCHECKPTR)
 # FreeFem's CodeAlloc operator new/delete pair trips a GCC false positive in OneOperatorCode.
 target_compile_options(AnisoMetric PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
-target_link_libraries(AnisoMetric PRIVATE anisometric_core anisometric_warnings)
+target_link_libraries(AnisoMetric PRIVATE anisometric_core anisometric_plugin_names anisometric_warnings)
 
 install(TARGETS AnisoMetric LIBRARY DESTINATION ${ANISOMETRIC_FREEFEM_PLUGIN_DIR}
   COMPONENT freefem-plugin EXCLUDE_FROM_ALL)

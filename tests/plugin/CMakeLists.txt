@@ -1,6 +1,11 @@
 # Tests of the FreeFem++ plugin: each runs the real `FreeFem++ -nw` on a script that asserts
 # its results and exits non-zero on failure. FF_LOADPATH = the plugin's build folder + the
 # folder of FreeFem's own plugins (MetricPk.so).
+# MetricPk's parameter names (plain C++, runs without FreeFem).
+add_executable(test_plugin_names test_metricpk_names.cpp)
+target_link_libraries(test_plugin_names PRIVATE anisometric_plugin_names doctest::doctest anisometric_warnings)
+doctest_discover_tests(test_plugin_names TEST_PREFIX "plugin_names: ")
+
 if(NOT TARGET AnisoMetric)
   message(STATUS "tests/plugin: the AnisoMetric plugin is not built, FreeFem tests skipped")
   return()
