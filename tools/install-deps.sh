@@ -9,6 +9,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev                # adapt: command line, JSON summaries
   libsuitesparse-dev                             # fem: UMFPACK / CHOLMOD sparse direct solvers
   freefem++ libfreefem++-dev                     # plugin: FreeFem++ headers, and the peer MetricPk
+  freefem++-doc                                  # plugin tests: MetricPk's shipped APk-*.edp examples
   python3                                        # examples: the reference-experiment driver
 )
 missing=()

@@ -57,3 +57,25 @@ anisometric_freefem_test(plugin_beats_metricpk_H1_P1_alpha100 anisometric_vs_met
   ARGS -degree 1 -norm H1 -alpha 100 -lipschitz 0.5 -target 2000 -check 1 TIMEOUT 600 LABELS slow)
 anisometric_freefem_test(plugin_reference_experiment reference_experiment.edp DIR ${_examples}
   ARGS -passes 3 -check 1 TIMEOUT 900 LABELS slow)
+
+# FreeFem's own MetricPk examples (Debian package freefem++-doc), each run as shipped and with
+# only the two swaps load "MetricPk" -> "AnisoMetric", MetricPk( -> anisoMetric( (by sed in
+# the driver); both must exit 0, errors at equal count printed side by side. Skipped when the
+# examples are not installed.
+find_program(PYTHON3_EXECUTABLE python3)
+set(FREEFEM_EXAMPLES_DIR /usr/share/doc/freefem++/examples/plugin CACHE PATH "FreeFem's plugin examples (freefem++-doc)")
+function(anisometric_shipped_example stem)
+  cmake_parse_arguments(T "" "TIMEOUT" "ARGS" ${ARGN})
+  add_test(NAME plugin_shipped_${stem}
+    COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/shipped/run_shipped_example.py
+      --example ${stem}.edp --examples-dir ${FREEFEM_EXAMPLES_DIR} --freefem ${FREEFEM_EXECUTABLE}
+      --work ${CMAKE_CURRENT_BINARY_DIR}/shipped/${stem} ${T_ARGS})
+  set_tests_properties(plugin_shipped_${stem} PROPERTIES ENVIRONMENT "${_ff_env}" TIMEOUT ${T_TIMEOUT}
+    SKIP_RETURN_CODE 77 LABELS "plugin;freefem;shipped")
+endfunction()
+if(PYTHON3_EXECUTABLE)
+  # the issue's observation: the recovered third derivatives of (x^3/100 + y^3)/6 are exact
+  anisometric_shipped_example(APk-MetricPk TIMEOUT 120 ARGS --exact-derivatives 1e-10)
+  anisometric_shipped_example(APk-ExplicitPkTest TIMEOUT 300 ARGS --degree 4)
+  anisometric_shipped_example(APk-AdaptEpsDeltaPk TIMEOUT 900 ARGS --degree 3)
+endif()
