@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
       c0 = std::clock();
       const FeFunction p2 = interpolate(mesh, edges, layer, 2);
       ti = std::fmin(ti, cpu_since(c0));
-      const FeFunction p1{1, p2.vertex_values, {}};
+      const FeFunction p1{1, p2.vertex_values, {}, {}};
       const ErrorRequest req[4] = {{&p1, ErrorNorm::Lp}, {&p1, ErrorNorm::W1p}, {&p2, ErrorNorm::Lp}, {&p2, ErrorNorm::W1p}};
       c0 = std::clock();
       const auto errs = fe_errors(mesh, edges, req, layer, 2.0);

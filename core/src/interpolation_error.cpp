@@ -33,21 +33,43 @@
 #include <stdexcept>
 #include <string>
 
+#include "anisometric/lagrange_basis.hpp"
 #include "anisometric/quadrature.hpp"
 
 namespace anisometric {
 namespace {
 
-// Reference-element tables at the composite points, structure-of-arrays: weights, the P2
-// basis (vertex k, then the edge opposite vertex k) and its reference gradients; P1 is
-// (l0, l1, l2) = (1 - xi - eta, xi, eta).
+// Reference-element tables at the composite points, structure-of-arrays: weights, and for
+// P2 and P3 the Lagrange basis (lagrange_basis.hpp) with its reference gradients; P1 is
+// (l0, l1, l2) = (1 - xi - eta, xi, eta) in closed form.
+struct BasisTable {
+  std::array<std::vector<double>, kMaxLocalNodes> phi, dxi, deta;
+};
 struct RefTables {
   std::size_t n = 0;
   std::vector<double> xi, eta, w;
-  std::array<std::vector<double>, 6> phi, dxi, deta;
+  std::array<BasisTable, kMaxLagrangeDegree + 1> basis;  // [degree], degrees 2..max_degree
 };
 
-RefTables make_tables(const QuadratureOptions& q, bool with_nodes) {
+void fill_basis(RefTables& r, int degree) {
+  const int nloc = lagrange_local_size(degree);
+  BasisTable& b = r.basis[degree];
+  for (int k = 0; k < nloc; ++k) {
+    b.phi[k].resize(r.n);
+    b.dxi[k].resize(r.n);
+    b.deta[k].resize(r.n);
+  }
+  for (std::size_t i = 0; i < r.n; ++i) {
+    const LagrangeBasisValues s = lagrange_basis(degree, {1 - r.xi[i] - r.eta[i], r.xi[i], r.eta[i]});
+    for (int k = 0; k < nloc; ++k) {  // d/dxi = d/dl1 - d/dl0, d/deta = d/dl2 - d/dl0
+      b.phi[k][i] = s.value[k];
+      b.dxi[k][i] = s.d1[k][1] - s.d1[k][0];
+      b.deta[k][i] = s.d1[k][2] - s.d1[k][0];
+    }
+  }
+}
+
+RefTables make_tables(const QuadratureOptions& q, bool with_nodes, int max_degree) {
   std::vector<QuadraturePoint> pts = composite_rule(q.subdivisions, q.degree);
   if (with_nodes) {
     const auto nodes = composite_nodes(q.subdivisions);
@@ -58,27 +80,12 @@ RefTables make_tables(const QuadratureOptions& q, bool with_nodes) {
   r.xi.resize(r.n);
   r.eta.resize(r.n);
   r.w.resize(r.n);
-  for (int k = 0; k < 6; ++k) {
-    r.phi[k].resize(r.n);
-    r.dxi[k].resize(r.n);
-    r.deta[k].resize(r.n);
-  }
-  static constexpr double gl[3][2] = {{-1, -1}, {1, 0}, {0, 1}};  // grad of l_k in (xi, eta)
   for (std::size_t i = 0; i < r.n; ++i) {
     r.xi[i] = pts[i].xi;
     r.eta[i] = pts[i].eta;
     r.w[i] = pts[i].w;
-    const double l[3] = {1 - pts[i].xi - pts[i].eta, pts[i].xi, pts[i].eta};
-    for (int k = 0; k < 3; ++k) {
-      const int a = (k + 1) % 3, b = (k + 2) % 3;
-      r.phi[k][i] = l[k] * (2 * l[k] - 1);
-      r.dxi[k][i] = (4 * l[k] - 1) * gl[k][0];
-      r.deta[k][i] = (4 * l[k] - 1) * gl[k][1];
-      r.phi[3 + k][i] = 4 * l[a] * l[b];
-      r.dxi[3 + k][i] = 4 * (l[b] * gl[a][0] + l[a] * gl[b][0]);
-      r.deta[3 + k][i] = 4 * (l[b] * gl[a][1] + l[a] * gl[b][1]);
-    }
   }
+  for (int d = 2; d <= max_degree; ++d) fill_basis(r, d);
   return r;
 }
 
@@ -96,7 +103,7 @@ struct Jacobian {
 // so that |e|^p cannot overflow), 3 (p = infinity).
 //
 // Returns the mean norm (sum_q w_q |e(x_q)|^p)^(1/p) on one triangle (max_q |e(x_q)| for
-// Mode 3), e = u - u_h or grad(u - u_h); c = the local FE coefficients (3 for P1, 6 for P2).
+// Mode 3), e = u - u_h or grad(u - u_h); c = the local FE coefficients (3, 6 or 10).
 // Then ||e||_{L^p(T)} = |T|^(1/p) times this.
 template <int Degree, bool Grad, int Mode>
 double triangle_mean_norm(const RefTables& ref, PointValues& u, const double* c, const Jacobian& J, double p) {
@@ -104,21 +111,21 @@ double triangle_mean_norm(const RefTables& ref, PointValues& u, const double* c,
   double acc = 0;
   // e at point i: (ex, ey) for the gradient, (d, 0) for the value
   const auto error = [&](std::size_t i) -> std::array<double, 2> {
+    constexpr int nloc = (Degree + 1) * (Degree + 2) / 2;
     if constexpr (!Grad) {
-      double v;
-      if constexpr (Degree == 2)
-        v = c[0] * ref.phi[0][i] + c[1] * ref.phi[1][i] + c[2] * ref.phi[2][i] + c[3] * ref.phi[3][i] +
-            c[4] * ref.phi[4][i] + c[5] * ref.phi[5][i];
+      double v = 0;
+      if constexpr (Degree >= 2)
+        for (int k = 0; k < nloc; ++k) v += c[k] * ref.basis[Degree].phi[k][i];
       else
         v = c[0] + (c[1] - c[0]) * ref.xi[i] + (c[2] - c[0]) * ref.eta[i];
       return {u.f[i] - v, 0.0};
     } else {
-      double gxi, geta;  // reference gradient of u_h (constant for P1)
-      if constexpr (Degree == 2) {
-        gxi = c[0] * ref.dxi[0][i] + c[1] * ref.dxi[1][i] + c[2] * ref.dxi[2][i] + c[3] * ref.dxi[3][i] +
-              c[4] * ref.dxi[4][i] + c[5] * ref.dxi[5][i];
-        geta = c[0] * ref.deta[0][i] + c[1] * ref.deta[1][i] + c[2] * ref.deta[2][i] + c[3] * ref.deta[3][i] +
-               c[4] * ref.deta[4][i] + c[5] * ref.deta[5][i];
+      double gxi = 0, geta = 0;  // reference gradient of u_h (constant for P1)
+      if constexpr (Degree >= 2) {
+        for (int k = 0; k < nloc; ++k) {
+          gxi += c[k] * ref.basis[Degree].dxi[k][i];
+          geta += c[k] * ref.basis[Degree].deta[k][i];
+        }
       } else {
         gxi = c[1] - c[0];
         geta = c[2] - c[0];
@@ -162,7 +169,8 @@ using TriangleMeanNorm = double (*)(const RefTables&, PointValues&, const double
 template <int Mode>
 TriangleMeanNorm pick(int degree, bool grad) {
   if (degree == 1) return grad ? &triangle_mean_norm<1, true, Mode> : &triangle_mean_norm<1, false, Mode>;
-  return grad ? &triangle_mean_norm<2, true, Mode> : &triangle_mean_norm<2, false, Mode>;
+  if (degree == 2) return grad ? &triangle_mean_norm<2, true, Mode> : &triangle_mean_norm<2, false, Mode>;
+  return grad ? &triangle_mean_norm<3, true, Mode> : &triangle_mean_norm<3, false, Mode>;
 }
 TriangleMeanNorm pick(int mode, int degree, bool grad) {
   switch (mode) {
@@ -196,20 +204,27 @@ void check_p(double p) {
 }
 
 void check_fe(const TriangleMesh& mesh, const EdgeTable& edges, const FeFunction& uh) {
-  if (uh.degree != 1 && uh.degree != 2)
-    throw std::invalid_argument("fe_error: FE degree must be 1 or 2, got " + std::to_string(uh.degree));
+  if (uh.degree < 1 || uh.degree > kMaxLagrangeDegree)
+    throw std::invalid_argument("fe_error: FE degree must be 1, 2 or 3, got " + std::to_string(uh.degree));
   if (uh.vertex_values.size() != mesh.num_vertices())
     throw std::invalid_argument("fe_error: " + std::to_string(uh.vertex_values.size()) + " vertex values for " +
                                 std::to_string(mesh.num_vertices()) + " vertices");
   for (double v : uh.vertex_values)
     if (!std::isfinite(v)) throw std::invalid_argument("fe_error: non-finite vertex value");
-  if (uh.degree == 2) {
-    if (uh.edge_values.size() != edges.edges.size())
-      throw std::invalid_argument("fe_error: " + std::to_string(uh.edge_values.size()) + " edge values for " +
-                                  std::to_string(edges.edges.size()) + " edges");
-    for (double v : uh.edge_values)
-      if (!std::isfinite(v)) throw std::invalid_argument("fe_error: non-finite edge value");
-  }
+  if (uh.degree == 1) return;  // P1 ignores edge and triangle values
+  const std::size_t per_edge = uh.degree - 1, per_cell = uh.degree == 3 ? 1 : 0;
+  if (uh.edge_values.size() != per_edge * edges.edges.size())
+    throw std::invalid_argument("fe_error: " + std::to_string(uh.edge_values.size()) + " edge values for " +
+                                std::to_string(edges.edges.size()) + " edges (degree " +
+                                std::to_string(uh.degree) + ")");
+  if (per_cell > 0 && uh.cell_values.size() != per_cell * mesh.num_triangles())
+    throw std::invalid_argument("fe_error: " + std::to_string(uh.cell_values.size()) + " triangle values for " +
+                                std::to_string(mesh.num_triangles()) + " triangles (degree " +
+                                std::to_string(uh.degree) + ")");
+  for (double v : uh.edge_values)
+    if (!std::isfinite(v)) throw std::invalid_argument("fe_error: non-finite edge value");
+  for (double v : uh.cell_values)
+    if (!std::isfinite(v)) throw std::invalid_argument("fe_error: non-finite triangle value");
 }
 
 void check_edges(const TriangleMesh& mesh, const EdgeTable& edges) {
@@ -236,29 +251,50 @@ thread_local std::size_t last_evaluation_count_ = 0;
 
 }  // namespace
 
+namespace {
+
+double checked_value(const SmoothFunction& f, Vec2 z, const char* where, std::size_t i) {
+  const double v = f.value(z.x, z.y);
+  if (!std::isfinite(v)) throw std::invalid_argument(std::string("interpolate: f is not finite at ") + where + " " + std::to_string(i));
+  return v;
+}
+
+Vec2 along(Vec2 a, Vec2 b, double s) { return {a.x + s * (b.x - a.x), a.y + s * (b.y - a.y)}; }
+
+// The values of f at the edge nodes: P2 the midpoint, P3 the points at 1/3 and 2/3 from edges[e][0].
+std::vector<double> edge_node_values(const TriangleMesh& mesh, const EdgeTable& edges, const SmoothFunction& f, int degree) {
+  const int nv = static_cast<int>(mesh.num_vertices());
+  std::vector<double> out;
+  out.reserve(edges.edges.size() * (degree - 1));
+  for (std::size_t e = 0; e < edges.edges.size(); ++e) {
+    const auto [i, j] = edges.edges[e];
+    if (i < 0 || j < 0 || i >= nv || j >= nv) throw std::invalid_argument("interpolate: edge refers to a missing vertex");
+    const Vec2 a = mesh.vertices[i], b = mesh.vertices[j];
+    for (int k = 1; k < degree; ++k)
+      out.push_back(checked_value(f, along(a, b, static_cast<double>(k) / degree), "a node of edge", e));
+  }
+  return out;
+}
+
+}  // namespace
+
 FeFunction interpolate(const TriangleMesh& mesh, const EdgeTable& edges, const SmoothFunction& f, int degree) {
-  if (degree != 1 && degree != 2)
-    throw std::invalid_argument("interpolate: degree must be 1 or 2, got " + std::to_string(degree));
+  if (degree < 1 || degree > kMaxLagrangeDegree)
+    throw std::invalid_argument("interpolate: degree must be 1, 2 or 3, got " + std::to_string(degree));
   mesh.validate();
   FeFunction uh;
   uh.degree = degree;
   uh.vertex_values.resize(mesh.num_vertices());
-  for (std::size_t v = 0; v < mesh.num_vertices(); ++v) {
-    const double val = f.value(mesh.vertices[v].x, mesh.vertices[v].y);
-    if (!std::isfinite(val)) throw std::invalid_argument("interpolate: f is not finite at vertex " + std::to_string(v));
-    uh.vertex_values[v] = val;
-  }
-  if (degree == 2) {
-    check_edges(mesh, edges);
-    uh.edge_values.resize(edges.edges.size());
-    const int nv = static_cast<int>(mesh.num_vertices());
-    for (std::size_t e = 0; e < edges.edges.size(); ++e) {
-      const auto [i, j] = edges.edges[e];
-      if (i < 0 || j < 0 || i >= nv || j >= nv) throw std::invalid_argument("interpolate: edge refers to a missing vertex");
-      const Vec2 a = mesh.vertices[i], b = mesh.vertices[j];
-      const double val = f.value(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
-      if (!std::isfinite(val)) throw std::invalid_argument("interpolate: f is not finite at the midpoint of edge " + std::to_string(e));
-      uh.edge_values[e] = val;
+  for (std::size_t v = 0; v < mesh.num_vertices(); ++v) uh.vertex_values[v] = checked_value(f, mesh.vertices[v], "vertex", v);
+  if (degree == 1) return uh;
+  check_edges(mesh, edges);
+  uh.edge_values = edge_node_values(mesh, edges, f, degree);
+  if (degree == 3) {
+    uh.cell_values.resize(mesh.num_triangles());
+    for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
+      const auto& tri = mesh.triangles[t];
+      const Vec2 p = mesh.vertices[tri[0]], q = mesh.vertices[tri[1]], r = mesh.vertices[tri[2]];
+      uh.cell_values[t] = checked_value(f, {(p.x + q.x + r.x) / 3, (p.y + q.y + r.y) / 3}, "the centroid of triangle", t);
     }
   }
   return uh;
@@ -296,6 +332,14 @@ class TriangleEvaluator {
       for (int k = 0; k < 3; ++k) c[k] = uh.vertex_values[tri[k]];
       if (uh.degree == 2)
         for (int k = 0; k < 3; ++k) c[3 + k] = uh.edge_values[edges_.triangle_edges[t][k]];
+      if (uh.degree == 3) {
+        for (int k = 0; k < 3; ++k) {
+          const auto ev = p3_edge_values(mesh_, edges_, t, k);
+          c[3 + 2 * k] = uh.edge_values[ev[0]];
+          c[4 + 2 * k] = uh.edge_values[ev[1]];
+        }
+        c[9] = uh.cell_values[t];
+      }
     }
   }
 
@@ -340,7 +384,7 @@ class TriangleEvaluator {
   double p_;
   int mode_, order_ = 0;
   std::vector<TriangleMeanNorm> kernel_, fallback_;
-  std::vector<std::array<double, 6>> coef_;
+  std::vector<std::array<double, kMaxLocalNodes>> coef_;
   PointValues val_;
   std::size_t t_ = 0;
   Vec2 p0_;
@@ -359,13 +403,13 @@ std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& ed
   check_p(p);
   check_quadrature(quadrature);
   mesh.validate();
-  bool any_p2 = false;
+  int max_degree = 1;
   for (const auto& r : requests) {
     if (r.uh == nullptr) throw std::invalid_argument("fe_errors: null FE function");
-    check_fe(mesh, edges, *r.uh);
-    any_p2 |= r.uh->degree == 2;
+    max_degree = std::max(max_degree, r.uh->degree);
   }
-  if (any_p2) check_edges(mesh, edges);
+  if (max_degree >= 2) check_edges(mesh, edges);
+  for (const auto& r : requests) check_fe(mesh, edges, *r.uh);
   const std::size_t nr = requests.size(), nt = mesh.num_triangles();
   std::vector<ErrorResult> out(nr);
   for (auto& r : out) r.per_triangle.assign(nt, 0.0);
@@ -377,7 +421,7 @@ std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& ed
   std::vector<double> e(nr);
 
   if (quadrature.adaptive_tolerance == 0 || inf) {  // fixed composite rule
-    const RefTables ref = make_tables(quadrature, inf);
+    const RefTables ref = make_tables(quadrature, inf, max_degree);
     for (std::size_t t = 0; t < nt; ++t) {
       ev.load(t);
       ev.evaluate(ref, e.data());
@@ -389,7 +433,7 @@ std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& ed
     // on each triangle, double s while some request has |e_T(s) - e_T(s/2)| > tol (e_T(s) + e_typ).
     const double tol = quadrature.adaptive_tolerance;
     std::vector<RefTables> levels;  // levels[k]: s = 2^k
-    for (int s = 1; s <= quadrature.max_subdivisions; s *= 2) levels.push_back(make_tables({s, quadrature.degree}, false));
+    for (int s = 1; s <= quadrature.max_subdivisions; s *= 2) levels.push_back(make_tables({s, quadrature.degree}, false, max_degree));
     std::vector<double> coarse(nt * nr);
     std::vector<double> e1(nr);
     for (std::size_t t = 0; t < nt; ++t) {
@@ -450,7 +494,7 @@ InterpolationErrors interpolation_errors(const TriangleMesh& mesh, const SmoothF
                                          const QuadratureOptions& quadrature) {
   const EdgeTable edges = build_edges(mesh);
   FeFunction p2 = interpolate(mesh, edges, f, 2);
-  FeFunction p1{1, p2.vertex_values, {}};
+  FeFunction p1{1, p2.vertex_values, {}, {}};
   const ErrorRequest req[4] = {{&p1, ErrorNorm::Lp}, {&p1, ErrorNorm::W1p}, {&p2, ErrorNorm::Lp}, {&p2, ErrorNorm::W1p}};
   const auto e = fe_errors(mesh, edges, req, f, 2.0, quadrature);
   return {e[0].total, e[1].total, e[2].total, e[3].total};

@@ -261,7 +261,7 @@ TEST_CASE("fe_error of an FE function against its own polynomial vanishes; total
   // P1 with arbitrary values against the affine function on one triangle
   const TriangleMesh one = reference_triangle();
   const EdgeTable one_edges = build_edges(one);
-  FeFunction lin{1, {0.7, -2.0, 4.0}, {}};
+  FeFunction lin{1, {0.7, -2.0, 4.0}, {}, {}};
   const Poly aff({0.7, -2.7, 3.3, 0, 0, 0, 0, 0});  // 0.7 + (-2 - 0.7) x + (4 - 0.7) y
   CHECK(fe_error(one, one_edges, lin, aff, ErrorNorm::Lp, 2).total < 1e-14);
   CHECK(fe_error(one, one_edges, lin, aff, ErrorNorm::W1p, kInf).total < 1e-14);
@@ -299,7 +299,8 @@ TEST_CASE("fe_error: bad input throws") {
   CHECK_NOTHROW(fe_error(mesh, edges, p2, u, ErrorNorm::Lp, 2));
   CHECK_THROWS_AS(fe_error(mesh, edges, p1, Bad{}, ErrorNorm::Lp, 2), std::invalid_argument);
   CHECK_THROWS_AS(interpolate(mesh, edges, Bad{}, 1), std::invalid_argument);
-  CHECK_THROWS_AS(interpolate(mesh, edges, u, 3), std::invalid_argument);
+  CHECK_THROWS_AS(interpolate(mesh, edges, u, 0), std::invalid_argument);
+  CHECK_THROWS_AS(interpolate(mesh, edges, u, 4), std::invalid_argument);
   FeFunction short_p1 = p1;
   short_p1.vertex_values.pop_back();
   CHECK_THROWS_AS(fe_error(mesh, edges, short_p1, u, ErrorNorm::Lp, 2), std::invalid_argument);

@@ -1,5 +1,5 @@
 #pragma once
-// Errors of P1/P2 Lagrange finite element functions against a known function, in L^p and
+// Errors of P1/P2/P3 Lagrange finite element functions against a known function, in L^p and
 // the W^{1,p} semi-norm: the interpolation errors of the thesis' tables, and the true errors
 // ||u - u_h|| of a discrete solution.
 #include <limits>
@@ -29,15 +29,17 @@ struct QuadratureOptions {
   // p = infinity: the max over the sub-triangle quadrature points and vertices.
 };
 
-// A P1 (degree 1: values at vertices) or P2 (degree 2: values at vertices then at edge
-// midpoints in build_edges(mesh) order) Lagrange function.
+// A P1 (degree 1: values at vertices), P2 (degree 2: values at vertices then at edge
+// midpoints in build_edges(mesh) order) or P3 Lagrange function (degree 3: vertices, two
+// values per edge, one per triangle at its centroid; the layout of lagrange_basis.hpp).
 struct FeFunction {
   int degree = 1;
   std::vector<double> vertex_values;
-  std::vector<double> edge_values;  // degree 2 only
+  std::vector<double> edge_values;  // degree 2: one per edge; degree 3: two per edge
+  std::vector<double> cell_values;  // degree 3 only: one per triangle
 };
 
-// The Lagrange interpolant of f of degree 1 or 2.
+// The Lagrange interpolant of f of degree 1, 2 or 3.
 FeFunction interpolate(const TriangleMesh& mesh, const EdgeTable& edges, const SmoothFunction& f, int degree);
 
 struct ErrorResult {
