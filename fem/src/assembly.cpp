@@ -21,7 +21,7 @@ double tau_of(int degree, const TriangleGeometry& g, const PdeCoefficients& pde)
 
 ElementMatrix element_matrix(int degree, const TriangleGeometry& g, const PdeCoefficients& pde) {
   ElementMatrix k{};
-  const int n = degree == 1 ? 3 : 6;
+  const int n = lagrange_local_size(degree);
   const bool conv = convective(pde);
   const double tau = tau_of(degree, g, pde);
   const Vec2 b = pde.b;
@@ -29,7 +29,7 @@ ElementMatrix element_matrix(int degree, const TriangleGeometry& g, const PdeCoe
   for (std::size_t q = 0; q < rule.weights.size(); ++q) {
     const ShapeValues s = shape_functions(degree, g, rule.barycentric[q]);
     const double w = rule.weights[q] * g.area;
-    std::array<double, 6> bgrad{}, residual{};
+    std::array<double, kMaxLocalNodes> bgrad{}, residual{};
     for (int i = 0; i < n; ++i) {
       bgrad[i] = b.x * s.grad[i].x + b.y * s.grad[i].y;
       residual[i] = -pde.eps * s.laplacian[i] + bgrad[i];  // L phi_i on the element
@@ -48,7 +48,7 @@ ElementVector element_load(int degree, const TriangleGeometry& g, const PdeCoeff
                            int quadrature_degree) {
   ElementVector f{};
   if (!source) return f;
-  const int n = degree == 1 ? 3 : 6;
+  const int n = lagrange_local_size(degree);
   const double tau = tau_of(degree, g, pde);
   const Vec2 b = pde.b;
   const TriangleRule& rule = triangle_rule(quadrature_degree);

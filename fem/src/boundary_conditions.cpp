@@ -54,6 +54,7 @@ DirichletConstraints dirichlet_constraints(const TriangleMesh& mesh, const DofMa
     fix(tri[(be.local + 1) % 3]);
     fix(tri[(be.local + 2) % 3]);
     if (dofs.degree == 2) fix(dofs.num_vertices + be.edge);
+    if (dofs.degree == 3) fix(dofs.num_vertices + 2 * be.edge), fix(dofs.num_vertices + 2 * be.edge + 1);
   }
   if (c.num_fixed == 0) throw std::invalid_argument("fem: no Dirichlet boundary (the pure Neumann problem is not supported)");
   return c;

@@ -121,7 +121,7 @@ TEST_CASE("layer cases converge on uniform meshes") {
   for (const char* name : {"interior_layer", "boundary_layer"}) {
     const fem::PdeCase c = fem::pde_case(name);
     CAPTURE(name);
-    for (int degree = 1; degree <= 2; ++degree) {
+    for (int degree = 1; degree <= 3; ++degree) {
       double prev = 0;
       for (int n : {32, 64}) {
         const TriangleMesh mesh = c.uniform_mesh(2 * n * n);
@@ -139,7 +139,7 @@ TEST_CASE("core fe_error agrees with the local error routine on FE solutions (la
   const fem::PdeCase c = fem::interior_layer_case();
   const TriangleMesh mesh = fem::perturb_interior(c.uniform_mesh(3200), 0.2, 11);
   const EdgeTable edges = build_edges(mesh);
-  for (int degree = 1; degree <= 2; ++degree) {
+  for (int degree = 1; degree <= 3; ++degree) {
     const auto r = fem::solve(mesh, edges, c.problem, degree);
     const fem_test::Errors local = fem_test::errors(mesh, edges, r.u, *c.exact, 14);
     QuadratureOptions q;

@@ -21,6 +21,12 @@ std::shared_ptr<const SmoothFunction> quadratic() {
   return std::shared_ptr<const SmoothFunction>(
       make_analytic([](auto x, auto y) { return 0.3 + x - 0.5 * y + 1.7 * x * x - 2.2 * x * y + 0.9 * y * y; }));
 }
+std::shared_ptr<const SmoothFunction> cubic() {
+  return std::shared_ptr<const SmoothFunction>(make_analytic([](auto x, auto y) {
+    return 0.3 + x - 0.5 * y + 1.7 * x * x - 2.2 * x * y + 0.9 * y * y + 0.8 * x * x * x - 1.1 * x * x * y +
+           0.6 * x * y * y - 0.4 * y * y * y;
+  }));
+}
 
 fem::PdeCoefficients poisson(double eps = 1) {
   fem::PdeCoefficients c;
@@ -52,11 +58,11 @@ void check_exact(const TriangleMesh& mesh, const std::shared_ptr<const SmoothFun
 
 }  // namespace
 
-TEST_CASE("P1 reproduces linear solutions, P2 quadratic ones (Poisson and convection-diffusion, perturbed meshes)") {
+TEST_CASE("P1 reproduces linear solutions, P2 quadratic ones, P3 cubic ones (Poisson and convection-diffusion, perturbed meshes)") {
   const TriangleMesh mesh = fem::perturb_interior(structured_rectangle(-1, 2, -0.5, 1, 9, 7), 0.2, 42);
   const auto left_and_top = [](Vec2 m) { return m.x < -0.999 || m.y > 0.999; };
-  for (int degree = 1; degree <= 2; ++degree) {
-    const auto u = degree == 1 ? linear() : quadratic();
+  for (int degree = 1; degree <= 3; ++degree) {
+    const auto u = degree == 1 ? linear() : degree == 2 ? quadratic() : cubic();
     CAPTURE(degree);
     SUBCASE("Poisson, Dirichlet") { check_exact(mesh, u, poisson(0.5), degree, {}, "cholmod"); }
     SUBCASE("Poisson, mixed Dirichlet/Neumann") { check_exact(mesh, u, poisson(), degree, left_and_top, "cholmod"); }
@@ -92,7 +98,7 @@ TEST_CASE("convergence rates on uniform refinement: L2 ~ h^(k+1), H1 ~ h^k") {
                           {poisson(), [](Vec2 m) { return m.x > 0.999; }},
                           {convection(0.1, {1.0, 0.5}), [](Vec2 m) { return m.y < 1e-3; }}};
   for (const Setup& s : setups)
-    for (int degree = 1; degree <= 2; ++degree) {
+    for (int degree = 1; degree <= 3; ++degree) {
       CAPTURE(degree);
       fem_test::Errors prev{};
       for (int n : {8, 16, 32}) {
@@ -136,7 +142,7 @@ TEST_CASE("bad input gives clear exceptions") {
   const TriangleMesh mesh = structured_rectangle(0, 1, 0, 1, 2, 2);
   const EdgeTable edges = build_edges(mesh);
   const auto u = linear();
-  CHECK_THROWS_AS(fem::solve(mesh, edges, fem::manufactured_problem(u, poisson()), 3), std::invalid_argument);
+  CHECK_THROWS_AS(fem::solve(mesh, edges, fem::manufactured_problem(u, poisson()), 4), std::invalid_argument);
   CHECK_THROWS_AS(fem::solve(mesh, edges, fem::manufactured_problem(u, poisson(0.0)), 1), std::invalid_argument);
   CHECK_THROWS_AS(fem::solve(mesh, edges, fem::manufactured_problem(u, poisson(), [](Vec2) { return true; }), 1),
                   std::invalid_argument);

@@ -19,8 +19,8 @@
 
 namespace anisometric::fem {
 
-using ElementMatrix = std::array<std::array<double, 6>, 6>;  // [i][j]: test i, trial j
-using ElementVector = std::array<double, 6>;
+using ElementMatrix = std::array<std::array<double, kMaxLocalNodes>, kMaxLocalNodes>;  // [i][j]: test i, trial j
+using ElementVector = std::array<double, kMaxLocalNodes>;
 
 // The bilinear form on one triangle (diffusion + convection + SUPG if enabled).
 ElementMatrix element_matrix(int degree, const TriangleGeometry& g, const PdeCoefficients& pde);
