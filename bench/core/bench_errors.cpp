@@ -30,6 +30,39 @@ class Cubic final : public SmoothFunction {
 
 double cpu_since(std::clock_t c0) { return static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC; }
 
+// The P3 path against P2: interpolant (10 nodes per triangle vs 6) and the two errors L2, H1.
+int bench_p3(const SmoothFunction& layer) {
+  std::printf("\nP3 vs P2 (same meshes, p = 2, s = 4): CPU seconds, min over repetitions\n");
+  std::printf("%10s %10s %10s %12s %12s %14s %14s\n", "triangles", "interp P2", "interp P3", "L2+H1 P2", "L2+H1 P3",
+              "P3 ns/pt", "P3 L2 error");
+  for (int n : {32, 100, 316}) {
+    const TriangleMesh mesh = structured_rectangle(-1, 1, -1, 1, n, n);
+    const EdgeTable edges = build_edges(mesh);
+    double ti2 = 1e300, ti3 = 1e300, tf2 = 1e300, tf3 = 1e300, l2 = 0;
+    for (int r = 0; r < (n < 300 ? 5 : 3); ++r) {
+      std::clock_t c0 = std::clock();
+      const FeFunction p2 = interpolate(mesh, edges, layer, 2);
+      ti2 = std::fmin(ti2, cpu_since(c0));
+      c0 = std::clock();
+      const FeFunction p3 = interpolate(mesh, edges, layer, 3);
+      ti3 = std::fmin(ti3, cpu_since(c0));
+      const ErrorRequest q2[2] = {{&p2, ErrorNorm::Lp}, {&p2, ErrorNorm::W1p}};
+      const ErrorRequest q3[2] = {{&p3, ErrorNorm::Lp}, {&p3, ErrorNorm::W1p}};
+      c0 = std::clock();
+      const auto e2 = fe_errors(mesh, edges, q2, layer, 2.0);
+      tf2 = std::fmin(tf2, cpu_since(c0));
+      c0 = std::clock();
+      const auto e3 = fe_errors(mesh, edges, q3, layer, 2.0);
+      tf3 = std::fmin(tf3, cpu_since(c0));
+      l2 = e3[0].total;
+      if (!(e3[0].total < e2[0].total) || !std::isfinite(e3[1].total)) return 1;  // P3 must beat P2 here
+    }
+    std::printf("%10zu %10.4f %10.4f %12.4f %12.4f %14.1f %14.4e\n", mesh.num_triangles(), ti2, ti3, tf2, tf3,
+                1e9 * tf3 / (192.0 * mesh.num_triangles()), l2);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -114,5 +147,5 @@ int main(int argc, char** argv) {
     std::printf("%10zu %9.4f %9.4f %9.4f %9.4f %14.1f %12.4f %13.4f %15.4f\n", mesh.num_triangles(), te, ti, tf, tl,
                 1e9 * tf / (192.0 * mesh.num_triangles()), tc, tp, ta);
   }
-  return 0;
+  return bench_p3(layer);
 }

@@ -497,7 +497,9 @@ InterpolationErrors interpolation_errors(const TriangleMesh& mesh, const SmoothF
   FeFunction p1{1, p2.vertex_values, {}, {}};
   const ErrorRequest req[4] = {{&p1, ErrorNorm::Lp}, {&p1, ErrorNorm::W1p}, {&p2, ErrorNorm::Lp}, {&p2, ErrorNorm::W1p}};
   const auto e = fe_errors(mesh, edges, req, f, 2.0, quadrature);
-  return {e[0].total, e[1].total, e[2].total, e[3].total};
+  InterpolationErrors out;
+  out.L2_P1 = e[0].total, out.H1_P1 = e[1].total, out.L2_P2 = e[2].total, out.H1_P2 = e[3].total;
+  return out;
 }
 
 }  // namespace anisometric

@@ -73,9 +73,11 @@ ErrorResult interpolation_error(const TriangleMesh& mesh, const EdgeTable& edges
                                 int degree, ErrorNorm norm, double p,
                                 const QuadratureOptions& quadrature = {});
 
-// The four errors of the thesis' table (p = 2).
+// The four errors of the thesis' table (p = 2); the P3 pair is filled by degree-3 runs only.
 struct InterpolationErrors {
   double L2_P1 = 0, H1_P1 = 0, L2_P2 = 0, H1_P2 = 0;
+  double L2_P3 = 0, H1_P3 = 0;
+  bool has_p3 = false;
 };
 InterpolationErrors interpolation_errors(const TriangleMesh& mesh, const SmoothFunction& f,
                                          const QuadratureOptions& quadrature = {});
