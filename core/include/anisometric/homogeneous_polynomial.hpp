@@ -1,5 +1,5 @@
 #pragma once
-// Homogeneous polynomials pi_z = d^m f(z) / m! of degree m = 2 (P1) and m = 3 (P2).
+// Homogeneous polynomials pi_z = d^m f(z) / m! of degree m = 2 (P1), m = 3 (P2) and m = 4 (P3).
 // Taylor convention (thesis eq. dmfHmW1P, spec "Notation"):
 //   pi(x, y) = sum_{i=0..m} (d^m f / dx^(m-i) dy^i) x^(m-i) y^i / ((m-i)! i!).
 #include <array>
@@ -60,6 +60,53 @@ inline Cubic Cubic::compose(const Mat2& phi) const {
   };
   // columns of phi: e_x -> (p, r), e_y -> (q, s)
   return {T(p, r, p, r, p, r), T(p, r, p, r, q, s), T(p, r, q, s, q, s), T(q, s, q, s, q, s)};
+}
+
+// pi = a x^4 + 4 b x^3 y + 6 c x^2 y^2 + 4 d x y^3 + e y^4 (a = f_xxxx/24, b = f_xxxy/24,
+// c = f_xxyy/24, d = f_xyyy/24, e = f_yyyy/24): the form of the thesis' section secOptAniso5.
+struct Quartic {
+  double a = 0, b = 0, c = 0, d = 0, e = 0;
+  static constexpr Quartic from_derivatives(double fxxxx, double fxxxy, double fxxyy, double fxyyy, double fyyyy) {
+    return {fxxxx / 24, fxxxy / 24, fxxyy / 24, fxyyy / 24, fyyyy / 24};
+  }
+  constexpr double operator()(double x, double y) const {
+    const double x2 = x * x, y2 = y * y;
+    return a * x2 * x2 + 4 * b * x2 * x * y + 6 * c * x2 * y2 + 4 * d * x * y2 * y + e * y2 * y2;
+  }
+  // The generators of the invariants (section secOptAniso5): I(pi o phi) = det(phi)^4 I(pi),
+  // J(pi o phi) = det(phi)^6 J(pi); K_4(pi) is equivalent to (|I|^3 + J^2)^(1/6).
+  constexpr double invariant_i() const { return a * e - 4 * b * d + 3 * c * c; }
+  constexpr double invariant_j() const {
+    return a * (c * e - d * d) - b * (b * e - c * d) + c * (b * d - c * c);
+  }
+  // d_x pi = 4 (a x^3 + 3b x^2 y + 3c x y^2 + d y^3), d_y pi = 4 (b x^3 + 3c x^2 y + 3d x y^2 + e y^3).
+  constexpr Cubic dx() const { return {4 * a, 4 * b, 4 * c, 4 * d}; }
+  constexpr Cubic dy() const { return {4 * b, 4 * c, 4 * d, 4 * e}; }
+  // pi o phi for a linear change of variables phi.
+  Quartic compose(const Mat2& phi) const;
+};
+
+inline Quartic Quartic::compose(const Mat2& phi) const {
+  // pi is the symmetric 4-tensor T with T_{uuuu} = a, T_{uuuv} = b, T_{uuvv} = c, T_{uvvv} = d,
+  // T_{vvvv} = e (the entry depends on the number of v indices); the new entries are
+  // contractions with the columns p = (m00, m10), q = (m01, m11) of phi.
+  const double t[5] = {a, b, c, d, e};
+  const double col[2][2] = {{phi.m00, phi.m10}, {phi.m01, phi.m11}};
+  auto entry = [&](int nq) {  // T(p, .., p, q, .., q) with nq copies of q
+    double sum = 0;
+    for (int mask = 0; mask < 16; ++mask) {
+      double w = 1;
+      int nv = 0;
+      for (int k = 0; k < 4; ++k) {
+        const int bit = (mask >> k) & 1;
+        w *= col[k < 4 - nq ? 0 : 1][bit];
+        nv += bit;
+      }
+      sum += t[nv] * w;
+    }
+    return sum;
+  };
+  return {entry(0), entry(1), entry(2), entry(3), entry(4)};
 }
 
 inline Quadratic compose(const Quadratic& pi, const Mat2& phi) {

@@ -36,11 +36,26 @@ Mat2 change_of_variables(const Cubic& pi);
 // mu_pi = (max_{|z|=1} |pi(z)|)^(2/3); the disc mu_pi^(-1/2) D is the largest one in Lambda_pi.
 double largest_inscribed_disc(const Cubic& pi);
 
+// ---- L^p, P3 (m = 4) ------------------------------------------------------------------
+// No closed form exists for m >= 4 (thesis section secOptAniso5): h_{pi,alpha} of eq.
+// hConstrained, min det H s.t. z^T H z >= |pi(z)|^(1/2) and H >= alpha Id, by a deterministic
+// numerical optimum (shape_p3.cpp). Bounded, SPD (>= alpha Id) for every alpha > 0; pi = 0
+// gives alpha Id. Rotation-covariant; h_{lambda pi, lambda^(1/2) alpha} = lambda^(1/2) h_{pi, alpha}.
+Sym2 shape_lp_p3(const Quartic& pi, double alpha);
+// The same with the floor ratio * mu_pi (ratio in (0, 1]), homogeneous in pi; pi = 0 gives 0.
+Sym2 shape_lp_p3_relative(const Quartic& pi, double ratio);
+// mu_pi = (max_{|z|=1} |pi(z)|)^(1/2): the disc {mu_pi |z|^2 <= 1} is the largest one in Lambda_pi.
+double largest_inscribed_disc(const Quartic& pi);
+
 // ---- W^{1,p}, P1 and P2 -----------------------------------------------------------------
 // M_2(pi) = 4 [pi]^2 (eq. defMP1): |grad pi(z)|^2 = z^T M_2 z.
 Sym2 shape_w1p_p1(const Quadratic& pi);
 // M_3(pi) = sqrt([d_x pi]^2 + [d_y pi]^2) (eq. defMP2).
 Sym2 shape_w1p_p2(const Cubic& pi);
+// P3: the optimal element of A'_pi (eq. defA' with m = 4): min det M s.t.
+// |grad pi(z)|^2 <= (z^T M z)^3, M >= ratio * mu Id with mu = (max_{|z|=1} |grad pi|^2)^(1/3),
+// ratio in (0, 1]; numerical optimum as for shape_lp_p3. pi = 0 gives 0.
+Sym2 shape_w1p_p3(const Quartic& pi, double ratio);
 
 // ---- Anisotropy cap (eq. defMAlpha) ---------------------------------------------------
 // M = R^T diag(l, mu) R, l >= mu  ->  R^T diag(l, max(l / alpha^2, mu)) R; cond <= alpha^2.

@@ -1,0 +1,369 @@
+// Shape matrices for P3 elements (m = 4). The thesis (section secOptAniso5) proves that for
+// m >= 4 the shape function has no closed form, only polynomial equivalents; the optimal
+// ellipse itself is computed here by a robust deterministic numerical optimum of the same
+// problem as for m = 2, 3 (eq. hConstrained), for a nonnegative even form P of degree 2n:
+//
+//   min det H  s.t.  (z^T H z)^n >= |P(z)| for all z,  H >= r Id.
+//
+//   L^p   (secOptAniso4, eq. hConstrained with m = 4): P = pi, n = 2, i.e. z^T H z >= |pi(z)|^(1/2).
+//   W^1,p (eq. defA', the set A'_pi for m = 4):        P = |grad pi|^2 = (d_x pi)^2 + (d_y pi)^2,
+//                                                      n = 3, i.e. |grad pi(z)|^2 <= (z^T M z)^3.
+//
+// Method (see detail/even_form_ellipse.hpp for the exposed internals):
+//  1. canonical frame: rotate so that the maximum of |P| on the unit circle is at e_x and divide
+//     P by that maximum (then the unit disc is the largest inscribed disc; everything below is
+//     rotation-covariant by construction and homogeneous: H(lambda P) = lambda^(1/n) H(P));
+//  2. write H = s G with G = exp(X), X = [[p, q], [q, -p]] (det G = 1, eigenvalues e^(+-t),
+//     t = |(p, q)|); for fixed G the least admissible s is explicit:
+//        s(G) = max( N(G)^(1/n), r e^t ),   N(G) = max_{|w| = 1} |P(G^(-1/2) w)|,
+//     N(G) the maximum of a trigonometric polynomial of degree 2n, found by 32 samples and
+//     Newton refinement of every sampled local maximum (Bernstein's inequality bounds the
+//     sampling error, the refinement makes it exact to rounding);
+//  3. minimise s over (p, q): a scan of 12 rays (long axis every 15 degrees) at geometric
+//     t levels, then Nelder-Mead from the best points. A relative tie-break 1e-9 t prefers the
+//     roundest of (near-)equal ellipses, as Remark overfitting of the thesis advises (x^2 y^2
+//     has a whole family of optimal ellipses: the disc is returned).
+// Degenerate forms (multiple roots: x^4, x^3 y, x^2 y^2) are handled by the same search: the
+// floor r > 0 bounds t by log(1/r), so the result is always finite, SPD and >= r Id.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "anisometric/detail/even_form_ellipse.hpp"
+#include "anisometric/shape_matrix.hpp"
+
+namespace anisometric {
+namespace detail {
+namespace {
+
+constexpr int kSamples = 32;     // samples of [0, pi) for the maximum on the circle
+constexpr int kRays = 12;        // directions of the long axis in the scan (every 15 degrees)
+constexpr double kTieBreak = 1e-9;
+constexpr double kPi = 3.14159265358979323846;
+
+struct SampleTable {
+  double cs[kSamples], sn[kSamples];
+  SampleTable() {
+    for (int k = 0; k < kSamples; ++k) cs[k] = std::cos(kPi * k / kSamples), sn[k] = std::sin(kPi * k / kSamples);
+  }
+};
+const SampleTable& samples() {
+  static const SampleTable table;
+  return table;
+}
+
+// D = x P_y - y P_x, the derivative of P(cos phi, sin phi) with respect to phi (same degree).
+EvenForm angular_derivative(const EvenForm& f) {
+  EvenForm d;
+  d.deg = f.deg;
+  for (int j = 0; j <= f.deg; ++j) {
+    const double up = j + 1 <= f.deg ? (j + 1) * f.q[j + 1] : 0.0;
+    const double down = j >= 1 ? (f.deg - j + 1) * f.q[j - 1] : 0.0;
+    d.q[j] = up - down;
+  }
+  return d;
+}
+
+}  // namespace
+
+double EvenForm::operator()(double x, double y) const {
+  // Horner in the ratio, homogenised: sum q_i x^(deg-i) y^i
+  double v = 0, xp = 1;
+  double ypow[7];
+  ypow[0] = 1;
+  for (int i = 1; i <= deg; ++i) ypow[i] = ypow[i - 1] * y;
+  for (int i = deg; i >= 0; --i) {
+    v += q[i] * xp * ypow[i];
+    xp *= x;
+  }
+  return v;
+}
+
+EvenForm EvenForm::compose(const Mat2& m) const {
+  // P(m00 x + m01 y, m10 x + m11 y): powers of the two linear forms as coefficient arrays.
+  double X[7][7] = {}, Y[7][7] = {};
+  X[0][0] = Y[0][0] = 1;
+  for (int k = 1; k <= deg; ++k)
+    for (int j = 0; j <= k; ++j) {
+      X[k][j] = (j < k ? X[k - 1][j] * m.m00 : 0.0) + (j > 0 ? X[k - 1][j - 1] * m.m01 : 0.0);
+      Y[k][j] = (j < k ? Y[k - 1][j] * m.m10 : 0.0) + (j > 0 ? Y[k - 1][j - 1] * m.m11 : 0.0);
+    }
+  EvenForm r;
+  r.deg = deg;
+  for (int i = 0; i <= deg; ++i) {
+    if (q[i] == 0) continue;
+    const int a = deg - i, b = i;  // q_i X^a Y^b
+    for (int j = 0; j <= a; ++j)
+      for (int k = 0; k <= b; ++k) r.q[j + k] += q[i] * X[a][j] * Y[b][k];
+  }
+  return r;
+}
+
+CircleMax max_abs_on_circle(const EvenForm& f) {
+  const SampleTable& tab = samples();
+  double v[kSamples];
+  for (int k = 0; k < kSamples; ++k) v[k] = std::fabs(f(tab.cs[k], tab.sn[k]));
+  const EvenForm d1 = angular_derivative(f), d2 = angular_derivative(d1);
+  CircleMax best{-1, 1, 0};
+  for (int k = 0; k < kSamples; ++k) {
+    const double prev = v[(k + kSamples - 1) % kSamples], next = v[(k + 1) % kSamples];
+    if (v[k] > best.value) best = {v[k], tab.cs[k], tab.sn[k]};
+    if (!(v[k] >= prev && v[k] >= next) || v[k] == 0) continue;
+    // Newton on T'(phi) = 0 from the sampled local maximum of |T|
+    double phi = kPi * k / kSamples;
+    for (int it = 0; it < 4; ++it) {
+      const double c = std::cos(phi), s = std::sin(phi);
+      const double t0 = f(c, s), t1 = d1(c, s), t2 = d2(c, s);
+      if (!(t2 * t0 < 0)) break;  // not a maximum of |T| there
+      const double step = std::clamp(-t1 / t2, -kPi / kSamples, kPi / kSamples);
+      phi += step;
+      const double c1 = std::cos(phi), s1 = std::sin(phi), val = std::fabs(f(c1, s1));
+      if (val > best.value) best = {val, c1, s1};
+      if (std::fabs(step) < 1e-15) break;
+    }
+  }
+  return best;
+}
+
+namespace {
+
+struct Problem {
+  EvenForm P;  // canonical: max |P| on the unit circle = 1
+  int n = 2;
+  double r = 0;  // floor H >= r Id (canonical units), 0 < r <= 1
+};
+
+double root_n(double v, int n) { return n == 2 ? std::sqrt(v) : std::cbrt(v); }
+
+// The unit eigenvector u = (cos theta, sin theta) of X = [[p, q], [q, -p]] for the eigenvalue +t
+// (half-angle formulas, as in sym2.hpp's eigen): G = exp(X) = e^t u u^T + e^-t v v^T.
+void axis_of(double p, double q, double t, double& cs, double& sn) {
+  if (t == 0) {
+    cs = 1, sn = 0;
+    return;
+  }
+  const double c2 = p / t, s2 = q / t;
+  if (c2 >= 0) {
+    cs = std::sqrt(0.5 * (1 + c2));
+    sn = s2 / (2 * cs);
+  } else {
+    sn = std::copysign(std::sqrt(0.5 * (1 - c2)), s2);
+    cs = s2 / (2 * sn);
+  }
+}
+
+// N(G) = max_{|w|=1} |P(G^(-1/2) w)| = max_{|w|=1} |(P o R o D)(w)| with R = [u v] and
+// D = diag(e^(-t/2), e^(t/2)): the rotation back is absorbed by the circle, and D multiplies
+// the coefficient q_i of P o R by e^((i - deg/2) t) exactly (no cancellation at large t).
+double stretched_max(const Problem& pb, double p, double q) {
+  const double t = std::hypot(p, q);
+  double cs, sn;
+  axis_of(p, q, t, cs, sn);
+  EvenForm f = pb.P.compose({cs, -sn, sn, cs});
+  const double e = std::exp(t);
+  double w = std::pow(e, -0.5 * f.deg);
+  for (int i = 0; i <= f.deg; ++i, w *= e) f.q[i] *= w;
+  return max_abs_on_circle(f).value;
+}
+
+double scale_of(const Problem& pb, double p, double q) {
+  const double t = std::hypot(p, q);
+  return std::fmax(root_n(stretched_max(pb, p, q), pb.n), pb.r * std::exp(t));
+}
+
+double objective(const Problem& pb, double p, double q) {
+  return scale_of(pb, p, q) * (1 + kTieBreak * std::hypot(p, q));
+}
+
+struct Point {
+  double p = 0, q = 0, f = HUGE_VAL;
+};
+
+Point nelder_mead(const Problem& pb, Point start, double size) {
+  Point s[3] = {start, {start.p + size, start.q, 0}, {start.p, start.q + size, 0}};
+  s[1].f = objective(pb, s[1].p, s[1].q);
+  s[2].f = objective(pb, s[2].p, s[2].q);
+  auto at = [&](double p, double q) { return Point{p, q, objective(pb, p, q)}; };
+  for (int it = 0; it < 200; ++it) {
+    std::sort(s, s + 3, [](const Point& a, const Point& b) { return a.f < b.f; });
+    const double diam = std::fmax(std::hypot(s[1].p - s[0].p, s[1].q - s[0].q), std::hypot(s[2].p - s[0].p, s[2].q - s[0].q));
+    if (s[2].f - s[0].f <= 1e-14 * s[0].f && diam < 1e-7) break;
+    if (diam < 1e-11) break;
+    const double cp = 0.5 * (s[0].p + s[1].p), cq = 0.5 * (s[0].q + s[1].q);
+    const Point refl = at(2 * cp - s[2].p, 2 * cq - s[2].q);
+    if (refl.f < s[0].f) {
+      const Point exp = at(3 * cp - 2 * s[2].p, 3 * cq - 2 * s[2].q);
+      s[2] = exp.f < refl.f ? exp : refl;
+    } else if (refl.f < s[1].f) {
+      s[2] = refl;
+    } else {
+      const bool outside = refl.f < s[2].f;
+      const Point con = outside ? at(cp + 0.5 * (refl.p - cp), cq + 0.5 * (refl.q - cq))
+                                : at(cp + 0.5 * (s[2].p - cp), cq + 0.5 * (s[2].q - cq));
+      if (con.f < (outside ? refl.f : s[2].f)) {
+        s[2] = con;
+      } else {  // shrink towards the best
+        for (int k = 1; k < 3; ++k) s[k] = at(0.5 * (s[0].p + s[k].p), 0.5 * (s[0].q + s[k].q));
+      }
+    }
+  }
+  return *std::min_element(s, s + 3, [](const Point& a, const Point& b) { return a.f < b.f; });
+}
+
+// Directions d where |P| has a sampled local minimum on the circle (the (near-)roots of P): an
+// ellipse elongated along d is where multiple roots allow large aspect ratios (x^4, x^3 y).
+// Returned as the angle beta = 2 angle(d_perp) of the ray in the (p, q) plane.
+int root_rays(const EvenForm& f, double* beta) {
+  const SampleTable& tab = samples();
+  double v[kSamples];
+  for (int k = 0; k < kSamples; ++k) v[k] = std::fabs(f(tab.cs[k], tab.sn[k]));
+  const EvenForm d1 = angular_derivative(f), d2 = angular_derivative(d1);
+  int n = 0;
+  for (int k = 0; k < kSamples && n < 6; ++k) {
+    const double prev = v[(k + kSamples - 1) % kSamples], next = v[(k + 1) % kSamples];
+    if (!(v[k] <= prev && v[k] <= next) || v[k] >= 0.5) continue;
+    // Newton on T'(phi) = 0 (a root of T is also a critical point of T^2: use T itself there)
+    double phi = kPi * k / kSamples;
+    for (int it = 0; it < 6; ++it) {
+      const double c = std::cos(phi), s = std::sin(phi);
+      const double t0 = f(c, s), t1 = d1(c, s), t2 = d2(c, s);
+      // minimise T^2: (T^2)' = 2 T T', (T^2)'' = 2 (T'^2 + T T'')
+      const double g = t0 * t1, h = t1 * t1 + t0 * t2;
+      if (!(h > 0)) break;
+      const double step = std::clamp(-g / h, -kPi / kSamples, kPi / kSamples);
+      phi += step;
+      if (std::fabs(step) < 1e-16) break;
+    }
+    beta[n++] = 2 * (phi + 0.5 * kPi);
+  }
+  return n;
+}
+
+// Phase 3 of the method: ray scan (fixed rays and rays along the near-roots of P), then
+// Nelder-Mead from the best three points.
+Point minimise(const Problem& pb) {
+  const double tmax = std::log(1 / pb.r);
+  Point center{0, 0, objective(pb, 0, 0)};
+  double betas[kRays + 6];
+  for (int j = 0; j < kRays; ++j) betas[j] = 2 * kPi * j / kRays;
+  const int nrays = kRays + root_rays(pb.P, betas + kRays);
+  Point best_on_ray[kRays + 6];
+  for (int j = 0; j < nrays; ++j) {
+    const double beta = betas[j], cb = std::cos(beta), sb = std::sin(beta);
+    double prev = center.f;
+    int rises = 0;
+    for (double t = 0.25;; t = std::fmin(2 * t, tmax)) {
+      const Point pt{t * cb, t * sb, objective(pb, t * cb, t * sb)};
+      if (pt.f < best_on_ray[j].f) best_on_ray[j] = pt;
+      rises = pt.f > prev ? rises + 1 : 0;
+      prev = pt.f;
+      if (rises >= 2 || t >= tmax) break;
+    }
+  }
+  std::sort(best_on_ray, best_on_ray + nrays, [](const Point& a, const Point& b) { return a.f < b.f; });
+  Point best = nelder_mead(pb, center, 0.2);
+  for (int k = 0; k < 3; ++k) {
+    const Point& s = best_on_ray[k];
+    const double t = std::hypot(s.p, s.q);
+    const Point r = nelder_mead(pb, s, std::fmax(0.1, 0.25 * t));
+    if (r.f < best.f) best = r;
+  }
+  return center.f <= best.f ? center : best;
+}
+
+}  // namespace
+
+EllipseResult max_ellipse_in_sublevel(const EvenForm& P_in, int n, double ratio) {
+  if (n != 2 && n != 3) throw std::invalid_argument("max_ellipse_in_sublevel: n must be 2 or 3");
+  if (!(ratio > 0) || !(ratio <= 1))
+    throw std::invalid_argument(fmt::format("max_ellipse_in_sublevel: ratio must be in (0, 1], got {}", ratio));
+  for (int i = 0; i <= P_in.deg; ++i)
+    if (!std::isfinite(P_in.q[i])) throw std::invalid_argument("max_ellipse_in_sublevel: non-finite coefficient");
+  // Phase 1: scale by the largest coefficient (no overflow in the powers), then the canonical frame.
+  double big = 0;
+  for (int i = 0; i <= P_in.deg; ++i) big = std::fmax(big, std::fabs(P_in.q[i]));
+  EllipseResult res;
+  if (big == 0) return res;  // P = 0: every ellipse fits, mu = 0, H = 0
+  EvenForm P = P_in;
+  for (int i = 0; i <= P.deg; ++i) P.q[i] /= big;
+  const CircleMax m0 = max_abs_on_circle(P);
+  const Mat2 R{m0.x, -m0.y, m0.y, m0.x};  // R e_x = argmax
+  Problem pb;
+  pb.P = P.compose(R);
+  for (int i = 0; i <= pb.P.deg; ++i) pb.P.q[i] /= m0.value;
+  pb.n = n;
+  // Below 1e-30 the floor is raised to 1e-30 (cond(H) <= 1e60): the result stays >= ratio mu Id
+  // and the stretch factors e^(3t) of the search stay far from overflow.
+  pb.r = std::fmax(ratio, 1e-30);
+  res.mu = root_n(big * m0.value, n);
+  if (ratio >= 1) {
+    res.h = Sym2::identity(res.mu);
+    return res;
+  }
+  const Point opt = minimise(pb);
+  const double t = std::hypot(opt.p, opt.q);
+  const double s = scale_of(pb, opt.p, opt.q);
+  double cs, sn;
+  axis_of(opt.p, opt.q, t, cs, sn);
+  const Sym2 Hc = from_eigen(s * std::exp(t), s * std::exp(-t), cs, sn);
+  res.h = res.mu * congruence(Hc, R.transpose());  // H = R Hc R^T
+  res.t = t;
+  return res;
+}
+
+EvenForm gradient_square(const Quartic& pi) {
+  // d_x pi = 4 (a, 3b, 3c, d), d_y pi = 4 (b, 3c, 3d, e) in plain coefficients
+  const double u[4] = {4 * pi.a, 12 * pi.b, 12 * pi.c, 4 * pi.d};
+  const double v[4] = {4 * pi.b, 12 * pi.c, 12 * pi.d, 4 * pi.e};
+  EvenForm g;
+  g.deg = 6;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) g.q[i + j] += u[i] * u[j] + v[i] * v[j];
+  return g;
+}
+
+EvenForm as_form(const Quartic& pi) {
+  EvenForm f;
+  f.deg = 4;
+  f.q[0] = pi.a, f.q[1] = 4 * pi.b, f.q[2] = 6 * pi.c, f.q[3] = 4 * pi.d, f.q[4] = pi.e;
+  return f;
+}
+
+}  // namespace detail
+
+namespace {
+void check_finite(const Quartic& pi, const char* who) {
+  if (!(std::isfinite(pi.a) && std::isfinite(pi.b) && std::isfinite(pi.c) && std::isfinite(pi.d) && std::isfinite(pi.e)))
+    throw std::invalid_argument(std::string(who) + ": non-finite coefficient in the quartic pi");
+}
+}  // namespace
+
+Sym2 shape_lp_p3_relative(const Quartic& pi, double ratio) {
+  check_finite(pi, "shape_lp_p3_relative");
+  return detail::max_ellipse_in_sublevel(detail::as_form(pi), 2, ratio).h;
+}
+
+Sym2 shape_lp_p3(const Quartic& pi, double alpha) {
+  check_finite(pi, "shape_lp_p3");
+  if (!(alpha > 0) || !std::isfinite(alpha))
+    throw std::invalid_argument(fmt::format("shape_lp_p3: alpha must be a positive finite number, got {}", alpha));
+  const double mu = largest_inscribed_disc(pi);
+  if (alpha >= mu) return Sym2::identity(alpha);  // also pi = 0
+  return detail::max_ellipse_in_sublevel(detail::as_form(pi), 2, alpha / mu).h;
+}
+
+double largest_inscribed_disc(const Quartic& pi) {
+  check_finite(pi, "largest_inscribed_disc");
+  return std::sqrt(detail::max_abs_on_circle(detail::as_form(pi)).value);
+}
+
+Sym2 shape_w1p_p3(const Quartic& pi, double ratio) {
+  check_finite(pi, "shape_w1p_p3");
+  return detail::max_ellipse_in_sublevel(detail::gradient_square(pi), 3, ratio).h;
+}
+
+}  // namespace anisometric
