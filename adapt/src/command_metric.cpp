@@ -48,6 +48,8 @@ int run_metric_command(int argc, char** argv) {
       "  L2/Lp P1: |[pi]| (maximal ellipse in {|pi| <= 1});  L2/Lp P2: h_pi by the change of\n"
       "  variables of Lemma lemmaChgVar (h_{pi,alpha} of Proposition family3 when constrained);\n"
       "  H1/W1p P1: 4[pi]^2;  H1/W1p P2: sqrt([d_x pi]^2 + [d_y pi]^2).\n"
+      "  P3 (no closed form): the largest ellipse in {|pi| <= 1} (Lp) or in {|grad pi|^2 <= 1} (W1p,\n"
+      "  |grad pi|^2 <= (z^T M z)^3), numerical optimum with the floor mu/alpha^2.\n"
       "Example: anisometric metric --norm L2 --degree 2 --derivatives 6,0,-6,0   (x^3-3xy^2 -> Id)",
       "anisometric metric"};
   std::string norm_text;
@@ -57,20 +59,21 @@ int run_metric_command(int argc, char** argv) {
   double alpha = 0, floor = -1;
   app.add_option("--norm", norm_text, "L2, Lp, H1 or W1p (L2 and H1 fix p = 2)")->required();
   auto* p_opt = app.add_option("--p", p, "exponent p >= 1 of Lp / W1p (inf allowed)")->capture_default_str();
-  app.add_option("--degree", degree, "finite element degree: 1 (P1) or 2 (P2)")->required()->check(CLI::IsMember({1, 2}));
+  app.add_option("--degree", degree, "finite element degree: 1 (P1), 2 (P2) or 3 (P3)")->required()->check(CLI::IsMember({1, 2, 3}));
   app.add_option("--derivatives", derivatives_text,
                  "comma-separated m-th partial derivatives v_i = d^m f / dx^(m-i) dy^i, i = 0..m\n"
-                 "(m = degree + 1: 3 values for P1, 4 for P2)")
+                 "(m = degree + 1: 3 values for P1, 4 for P2, 5 for P3)")
       ->required();
   app.add_option("--alpha", alpha,
                  "anisotropy limit, cond(h) <= alpha^2 (0 = none beyond the safety net cond <= 1e12 that\n"
-                 "L2-P2 needs for cubics with a double root): W1p uses M^(alpha) (eq. defMAlpha);\n"
-                 "Lp uses the diameter-constrained matrix with floor lambda_max/alpha^2 (P1) or\n"
-                 "mu_pi/alpha^2 (P2), then the same cap")
+                 "L2-P2 and P3 need for cubics with a double root and quartics with a triple root):\n"
+                 "W1p uses M^(alpha) (eq. defMAlpha); Lp uses the diameter-constrained matrix with floor\n"
+                 "lambda_max/alpha^2 (P1) or mu_pi/alpha^2 (P2, P3), then the same cap")
       ->capture_default_str();
   app.add_option("--floor", floor,
                  "Lp only: the thesis' absolute diameter constraint h >= floor*Id, i.e. eq. family2 (P1)\n"
-                 "or h_{pi,floor} of Proposition family3 (P2); excludes --alpha");
+                 "or h_{pi,floor} of Proposition family3 (P2, and its numerical analogue for P3);\n"
+                 "excludes --alpha");
   try {
     app.parse(argc, argv);
     double fixed_p = -1;
@@ -90,8 +93,9 @@ int run_metric_command(int argc, char** argv) {
       if (norm != Norm::Lp) throw std::invalid_argument("--floor applies to the Lp norms only");
       if (alpha != 0) throw std::invalid_argument("--floor and --alpha exclude each other");
       if (!(floor > 0) || !std::isfinite(floor)) throw std::invalid_argument("--floor must be positive");
-      h = degree == 1 ? shape_lp_p1(Quadratic::from_derivatives(v[0], v[1], v[2]), floor)
-                      : shape_lp_p2(Cubic::from_derivatives(v[0], v[1], v[2], v[3]), floor);
+      if (degree == 1) h = shape_lp_p1(Quadratic::from_derivatives(v[0], v[1], v[2]), floor);
+      else if (degree == 2) h = shape_lp_p2(Cubic::from_derivatives(v[0], v[1], v[2], v[3]), floor);
+      else h = shape_lp_p3(Quartic::from_derivatives(v[0], v[1], v[2], v[3], v[4]), floor);
     } else {
       h = shape_matrix(spec, v);
     }

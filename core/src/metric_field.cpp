@@ -27,11 +27,24 @@ std::string lower(std::string s) {
   return s;
 }
 
+// P3 (m = 4): no closed form (thesis section secOptAniso5), both generators are the numerical
+// optimum with a floor relative to the largest inscribed disc (ratio 1/alpha^2), then the cap
+// so that cond <= alpha^2 always holds. As for L^p P2, alpha = 0 ("no limit") still needs the
+// floor, because the raw optimum is unbounded when pi has a triple root (x^3 y): the safety net
+// kMaxAnisotropy is used.
+Sym2 shape_matrix_p3(const MetricSpec& spec, std::span<const double> v) {
+  const Quartic pi = Quartic::from_derivatives(v[0], v[1], v[2], v[3], v[4]);
+  const double a = spec.alpha == 0 ? kMaxAnisotropy : spec.alpha;
+  const double ratio = 1 / (a * a);
+  const Sym2 h = spec.norm == Norm::Lp ? shape_lp_p3_relative(pi, ratio) : shape_w1p_p3(pi, ratio);
+  return cap_anisotropy(h, a);
+}
+
 }  // namespace
 
 void MetricSpec::validate() const {
   if (!(p >= 1)) throw std::invalid_argument(fmt::format("p must be >= 1 (or inf), got {}", p));
-  if (degree != 1 && degree != 2) throw std::invalid_argument(fmt::format("degree must be 1 or 2, got {}", degree));
+  if (degree < 1 || degree > 3) throw std::invalid_argument(fmt::format("degree must be 1, 2 or 3, got {}", degree));
   if (!(alpha == 0 || alpha >= 1) || !std::isfinite(alpha))
     throw std::invalid_argument(fmt::format("alpha must be >= 1 (or 0 for no limit), got {}", alpha));
 }
@@ -74,6 +87,7 @@ Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> v) {
     const Sym2 m = shape_w1p_p1(pi);
     return alpha == 0 ? m : cap_anisotropy(m, alpha);
   }
+  if (spec.degree == 3) return shape_matrix_p3(spec, v);
   const Cubic pi = Cubic::from_derivatives(v[0], v[1], v[2], v[3]);
   if (spec.norm == Norm::Lp) {
     // h_{pi, floor} of Proposition family3 with floor = mu_pi / alpha^2 (the largest inscribed

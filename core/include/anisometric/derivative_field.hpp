@@ -8,7 +8,7 @@
 namespace anisometric {
 
 struct DerivativeField {
-  int order = 2;                 // m: 2 (Hessian, for P1) or 3 (third derivatives, for P2)
+  int order = 2;                 // m: 2 (Hessian, for P1), 3 (for P2) or 4 (fourth derivatives, for P3)
   std::vector<double> values;    // (order + 1) per vertex: d^m f / dx^(m-i) dy^i, i = 0..m
 
   std::size_t size() const { return values.size() / static_cast<std::size_t>(order + 1); }

@@ -22,7 +22,7 @@ struct MetricSpec {
   double alpha = 0;  // anisotropy limit (cond(h) <= alpha^2); 0 = the generator's raw form
 
   int order() const { return degree + 1; }
-  // Throws std::invalid_argument when p < 1, degree not in {1,2}, alpha in (0,1).
+  // Throws std::invalid_argument when p < 1, degree not in {1,2,3}, alpha in (0,1).
   void validate() const;
 };
 
@@ -38,6 +38,7 @@ Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> derivatives);
 // The equidistribution exponent e: h = C (det H)^e H.
 //   L^p:     e = -1 / (m p + 2)                 (p = inf: 0)
 //   W^{1,p}: e = -tau / (2 p), 1/tau = (m-1)/2 + 1/p   (p = inf: 0)
+//   (p = 2: L2 -1/6, -1/8, -1/10 and H1 -1/4, -1/6, -1/8 for P1, P2, P3)
 double equidistribution_exponent(const MetricSpec& spec);
 
 struct MetricOptions {
