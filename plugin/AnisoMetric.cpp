@@ -18,6 +18,7 @@
 //  - Anything else: sampled at the P2 Lagrange nodes of Th (vertices and edge midpoints),
 //    P2 recovery (order 3 for degree 2, order 2 for degree 1).
 #include <cmath>
+#include <ctime>
 #include <exception>
 #include <sstream>
 #include <string>
@@ -154,6 +155,13 @@ AnyType AnisoMetric::compute(Stack stack) const {
               num(options.target_triangles));
 
   // ---- the mesh ----
+  std::clock_t clk = std::clock();
+  std::ostringstream stages;  // CPU seconds per stage, printed with verbosity > 2
+  auto stage = [&](const char* name) {
+    const std::clock_t now = std::clock();
+    stages << ' ' << name << ' ' << static_cast<double>(now - clk) / CLOCKS_PER_SEC;
+    clk = now;
+  };
   am::TriangleMesh mesh;
   mesh.vertices.resize(nv);
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
@@ -174,6 +182,7 @@ AnyType AnisoMetric::compute(Stack stack) const {
   options.validate();
   const am::EdgeTable edges = am::build_edges(mesh);
   const std::size_t ne = edges.edges.size();
+  stage("mesh");
 
   // ---- the values of u at the P2 Lagrange nodes (triangle-local evaluation) ----
   const Data data = classify(stack, expfe, Th, ne);
@@ -208,13 +217,16 @@ AnyType AnisoMetric::compute(Stack stack) const {
     }
     *mp = saved;
   }
+  stage("values");
 
   // ---- derivatives (core recovery) and metric (core metric field) ----
   const int order = static_cast<int>(degree) + 1;
   const am::DerivativeField derivatives =
       data == Data::P1Dofs ? am::recover_derivatives_p1(mesh, vertex_values, order)
                            : am::recover_derivatives_p2(mesh, edges, vertex_values, edge_values, order);
+  stage("recovery");
   am::MetricFieldResult field = am::build_metric_field(mesh, derivatives, options);
+  stage("metric");
 
   // Optional thesis Part III regularisation (graded / Lipschitz-size metrics), then rescaled
   // to the same target: only ever refines, so the clamps and SPD-ness are kept.
@@ -231,6 +243,7 @@ AnyType AnisoMetric::compute(Stack stack) const {
     reg.hmax = options.hmax;
     am::regularise_metric(mesh, field.metric, reg);
     field.predicted_triangles = am::predicted_triangle_count(mesh, field.metric);
+    stage("regularisation");
   }
 
   if (KN<double>* out = arg(kDerivatives, stack, static_cast<KN<double>*>(nullptr))) {
@@ -253,6 +266,8 @@ AnyType AnisoMetric::compute(Stack stack) const {
     }
     m[3 * i] = h.a, m[3 * i + 1] = h.b, m[3 * i + 2] = h.c;
   }
+  stage("output");
+  if (verbosity > 2) cout << "  -- anisoMetric CPU seconds:" << stages.str() << endl;
   Add2StackOfPtr2Free(stack, pm);
   return SetAny<KN<double>>(m);
 }

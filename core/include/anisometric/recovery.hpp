@@ -40,6 +40,7 @@
 #include <array>
 #include <cstddef>
 #include <span>
+#include <vector>
 
 #include "anisometric/derivative_field.hpp"
 #include "anisometric/mesh.hpp"
@@ -88,8 +89,8 @@ struct RecoveryReport {
 // std::domain_error naming the vertex if a value is not finite.
 DerivativeField sample_derivatives(const TriangleMesh& mesh, const SmoothFunction& f, int order);
 
-// From nodal values of a P1 field. order 2 (Hessian) or 3 (third derivatives, by a fit of
-// degree 3 or 4 on larger patches).
+// From nodal values of a P1 field. order 2 (Hessian), 3 or 4 (by fits of degree order + 1
+// on larger patches).
 DerivativeField recover_derivatives_p1(const TriangleMesh& mesh, std::span<const double> vertex_values, int order = 2,
                                        const RecoveryOptions& options = {}, RecoveryReport* report = nullptr);
 
@@ -98,5 +99,13 @@ DerivativeField recover_derivatives_p2(const TriangleMesh& mesh, const EdgeTable
                                        std::span<const double> vertex_values, std::span<const double> edge_values,
                                        int order, const RecoveryOptions& options = {},
                                        RecoveryReport* report = nullptr);
+
+// From the nodes of a P3 field: vertex values, two values per edge e = (a, b) of edges.edges
+// (edge_values[2e] at (2a + b)/3, edge_values[2e + 1] at (a + 2b)/3) and one per triangle at
+// its barycentre. order 2..4 (4 for P3 metrics).
+DerivativeField recover_derivatives_p3(const TriangleMesh& mesh, const EdgeTable& edges,
+                                       std::span<const double> vertex_values, std::span<const double> edge_values,
+                                       std::span<const double> triangle_values, int order,
+                                       const RecoveryOptions& options = {}, RecoveryReport* report = nullptr);
 
 }  // namespace anisometric

@@ -1,0 +1,190 @@
+#pragma once
+// One local fit of the derivative recovery (see recovery.hpp, steps 2-5): for a patch of
+// node offsets d_i from the centre vertex and values f_i - f_centre, the whitening
+// A = C^(-1/2) and the m-th derivatives dg of the fitted polynomial in whitened coordinates,
+// pulled back by pull_back() (d^m f = d^m g o A).
+// Fixed-size linear algebra on the stack (no allocation, loops unrolled per fit degree):
+// column-pivoted Householder QR of the weighted Vandermonde matrix Phi (rank test
+// |R_jj| > tol |R_00|, as Eigen's ColPivHouseholderQR), Q^T b and a back substitution.
+// The rank-deficient fallback (basic least-squares solution) uses Eigen's column-pivoted QR.
+// Throws nothing; degenerate patches give zero derivatives.
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <span>
+
+#include "anisometric/sym2.hpp"
+
+namespace anisometric::detail {
+
+constexpr int kMaxFitDegree = 5;  // order 4 + one extra degree
+constexpr int kMaxOrder = 4;
+constexpr int dim_poly(int q) { return (q + 1) * (q + 2) / 2; }
+constexpr int kMaxCoefficients = dim_poly(kMaxFitDegree);
+constexpr int kMaxPatchNodes = 512;
+constexpr double kFactorial[6] = {1, 1, 2, 6, 24, 120};
+
+struct FitOffsets {
+  const double* x;  // offsets from the centre vertex, n of each
+  const double* y;
+  int n;
+};
+
+// Result of one fit: the pull-back A and whether the patch passed the rank test.
+struct FitResult {
+  Sym2 whitening;
+  bool full_rank = false;
+};
+
+// Whitening A = C^(-1/2) of the second moment C = mean(d d^T); false if the patch is a point.
+inline bool whitening_of(const FitOffsets& d, Sym2& a) {
+  Sym2 c;
+  for (int i = 0; i < d.n; ++i) c.a += d.x[i] * d.x[i], c.b += d.x[i] * d.y[i], c.c += d.y[i] * d.y[i];
+  c = (1.0 / d.n) * c;
+  const Eigen2 e = eigen(c);
+  if (!(e.l1 > 0) || !std::isfinite(e.l1)) return false;
+  // whitening stretches by at most 1e6 (patch aspect ratio): flatter patches are treated
+  // as the collinear configurations they numerically are (the rank test then fails)
+  const double l2 = std::max(e.l2, 1e-12 * e.l1);
+  a = from_eigen(1 / std::sqrt(e.l1), 1 / std::sqrt(l2), e.cs, e.sn);
+  return true;
+}
+
+// Weighted monomial rows r_i (stored column-major: column j at rows + j * n) = w_i (zx^(d-j) zy^j)_{d <= Q, j <= d}, w_i = 1/(1 + |zeta|^2/2).
+template <int Q>
+void weighted_rows(const FitOffsets& d, const Sym2& a, bool weighted, double* rows, double* w) {  // w: weights out
+  for (int i = 0; i < d.n; ++i) {
+    const double zx = a.a * d.x[i] + a.b * d.y[i], zy = a.b * d.x[i] + a.c * d.y[i];
+    const double wi = weighted ? 1.0 / (1.0 + 0.5 * (zx * zx + zy * zy)) : 1.0;
+    double px[Q + 1], py[Q + 1];
+    px[0] = wi, py[0] = 1;
+    for (int k = 1; k <= Q; ++k) px[k] = px[k - 1] * zx, py[k] = py[k - 1] * zy;
+    int col = 0;
+    for (int deg = 0; deg <= Q; ++deg)
+      for (int j = 0; j <= deg; ++j) rows[(col++) * d.n + i] = px[deg - j] * py[j];
+    w[i] = wi;
+  }
+}
+
+// Column-pivoted Householder QR of the n x P matrix in `a` (column-major, column j at
+// a + j * n), in place: R strictly above the diagonal, the reflectors H_k = I - 2 v v^T / |v|^2
+// on and below it (|v|^2 in vnorm2), diag[k] = R_kk, perm[k] = the column chosen at step k. Column norms
+// are recomputed at every step (exact pivoting, P is small). Returns the numerical rank: the
+// first k with |R_kk| <= tol |R_00| stops (the rank test of Eigen's ColPivHouseholderQR).
+template <int P>
+int pivoted_qr(double* a, int n, double tol, double (&diag)[P], double (&vnorm2)[P], int (&perm)[P]) {
+  for (int k = 0; k < P; ++k) perm[k] = k;
+  double r00 = 0;
+  for (int k = 0; k < P; ++k) {
+    int best = k;
+    double best_norm = -1;
+    for (int j = k; j < P; ++j) {
+      const double* c = a + j * n;
+      double s = 0;
+      for (int i = k; i < n; ++i) s += c[i] * c[i];
+      if (s > best_norm) best_norm = s, best = j;
+    }
+    const double norm = std::sqrt(best_norm);
+    if (k == 0) r00 = norm;
+    if (!(norm > tol * r00) || !(r00 > 0)) return k;
+    if (best != k) {
+      std::swap_ranges(a + k * n, a + (k + 1) * n, a + best * n);
+      std::swap(perm[k], perm[best]);
+    }
+    double* v = a + k * n;
+    const double alpha = v[k] > 0 ? -norm : norm;
+    v[k] -= alpha;  // v = x - alpha e_k, |v|^2 = 2 norm (norm + |x_k|)
+    vnorm2[k] = 2 * norm * (norm + std::fabs(v[k] + alpha));
+    diag[k] = alpha;
+    for (int j = k + 1; j < P; ++j) {
+      double* c = a + j * n;
+      double dot = 0;
+      for (int i = k; i < n; ++i) dot += v[i] * c[i];
+      const double f = 2 * dot / vnorm2[k];
+      for (int i = k; i < n; ++i) c[i] -= f * v[i];
+    }
+  }
+  return P;
+}
+
+// The least-squares coefficients x (original column order) of Phi x ~ b from the
+// factorisation above; b (length n) is overwritten by Q^T b.
+template <int P>
+void qr_solve(const double* a, int n, const double (&diag)[P], const double (&vnorm2)[P], const int (&perm)[P],
+              double* b, double (&x)[P]) {
+  for (int k = 0; k < P; ++k) {  // b = H_{P-1} ... H_0 b
+    const double* v = a + k * n;
+    double dot = 0;
+    for (int i = k; i < n; ++i) dot += v[i] * b[i];
+    const double f = 2 * dot / vnorm2[k];
+    for (int i = k; i < n; ++i) b[i] -= f * v[i];
+  }
+  double t[P];
+  for (int i = P - 1; i >= 0; --i) {  // R t = (Q^T b)[0..P), R[i][j] = a[j * n + i] for j > i
+    double s = b[i];
+    for (int j = i + 1; j < P; ++j) s -= a[j * n + i] * t[j];
+    t[i] = s / diag[i];
+  }
+  for (int k = 0; k < P; ++k) x[perm[k]] = t[k];
+}
+
+// Rank-deficient fallback: the basic solution of Eigen's column-pivoted QR (undetermined
+// coefficients set to 0). Rare (degenerate patches); allocates.
+inline void basic_solution(const double* rows, const double* b, int n, int p, double tol, double* x) {
+  Eigen::MatrixXd phi(n, p);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < p; ++j) phi(i, j) = rows[j * n + i];
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
+  qr.setThreshold(tol);
+  qr.compute(phi);
+  const Eigen::VectorXd sol = qr.solve(Eigen::VectorXd::Map(b, n));
+  for (int j = 0; j < p; ++j) x[j] = sol(j);
+}
+
+// The fit of degree Q to the values f (minus the centre value) for derivatives of order m:
+// writes the m-th derivatives of the whitened polynomial, dg_s = (m-s)! s! g_{m-s,s}.
+// `rows`, `b`: scratch of kMaxPatchNodes * kMaxCoefficients and kMaxPatchNodes doubles.
+// With `force`, a rank-deficient patch gets the basic solution instead of failing.
+template <int Q>
+FitResult fit(const FitOffsets& d, const double* f, int m, bool weighted, double tol, bool force, double* rows,
+              double* b, double* dg) {
+  constexpr int P = dim_poly(Q);
+  FitResult out;
+  std::fill(dg, dg + m + 1, 0.0);
+  if (d.n == 0 || !whitening_of(d, out.whitening)) return out;
+  weighted_rows<Q>(d, out.whitening, weighted, rows, b);  // b = weights
+  for (int i = 0; i < d.n; ++i) b[i] *= f[i];
+  double diag[P], vnorm2[P], x[P];
+  int perm[P];
+  out.full_rank = d.n >= P && pivoted_qr<P>(rows, d.n, tol, diag, vnorm2, perm) == P;
+  if (out.full_rank) {
+    qr_solve<P>(rows, d.n, diag, vnorm2, perm, b, x);
+  } else {
+    if (!force) return out;
+    weighted_rows<Q>(d, out.whitening, weighted, rows, b);  // the factorisation overwrote them
+    for (int i = 0; i < d.n; ++i) b[i] *= f[i];
+    basic_solution(rows, b, d.n, P, tol, x);
+  }
+  for (int s = 0; s <= m; ++s) dg[s] = kFactorial[m - s] * kFactorial[s] * x[dim_poly(m - 1) + s];
+  return out;
+}
+
+// Pull-back of whitened m-th derivatives: with A = [[a, b], [b, c]], d_x = a d_1 + b d_2 and
+// d_y = b d_1 + c d_2, so d_x^(m-j) d_y^j = sum_s [t^s] (a + b t)^(m-j) (b + c t)^j d_1^(m-s) d_2^s.
+inline void pull_back(const Sym2& a, int m, const double* dg, double* out) {
+  for (int j = 0; j <= m; ++j) {
+    double poly[kMaxOrder + 1] = {1};
+    int len = 1;
+    for (int k = 0; k < m; ++k, ++len) {  // multiply by (a + b t) or (b + c t)
+      const double c0 = k < m - j ? a.a : a.b, c1 = k < m - j ? a.b : a.c;
+      for (int s = len; s >= 0; --s) poly[s] = c0 * (s < len ? poly[s] : 0.0) + (s > 0 ? c1 * poly[s - 1] : 0.0);
+    }
+    double sum = 0;
+    for (int s = 0; s <= m; ++s) sum += poly[s] * dg[s];
+    out[j] = std::isfinite(sum) ? sum : 0.0;
+  }
+}
+
+}  // namespace anisometric::detail
