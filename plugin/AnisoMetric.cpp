@@ -8,16 +8,22 @@
 //
 // The result has MetricPk's layout: [m11, m12, m22] per vertex, in the units adaptmesh
 // expects with IsMetric=1 (an edge has length 1 in the metric). The metric is the thesis'
-// optimal metric for the Lagrange interpolation of degree `degree` measured in the norm
-// `norm` (spec "From shape matrix to metric"), scaled so that (4/sqrt 3) int sqrt(det m)
-// = target (the predicted number of triangles), then clamped to [1/hmax^2, 1/hmin^2].
+// optimal metric for the Lagrange interpolation of degree `degree` (1..3) measured in the
+// norm `norm` (section secOptAniso4p2, eq. optMetric), scaled so that
+// (4/sqrt 3) int sqrt(det m) = target (the predicted number of triangles), then clamped to
+// [1/hmax^2, 1/hmin^2].
+//
+// MetricPk's named parameters are accepted too, with MetricPk's meaning (kDeg, rDeg, pExp,
+// mass, Derivatives, ...; metricpk_names.hpp): a MetricPk script runs with only the name
+// of the function changed.
 //
 // Data: `u` is any real expression (a func, a formula, an FE function).
 //  - A scalar P1 FE function on Th: its vertex values (the dofs), P1 recovery.
 //  - A scalar P2 FE function on Th: its dofs (vertices + edge midpoints), P2 recovery.
-//  - Anything else: sampled at the P2 Lagrange nodes of Th (vertices and edge midpoints),
-//    P2 recovery (order 3 for degree 2, order 2 for degree 1).
+//  - Anything else: sampled at the P2 Lagrange nodes of Th (P3 nodes for degree 3),
+//    recovery of the derivatives of order m = degree + 1 from those nodes.
 #include <cmath>
+#include <ctime>
 #include <exception>
 #include <limits>
 #include <optional>
@@ -28,6 +34,7 @@
 #include "ff++.hpp"
 
 #include "anisometric/mesh.hpp"
+#include "anisometric/interpolation_error.hpp"
 #include "anisometric/metric_field.hpp"
 #include "anisometric/recovery.hpp"
 #include "anisometric/regularisation.hpp"
@@ -248,15 +255,16 @@ am::TriangleMesh to_core_mesh(const Mesh& Th) {
   return mesh;
 }
 
-// Values of u at the P2 Lagrange nodes (vertices; edge midpoints unless only vertex values
-// are needed), evaluated triangle-locally. Non-finite values are an execution error.
-struct NodalValues {
-  std::vector<double> vertex, edge;
-};
-
-NodalValues sample_p2_nodes(Stack stack, Expression expu, const Mesh& Th, const am::EdgeTable& edges, bool need_edges) {
+// Values of u at the Lagrange nodes of degree `degree` (1: vertices; 2: + edge midpoints;
+// 3: + two nodes per edge at 1/3, 2/3 from edges[e][0] and the centroids: the core's
+// FeFunction layout), evaluated triangle-locally. Non-finite values are an execution error.
+am::FeFunction sample_nodes(Stack stack, Expression expu, const Mesh& Th, const am::EdgeTable& edges, int degree) {
   const std::size_t ne = edges.edges.size();
-  NodalValues values{std::vector<double>(Th.nv, NAN), std::vector<double>(need_edges ? ne : 0, NAN)};
+  am::FeFunction u;
+  u.degree = degree;
+  u.vertex_values.assign(Th.nv, NAN);
+  u.edge_values.assign((degree - 1) * ne, NAN);
+  u.cell_values.assign(degree == 3 ? Th.nt : 0, NAN);
   MeshPoint* mp = MeshPointStack(stack);
   const MeshPoint saved = *mp;
   std::vector<char> vdone(Th.nv, 0), edone(ne, 0);
@@ -274,14 +282,30 @@ NodalValues sample_p2_nodes(Stack stack, Expression expu, const Mesh& Th, const 
     const Triangle& K = Th[k];
     for (int j = 0; j < 3; ++j) {
       const int v = Th(k, j);
-      if (!vdone[v]) values.vertex[v] = eval(K, k, TriangleHat[j]), vdone[v] = 1;
+      if (!vdone[v]) u.vertex_values[v] = eval(K, k, TriangleHat[j]), vdone[v] = 1;
       const int e = edges.triangle_edges[k][j];  // edge opposite local vertex j
-      if (need_edges && !edone[e])
-        values.edge[e] = eval(K, k, (TriangleHat[(j + 1) % 3] + TriangleHat[(j + 2) % 3]) * 0.5), edone[e] = 1;
+      if (degree == 1 || edone[e]) continue;
+      // local vertex of edges[e][0] and of edges[e][1]
+      const int a = (j + 1) % 3, b = (j + 2) % 3;
+      const bool forward = Th(k, a) == edges.edges[e][0];
+      const R2 first = TriangleHat[forward ? a : b], second = TriangleHat[forward ? b : a];
+      for (int i = 1; i < degree; ++i) {
+        const double t = static_cast<double>(i) / degree;
+        u.edge_values[(degree - 1) * e + (i - 1)] = eval(K, k, first * (1 - t) + second * t);
+      }
+      edone[e] = 1;
     }
+    if (degree == 3) u.cell_values[k] = eval(K, k, R2(1. / 3, 1. / 3));
   }
   *mp = saved;
-  return values;
+  return u;
+}
+
+// Derivatives of order m from nodal values of degree 1..3 (core recovery).
+am::DerivativeField recover(const am::TriangleMesh& mesh, const am::EdgeTable& edges, const am::FeFunction& u, int order) {
+  if (u.degree == 1) return am::recover_derivatives_p1(mesh, u.vertex_values, order);
+  if (u.degree == 2) return am::recover_derivatives_p2(mesh, edges, u.vertex_values, u.edge_values, order);
+  return am::recover_derivatives_p3(mesh, edges, u.vertex_values, u.edge_values, u.cell_values, order);
 }
 
 AnyType AnisoMetric::operator()(Stack stack) const {
@@ -313,19 +337,29 @@ AnyType AnisoMetric::compute(Stack stack) const {
   const Mesh* pTh = GetAny<pmesh>((*expTh)(stack));
   if (!pTh) ExecError("anisoMetric: the mesh is empty");
   const Mesh& Th = *pTh;
+  std::clock_t clk = std::clock();
+  std::ostringstream stages;  // CPU seconds per stage, printed with verbosity > 2
+  auto stage = [&](const char* name) {
+    const std::clock_t now = std::clock();
+    stages << ' ' << name << ' ' << static_cast<double>(now - clk) / CLOCKS_PER_SEC;
+    clk = now;
+  };
   const am::TriangleMesh mesh = to_core_mesh(Th);
   const Call call = read_options(stack, mesh);
   const am::MetricOptions& options = call.metric;
   const am::EdgeTable edges = am::build_edges(mesh);
+  stage("mesh");
 
   // ---- derivatives (core recovery) and metric (core metric field) ----
   const Data data = classify(stack, expfe, Th, edges.edges.size());
-  const NodalValues values = sample_p2_nodes(stack, expu, Th, edges, data != Data::P1Dofs);
-  const int order = options.spec.order();
-  const am::DerivativeField derivatives =
-      data == Data::P1Dofs ? am::recover_derivatives_p1(mesh, values.vertex, order)
-                           : am::recover_derivatives_p2(mesh, edges, values.vertex, values.edge, order);
+  // P1/P2 dofs are used as they are; other data is sampled at the P2 nodes (P3 for degree 3)
+  const int nodes = data == Data::P1Dofs ? 1 : data == Data::P2Dofs ? 2 : std::max(2, options.spec.degree);
+  const am::FeFunction values = sample_nodes(stack, expu, Th, edges, nodes);
+  stage("values");
+  const am::DerivativeField derivatives = recover(mesh, edges, values, options.spec.order());
+  stage("recovery");
   am::MetricFieldResult field = am::build_metric_field(mesh, derivatives, options);
+  stage("metric");
 
   // Optional thesis Part III regularisation (graded / Lipschitz-size metrics), then rescaled
   // to the same target: only ever refines, so the clamps and SPD-ness are kept.
@@ -338,6 +372,7 @@ AnyType AnisoMetric::compute(Stack stack) const {
     reg.hmax = options.hmax;
     am::regularise_metric(mesh, field.metric, reg);
     field.predicted_triangles = am::predicted_triangle_count(mesh, field.metric);
+    stage("regularisation");
   }
   export_derivatives(call.derivatives_out, call.derivatives_sized, derivatives);
   if (verbosity > 1)
@@ -345,7 +380,10 @@ AnyType AnisoMetric::compute(Stack stack) const {
          << ", data " << (data == Data::P1Dofs ? "P1 dofs" : data == Data::P2Dofs ? "P2 dofs" : "sampled")
          << ", target " << options.target_triangles << ", predicted " << field.predicted_triangles
          << ", scale " << field.scale << endl;
-  return metric_array(stack, field.metric);
+  const AnyType result = metric_array(stack, field.metric);
+  stage("output");
+  if (verbosity > 2) cout << "  -- anisoMetric CPU seconds:" << stages.str() << endl;
+  return result;
 }
 
 void Load_Init() {

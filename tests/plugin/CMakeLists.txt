@@ -41,6 +41,7 @@ anisometric_freefem_test(plugin_unknown_option test_unknown_option.edp
   PASS_REGULAR_EXPRESSION "the parameter is 'degre' is unused")
 anisometric_freefem_test(plugin_metricpk_x2 test_metricpk_x2.edp)
 anisometric_freefem_test(plugin_poisson test_poisson.edp TIMEOUT 300)
+anisometric_freefem_test(plugin_p3 test_p3.edp TIMEOUT 300)
 
 # The comparison of the issue: ours below MetricPk at equal counts (rescaled by the optimal
 # rate to exactly 2000 triangles) on the thesis' function, for the four metrics.

@@ -78,9 +78,10 @@ std::vector<DataArray> point_arrays(const PassResult& p, int order) {
   m.values.reserve(9 * p.metric.size());
   for (const Sym2& h : p.metric) m.values.insert(m.values.end(), {h.a, h.b, 0, h.b, h.c, 0, 0, 0, 0});
   a.push_back(std::move(m));
-  DataArray d{order == 2 ? "d2f" : "d3f", order + 1, p.derivatives.values, {}};
-  d.component_names = order == 2 ? std::vector<std::string>{"f_xx", "f_xy", "f_yy"}
-                                 : std::vector<std::string>{"f_xxx", "f_xxy", "f_xyy", "f_yyy"};
+  DataArray d{fmt::format("d{}f", order), order + 1, p.derivatives.values, {}};
+  for (int i = 0; i <= order; ++i)  // f_xx, f_xy, f_yy / f_xxx, ... / f_xxxx, ...
+    d.component_names.push_back("f_" + std::string(static_cast<std::size_t>(order - i), 'x') +
+                                std::string(static_cast<std::size_t>(i), 'y'));
   if (d.values.size() == p.mesh.num_vertices() * static_cast<std::size_t>(order + 1)) a.push_back(std::move(d));
   return a;
 }
@@ -105,6 +106,8 @@ std::string format_pass(const PassResult& p, double target, bool has_exact, int 
   if (has_exact && p.has_errors)
     s += fmt::format("\n  interpolation errors  L2-P1 {:.4g}  H1-P1 {:.4g}  L2-P2 {:.4g}  H1-P2 {:.4g}", p.errors.L2_P1, p.errors.H1_P1,
                      p.errors.L2_P2, p.errors.H1_P2);
+  if (has_exact && p.has_errors && p.errors.has_p3)
+    s += fmt::format("  L2-P3 {:.4g}  H1-P3 {:.4g}", p.errors.L2_P3, p.errors.H1_P3);
   s += fmt::format("\n  quality S {:.3f}  rho {:.3f}  sigma {:.3f}", p.quality.S, p.quality.rho, p.quality.sigma);
   s += fmt::format("\n  time    {:.2f} s: derivatives {:.3f}, metric {:.3f}, regularise {:.3f}, remesh {:.3f}, errors {:.3f}, output {:.3f}",
                    p.seconds.total(), p.seconds.derivatives, p.seconds.metric, p.seconds.regularise, p.seconds.remesh,
@@ -390,7 +393,11 @@ int run_adapt_command(int argc, char** argv) {
                  "(default: [-1,1]^2, the case's domain, or the mesh's boundary)");
   app.add_option("--norm,-n", s.norm, "error norm the metric is optimal for: L2, Lp, H1, W1p")->capture_default_str();
   app.add_option("--p,--exponent", s.p, "exponent p of Lp / W1p (1..inf)");
-  app.add_option("--degree,-k", s.degree, "finite element degree 1 or 2")->capture_default_str()->check(CLI::IsMember({1, 2}));
+  app.add_option("--degree,-k", s.degree,
+                 "finite element degree 1, 2 or 3 (3: fourth derivatives recovered from the P3 interpolant or "
+                 "solution; no final-mesh optimisation)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({1, 2, 3}));
   app.add_option("--alpha", s.alpha, "anisotropy limit: cond(h) <= alpha^2 (0: none)")->capture_default_str();
   app.add_option("--target,-N", s.target, "number of triangles of the final mesh (met within --tolerance)")->capture_default_str();
   app.add_option("--iterations,-i", s.iterations, "maximum number of passes (stops early when the mesh settles)")->capture_default_str();

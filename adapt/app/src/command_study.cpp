@@ -50,7 +50,7 @@ int run_study_command(int argc, char** argv) {
   bool no_uniform = false, quiet = false;
   app.add_option("--case,-c", case_name, "PDE case ('list' to print them)")->capture_default_str();
   app.add_option("--norm,-n", norm, "error norm of the metric: L2 or H1")->capture_default_str()->check(CLI::IsMember({"L2", "H1", "l2", "h1"}));
-  app.add_option("--degree,-k", o.degree, "finite element degree 1 or 2")->capture_default_str()->check(CLI::IsMember({1, 2}));
+  app.add_option("--degree,-k", o.degree, "finite element degree 1, 2 or 3")->capture_default_str()->check(CLI::IsMember({1, 2, 3}));
   double alpha = -1;
   app.add_option("--alpha", alpha,
                  "anisotropy limit of the metric: cond(h) <= alpha^2 (0: none; default 10 for P1, none for P2: "

@@ -44,10 +44,11 @@ std::string summary_json(const RunInfo& info, const std::vector<PassResult>& pas
     q["vertices"] = p.vertices;
     q["requested"] = number(p.requested);
     q["remeshings"] = p.remeshings;
-    if (p.has_errors)
+    if (p.has_errors) {
       q["errors"] = {{"L2_P1", number(p.errors.L2_P1)}, {"H1_P1", number(p.errors.H1_P1)},
                      {"L2_P2", number(p.errors.L2_P2)}, {"H1_P2", number(p.errors.H1_P2)}};
-    else
+      if (p.errors.has_p3) q["errors"]["L2_P3"] = number(p.errors.L2_P3), q["errors"]["H1_P3"] = number(p.errors.H1_P3);
+    } else
       q["errors"] = nullptr;
     if (p.has_solution_errors)  // PDE cases: the finite element solution's true errors
       q["solution_errors"] = {{"L2", number(p.solution_l2)}, {"H1", number(p.solution_h1)}};

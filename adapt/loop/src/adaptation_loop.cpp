@@ -101,9 +101,21 @@ std::vector<double> transfer(const TriangleMesh& from, const std::vector<double>
 }
 
 double own_error(const InterpolationErrors& e, const MetricSpec& s) {
-  if (s.norm == Norm::Lp) return s.degree == 1 ? e.L2_P1 : e.L2_P2;
-  return s.degree == 1 ? e.H1_P1 : e.H1_P2;
+  if (s.norm == Norm::Lp) return s.degree == 1 ? e.L2_P1 : s.degree == 2 ? e.L2_P2 : e.L2_P3;
+  return s.degree == 1 ? e.H1_P1 : s.degree == 2 ? e.H1_P2 : e.H1_P3;
 }
+
+// Derivatives of order m from the nodal values of a Lagrange function of degree 1..3.
+DerivativeField recover_from(const TriangleMesh& mesh, const FeFunction& u, int order) {
+  if (u.degree == 1) return recover_derivatives_p1(mesh, u.vertex_values, order);
+  const EdgeTable edges = build_edges(mesh);
+  if (u.degree == 2) return recover_derivatives_p2(mesh, edges, u.vertex_values, u.edge_values, order);
+  return recover_derivatives_p3(mesh, edges, u.vertex_values, u.edge_values, u.cell_values, order);
+}
+
+// Exact derivatives come from Taylor jets of order <= 3 (jet.hpp); the fourth derivatives of
+// P3 metrics are recovered from the P3 interpolant instead (exact for quartics).
+constexpr int kLargestExactOrder = 3;
 
 }  // namespace
 
@@ -167,24 +179,17 @@ Sampled derivatives_on(const TriangleMesh& mesh, const AdaptProblem& problem, co
   if (problem.solve) {
     const FeFunction u = problem.solve(mesh, degree);
     s.values = u.vertex_values;
-    if (u.degree == 2) {
-      const EdgeTable edges = build_edges(mesh);
-      s.derivatives = recover_derivatives_p2(mesh, edges, u.vertex_values, u.edge_values, order);
-    } else {
-      s.derivatives = recover_derivatives_p1(mesh, u.vertex_values, order);
-    }
+    s.derivatives = recover_from(mesh, u, order);
     return s;
   }
   if (!problem.exact) throw std::invalid_argument("adaptation: no function, solver or field to adapt to");
   s.values = sample_values(mesh, *problem.exact);
-  if (options.source == DerivativeSource::Exact) {
+  if (options.source == DerivativeSource::Exact && order <= kLargestExactOrder) {
     s.derivatives = sample_derivatives(mesh, *problem.exact, order);
-  } else if (degree == 2) {
-    const EdgeTable edges = build_edges(mesh);
-    const FeFunction u = interpolate(mesh, edges, *problem.exact, 2);
-    s.derivatives = recover_derivatives_p2(mesh, edges, u.vertex_values, u.edge_values, order);
-  } else {
+  } else if (degree == 1) {
     s.derivatives = recover_derivatives_p1(mesh, s.values, order);
+  } else {
+    s.derivatives = recover_from(mesh, interpolate(mesh, build_edges(mesh), *problem.exact, degree), order);
   }
   return s;
 }
@@ -306,7 +311,8 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
     // Without the exact function (PDE cases, a user's field) the optimiser may use the local
     // models of the derivatives of `current`, interpolated to the new vertices.
     const bool exact_objective = problem.exact && !problem.solve;
-    if (last && (options.optimize_edges || options.relocate_vertices) &&
+    // (the optimiser's local error models are those of P1/P2 elements)
+    if (last && spec.degree <= 2 && (options.optimize_edges || options.relocate_vertices) &&
         (exact_objective || options.optimize_from_derivatives)) {
       const auto t1 = Clock::now();
       EdgeSwapOptions eo;
@@ -356,13 +362,20 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
     if (options.compute_errors && problem.exact) {
       const EdgeTable edges = build_edges(mesh);
       const SmoothFunction& f = *problem.exact;
-      // the four errors of the thesis' table in one pass over the quadrature points
+      // the four errors of the thesis' table (and the P3 pair for degree 3) in one pass over
+      // the quadrature points
       const FeFunction i1 = interpolate(mesh, edges, f, 1), i2 = interpolate(mesh, edges, f, 2);
-      const ErrorRequest req[4] = {{&i1, ErrorNorm::Lp}, {&i1, ErrorNorm::W1p}, {&i2, ErrorNorm::Lp}, {&i2, ErrorNorm::W1p}};
+      const FeFunction i3 = spec.degree == 3 ? interpolate(mesh, edges, f, 3) : FeFunction{};
+      const ErrorRequest all[6] = {{&i1, ErrorNorm::Lp}, {&i1, ErrorNorm::W1p}, {&i2, ErrorNorm::Lp},
+                                   {&i2, ErrorNorm::W1p}, {&i3, ErrorNorm::Lp}, {&i3, ErrorNorm::W1p}};
+      const std::span<const ErrorRequest> req(all, spec.degree == 3 ? 6 : 4);
       std::vector<ErrorResult> r = fe_errors(mesh, edges, req, f, 2, options.quadrature);
-      pass.errors = {r[0].total, r[1].total, r[2].total, r[3].total};
+      pass.errors = {};
+      pass.errors.L2_P1 = r[0].total, pass.errors.H1_P1 = r[1].total;
+      pass.errors.L2_P2 = r[2].total, pass.errors.H1_P2 = r[3].total;
+      if (spec.degree == 3) pass.errors.L2_P3 = r[4].total, pass.errors.H1_P3 = r[5].total, pass.errors.has_p3 = true;
       pass.has_errors = true;
-      const std::size_t own = (spec.degree == 1 ? 0 : 2) + (spec.norm == Norm::Lp ? 0 : 1);
+      const std::size_t own = 2 * static_cast<std::size_t>(spec.degree - 1) + (spec.norm == Norm::Lp ? 0 : 1);
       if (spec.p == 2) {
         pass.local_error = std::move(r[own].per_triangle);
       } else {

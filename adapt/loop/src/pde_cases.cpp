@@ -16,6 +16,48 @@ PdeCaseSolver::PdeCaseSolver(fem::PdeCase c) : case_(std::move(c)), loop_(case_.
   if (loop_.size() < 3) throw std::invalid_argument("PDE case '" + case_.name + "' has no domain polygon");
 }
 
+namespace {
+
+// P2/P3 values of the solution on the sub-mesh of kept triangles, carried to the whole mesh
+// (edge values re-oriented: P3 stores two per edge from edges[e][0]); nodes outside the
+// domain get the exact solution.
+void lift_edge_and_cell_values(const TriangleMesh& mesh, const std::vector<std::uint8_t>& keep,
+                               const std::vector<int>& to_old, const EdgeTable& sub_edges, const FeFunction& sub_u,
+                               const SmoothFunction& exact, FeFunction& out) {
+  const int per_edge = out.degree - 1;
+  std::map<std::pair<int, int>, int> sub_index;
+  for (std::size_t e = 0; e < sub_edges.edges.size(); ++e)
+    sub_index[{to_old[sub_edges.edges[e][0]], to_old[sub_edges.edges[e][1]]}] = static_cast<int>(e);
+  const EdgeTable edges = build_edges(mesh);
+  out.edge_values.resize(edges.edges.size() * static_cast<std::size_t>(per_edge));
+  for (std::size_t e = 0; e < edges.edges.size(); ++e) {
+    const int a = edges.edges[e][0], b = edges.edges[e][1];
+    auto it = sub_index.find({a, b});
+    const bool reversed = it == sub_index.end();
+    if (reversed) it = sub_index.find({b, a});
+    for (int k = 0; k < per_edge; ++k) {
+      const std::size_t i = e * static_cast<std::size_t>(per_edge) + static_cast<std::size_t>(k);
+      if (it != sub_index.end()) {
+        const int j = reversed ? per_edge - 1 - k : k;
+        out.edge_values[i] = sub_u.edge_values[static_cast<std::size_t>(it->second * per_edge + j)];
+      } else {
+        const Vec2 p = mesh.vertices[a], q = mesh.vertices[b];
+        const double s = static_cast<double>(k + 1) / out.degree;
+        out.edge_values[i] = exact.value(p.x + s * (q.x - p.x), p.y + s * (q.y - p.y));
+      }
+    }
+  }
+  if (out.degree != 3) return;
+  out.cell_values.resize(mesh.num_triangles());
+  std::size_t next = 0;  // the sub-mesh keeps the kept triangles in order
+  for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
+    const Vec2 c = mesh.barycentre(t);
+    out.cell_values[t] = keep[t] ? sub_u.cell_values[next++] : exact.value(c.x, c.y);
+  }
+}
+
+}  // namespace
+
 FeFunction PdeCaseSolver::solve(const TriangleMesh& mesh, int degree) {
   const auto t0 = std::chrono::steady_clock::now();
   Record rec;
@@ -58,24 +100,7 @@ FeFunction PdeCaseSolver::solve(const TriangleMesh& mesh, int degree) {
     rec.u.vertex_values.resize(mesh.num_vertices());
     for (std::size_t v = 0; v < mesh.num_vertices(); ++v)
       rec.u.vertex_values[v] = to_new[v] >= 0 ? r.u.vertex_values[to_new[v]] : u.value(mesh.vertices[v].x, mesh.vertices[v].y);
-    if (degree == 2) {
-      std::map<std::pair<int, int>, int> sub_index;
-      for (std::size_t e = 0; e < sub_edges.edges.size(); ++e)
-        sub_index[{to_old[sub_edges.edges[e][0]], to_old[sub_edges.edges[e][1]]}] = static_cast<int>(e);
-      const EdgeTable edges = build_edges(mesh);
-      rec.u.edge_values.resize(edges.edges.size());
-      for (std::size_t e = 0; e < edges.edges.size(); ++e) {
-        int a = edges.edges[e][0], b = edges.edges[e][1];
-        auto it = sub_index.find({a, b});
-        if (it == sub_index.end()) it = sub_index.find({b, a});
-        if (it != sub_index.end()) {
-          rec.u.edge_values[e] = r.u.edge_values[it->second];
-        } else {
-          const Vec2 p = mesh.vertices[a], q = mesh.vertices[b];
-          rec.u.edge_values[e] = u.value(0.5 * (p.x + q.x), 0.5 * (p.y + q.y));
-        }
-      }
-    }
+    if (degree >= 2) lift_edge_and_cell_values(mesh, keep, to_old, sub_edges, r.u, u, rec.u);
     for (double v : rec.u.vertex_values)
       if (!std::isfinite(v)) throw std::runtime_error("PDE case '" + case_.name + "': exact solution not finite outside the domain");
   }

@@ -52,7 +52,7 @@ StudyResult run_study(const StudyOptions& options, std::ostream* log) {
   if (options.targets.empty()) throw std::invalid_argument("study: no target triangle counts");
   for (double t : options.targets)
     if (!(t >= 10) || !(t <= 5e6)) throw std::invalid_argument(fmt::format("study: target {} not in [10, 5e6]", t));
-  if (options.degree != 1 && options.degree != 2) throw std::invalid_argument("study: degree must be 1 or 2");
+  if (options.degree < 1 || options.degree > 3) throw std::invalid_argument("study: degree must be 1, 2 or 3");
   if (options.iterations < 1 || options.iterations > 50) throw std::invalid_argument("study: iterations must be in 1..50");
   for (auto [name, v] : {std::pair{"grading", options.grading}, std::pair{"lipschitz", options.lipschitz}})
     if (!(v >= 0) || !std::isfinite(v)) throw std::invalid_argument(fmt::format("study: {} must be >= 0 (0 = off), got {}", name, v));

@@ -38,7 +38,8 @@ TEST_CASE("PdeCaseSolver on a grid covering more than the domain: solves on the 
   PdeCaseSolver solver(fem::l_shape_case());
   const TriangleMesh box = structured_rectangle(-1, 1, -1, 1, 16, 16);  // covers the removed quadrant too
   const TriangleMesh inside = fem::structured_l_shape(8);
-  for (int degree = 1; degree <= 2; ++degree) {
+  for (int degree = 1; degree <= 3; ++degree) {
+    CAPTURE(degree);
     const FeFunction on_box = solver.solve(box, degree);
     CHECK_FALSE(solver.last()->whole_mesh);
     CHECK(on_box.vertex_values.size() == box.num_vertices());
@@ -51,6 +52,9 @@ TEST_CASE("PdeCaseSolver on a grid covering more than the domain: solves on the 
       CHECK(on_box.vertex_values[j * 17 + i] == doctest::Approx(on_l.vertex_values[v]).epsilon(1e-9));
     }
     for (double x : on_box.edge_values) CHECK(std::isfinite(x));
+    for (double x : on_box.cell_values) CHECK(std::isfinite(x));
+    // the lifted function is a valid degree-k function on the box (sizes checked by fe_error)
+    CHECK(solver.errors(box, on_box).h1 > 0);
     const TrueErrors e = solver.errors(inside, on_l);
     CHECK(e.h1 > 0);
     CHECK(e.h1 < 0.3);
@@ -90,4 +94,22 @@ TEST_CASE("a small study: adapted meshes beat uniform ones, outputs written") {
   CHECK(lines == 4);
   CHECK(std::filesystem::file_size(dir / "study.png") > 10000);
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("a small P3 study (convection-diffusion boundary layer): adapted meshes beat uniform ones") {
+  StudyOptions o;
+  o.case_name = "boundary_layer";
+  o.norm = Norm::W1p;
+  o.degree = 3;
+  o.targets = {800, 1600};
+  o.iterations = 2;
+  o.tolerance = 0.1;
+  const StudyResult r = run_study(o);
+  REQUIRE(r.rows.size() == 4);
+  for (std::size_t i = 0; i < r.rows.size(); i += 2) {
+    CHECK(std::isfinite(r.rows[i].h1));
+    CHECK(r.rows[i].h1 < r.rows[i + 1].h1);
+  }
+  CHECK(r.optimal_h1 == -1.5);
+  CHECK(r.optimal_l2 == -2.0);
 }
