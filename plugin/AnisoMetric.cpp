@@ -38,6 +38,7 @@
 #include "anisometric/metric_field.hpp"
 #include "anisometric/recovery.hpp"
 #include "anisometric/regularisation.hpp"
+#include "anisometric/settings/run_settings.hpp"
 #include "metricpk_names.hpp"
 
 using namespace Fem2D;
@@ -47,21 +48,19 @@ namespace {
 namespace am = anisometric;
 namespace amp = anisometric::plugin;
 
-constexpr double kDefaultAlphaLpP2 = 1000;
-
 std::string num(double v) {
   std::ostringstream o;
   o << v;
   return o.str();
 }
 
-double bounding_box_diagonal(const am::TriangleMesh& mesh) {
+am::Extent bounding_box(const am::TriangleMesh& mesh) {
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   for (const auto& z : mesh.vertices) {
     xmin = std::min(xmin, z.x), xmax = std::max(xmax, z.x);
     ymin = std::min(ymin, z.y), ymax = std::max(ymax, z.y);
   }
-  return std::hypot(xmax - xmin, ymax - ymin);
+  return {xmax - xmin, ymax - ymin, (xmax - xmin) * (ymax - ymin)};
 }
 
 // [m11, m12, m22] per vertex, freed by FreeFem with the stack. Never lets a NaN out.
@@ -136,7 +135,6 @@ class AnisoMetric : public E_F0mps {
 
   amp::PluginNames read_names(Stack stack) const;
   Call read_options(Stack stack, const am::TriangleMesh& mesh) const;
-  void set_norm(Stack stack, const amp::ResolvedNames& names, am::MetricSpec& spec) const;
   AnyType compute(Stack stack) const;
 };
 
@@ -171,62 +169,33 @@ amp::PluginNames AnisoMetric::read_names(Stack s) const {
   return n;
 }
 
-// norm (or rDeg) and p (or pExp) -> spec.norm, spec.p.
-void AnisoMetric::set_norm(Stack, const amp::ResolvedNames& names, am::MetricSpec& spec) const {
-  const std::string norm_name = names.norm.value_or("L2");
-  double p_fixed = NAN;
-  try {
-    spec.norm = am::parse_norm(norm_name, &p_fixed);
-  } catch (const std::exception&) {
-    ExecError("anisoMetric: unknown norm \"" + norm_name + "\" (use \"L2\", \"H1\", \"Lp\" or \"W1p\")");
-  }
-  if (!names.p) {
-    spec.p = std::isfinite(p_fixed) ? p_fixed : 2.0;
-    return;
-  }
-  const double p = *names.p;
-  if (std::isfinite(p_fixed) && p != p_fixed)
-    ExecError("anisoMetric: norm=\"" + norm_name + "\" means p=2; use norm=\"Lp\" or \"W1p\" for p=" + num(p));
-  if (!(p >= 1)) ExecError("anisoMetric: p must be >= 1 (or 1e300 for infinity), got " + num(p));
-  spec.p = p >= 1e300 ? std::numeric_limits<double>::infinity() : p;
-}
-
+// Both spellings resolved (metricpk_names.hpp), then our defaults and the validation of every
+// value in the run settings (run_settings.hpp); a refused value is an execution error.
 AnisoMetric::Call AnisoMetric::read_options(Stack stack, const am::TriangleMesh& mesh) const {
   amp::ResolvedNames names;
+  am::RunSettings settings;
   try {
     names = amp::resolve_names(read_names(stack));
+    am::RunRequest request;
+    request.program = am::Program::Plugin;
+    request.extent = bounding_box(mesh);
+    request.degree = static_cast<int>(names.degree.value_or(1L));
+    request.norm = names.norm.value_or("L2");
+    request.p = names.p;
+    request.target = names.target;
+    request.alpha = given<double>(kAlpha, stack);
+    request.hmin = given<double>(kHmin, stack);
+    request.hmax = given<double>(kHmax, stack);
+    request.grading = given<double>(kGrading, stack);
+    request.lipschitz = given<double>(kLipschitz, stack);
+    settings = am::resolve_settings(request);
   } catch (const std::exception& e) {
     ExecError(std::string("anisoMetric: ") + e.what());
   }
   for (const std::string& note : names.notes) cout << "  -- anisoMetric note: " << note << endl;
   Call call;
-  am::MetricOptions& options = call.metric;
-  const long degree = names.degree.value_or(1L);
-  if (degree < 1 || degree > 3)
-    ExecError("anisoMetric: degree must be 1 (P1), 2 (P2) or 3 (P3), got " + num(degree));
-  options.spec.degree = static_cast<int>(degree);
-  set_norm(stack, names, options.spec);
-  // The raw L^p-P2 shape (Proposition propEllipseMax) has no bounded optimum when disc(pi) = 0
-  // (x^3, x^2 y: every cubic polynomial f with a double root); the default is then the
-  // well-posed diameter-constrained family h_{pi,alpha} (Proposition family3) with a limit
-  // far beyond what meshes realise. alpha=0 asks for the raw form explicitly.
-  const double default_alpha = (degree == 2 && options.spec.norm == am::Norm::Lp) ? kDefaultAlphaLpP2 : 0.0;
-  options.spec.alpha = arg(kAlpha, stack, default_alpha);
-  if (!(options.spec.alpha == 0 || options.spec.alpha >= 1))
-    ExecError("anisoMetric: alpha must be 0 (no anisotropy limit) or >= 1, got " + num(options.spec.alpha));
-  options.target_triangles = names.target.value_or(1000.0);
-  if (!(options.target_triangles > 0 && std::isfinite(options.target_triangles)))
-    ExecError("anisoMetric: target (number of triangles) must be > 0, got " + num(options.target_triangles));
-  const double diameter = bounding_box_diagonal(mesh);
-  options.hmax = arg(kHmax, stack, diameter);
-  options.hmin = arg(kHmin, stack, 1e-6 * diameter);
-  if (!(options.hmin > 0 && options.hmin < options.hmax && std::isfinite(options.hmax)))
-    ExecError("anisoMetric: need 0 < hmin < hmax, got hmin=" + num(options.hmin) + " hmax=" + num(options.hmax));
-  options.validate();
-  call.grading = arg(kGrading, stack, 0.0), call.lipschitz = arg(kLipschitz, stack, 0.0);
-  if (!(call.grading >= 0 && std::isfinite(call.grading)) || !(call.lipschitz >= 0 && std::isfinite(call.lipschitz)))
-    ExecError("anisoMetric: grading and lipschitz must be >= 0 (0 = off), got grading=" + num(call.grading) +
-              " lipschitz=" + num(call.lipschitz));
+  call.metric = settings.metric;
+  call.grading = settings.grading, call.lipschitz = settings.lipschitz;
   KN<double>* none = nullptr;
   call.derivatives_out = names.derivatives == amp::DerivativesArray::MetricPk ? arg(kDerivativesPk, stack, none)
                                                                               : arg(kDerivatives, stack, none);

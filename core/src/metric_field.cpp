@@ -45,8 +45,9 @@ Sym2 shape_matrix_p3(const MetricSpec& spec, std::span<const double> v) {
 void MetricSpec::validate() const {
   if (!(p >= 1)) throw std::invalid_argument(fmt::format("p must be >= 1 (or inf), got {}", p));
   if (degree < 1 || degree > 3) throw std::invalid_argument(fmt::format("degree must be 1, 2 or 3, got {}", degree));
-  if (!(alpha == 0 || alpha >= 1) || !std::isfinite(alpha))
-    throw std::invalid_argument(fmt::format("alpha must be >= 1 (or 0 for no limit), got {}", alpha));
+  // beyond kMaxAnisotropy the safety net binds anyway (and 1/alpha^2 would underflow)
+  if (!(alpha == 0 || (alpha >= 1 && alpha <= kMaxAnisotropy)))
+    throw std::invalid_argument(fmt::format("alpha must be 0 (no limit) or in [1, 1e6], got {}", alpha));
 }
 
 Norm parse_norm(const std::string& name, double* p_if_fixed) {
