@@ -47,7 +47,7 @@ MetricSpec resolve_spec(const RunRequest& r) {
                                     option_name(r.program, "norm"), spec.norm == Norm::Lp ? "Lp" : "W1p", p_name, *r.p));
   spec.p = !std::isnan(fixed_p) ? fixed_p : r.p.value_or(2.0);
   if (spec.p >= 1e300) spec.p = std::numeric_limits<double>::infinity();
-  if (r.degree != 1 && r.degree != 2) refuse(r.program, "degree", "1 (P1) or 2 (P2)", r.degree);
+  if (r.degree < 1 || r.degree > 3) refuse(r.program, "degree", "1 (P1), 2 (P2) or 3 (P3)", r.degree);
   spec.degree = r.degree;
   double alpha = 0;
   if (r.program == Program::Study && spec.degree == 1) alpha = defaults::study_alpha_p1;

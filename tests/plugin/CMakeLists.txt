@@ -1,6 +1,11 @@
 # Tests of the FreeFem++ plugin: each runs the real `FreeFem++ -nw` on a script that asserts
 # its results and exits non-zero on failure. FF_LOADPATH = the plugin's build folder + the
 # folder of FreeFem's own plugins (MetricPk.so).
+# MetricPk's parameter names (plain C++, runs without FreeFem).
+add_executable(test_plugin_names test_metricpk_names.cpp)
+target_link_libraries(test_plugin_names PRIVATE anisometric_plugin_names doctest::doctest anisometric_warnings)
+doctest_discover_tests(test_plugin_names TEST_PREFIX "plugin_names: ")
+
 if(NOT TARGET AnisoMetric)
   message(STATUS "tests/plugin: the AnisoMetric plugin is not built, FreeFem tests skipped")
   return()
@@ -36,6 +41,7 @@ anisometric_freefem_test(plugin_unknown_option test_unknown_option.edp
   PASS_REGULAR_EXPRESSION "the parameter is 'degre' is unused")
 anisometric_freefem_test(plugin_metricpk_x2 test_metricpk_x2.edp)
 anisometric_freefem_test(plugin_poisson test_poisson.edp TIMEOUT 300)
+anisometric_freefem_test(plugin_p3 test_p3.edp TIMEOUT 300)
 
 # The comparison of the issue: ours below MetricPk at equal counts (rescaled by the optimal
 # rate to exactly 2000 triangles) on the thesis' function, for the four metrics.
@@ -63,4 +69,26 @@ if(Python3_Interpreter_FOUND AND TARGET anisometric)
             --exe $<TARGET_FILE:anisometric> --plugin-dir $<TARGET_FILE_DIR:AnisoMetric>
             --out ${CMAKE_CURRENT_BINARY_DIR}/gallery_quick)
   set_tests_properties(gallery_quick PROPERTIES TIMEOUT 900 LABELS "slow;plugin;freefem")
+endif()
+
+# FreeFem's own MetricPk examples (Debian package freefem++-doc), each run as shipped and with
+# only the two swaps load "MetricPk" -> "AnisoMetric", MetricPk( -> anisoMetric( (by sed in
+# the driver); both must exit 0, errors at equal count printed side by side. Skipped when the
+# examples are not installed.
+find_program(PYTHON3_EXECUTABLE python3)
+set(FREEFEM_EXAMPLES_DIR /usr/share/doc/freefem++/examples/plugin CACHE PATH "FreeFem's plugin examples (freefem++-doc)")
+function(anisometric_shipped_example stem)
+  cmake_parse_arguments(T "" "TIMEOUT" "ARGS" ${ARGN})
+  add_test(NAME plugin_shipped_${stem}
+    COMMAND ${PYTHON3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/shipped/run_shipped_example.py
+      --example ${stem}.edp --examples-dir ${FREEFEM_EXAMPLES_DIR} --freefem ${FREEFEM_EXECUTABLE}
+      --work ${CMAKE_CURRENT_BINARY_DIR}/shipped/${stem} ${T_ARGS})
+  set_tests_properties(plugin_shipped_${stem} PROPERTIES ENVIRONMENT "${_ff_env}" TIMEOUT ${T_TIMEOUT}
+    SKIP_RETURN_CODE 77 LABELS "plugin;freefem;shipped")
+endfunction()
+if(PYTHON3_EXECUTABLE)
+  # the issue's observation: the recovered third derivatives of (x^3/100 + y^3)/6 are exact
+  anisometric_shipped_example(APk-MetricPk TIMEOUT 120 ARGS --exact-derivatives 1e-10)
+  anisometric_shipped_example(APk-ExplicitPkTest TIMEOUT 300 ARGS --degree 4)
+  anisometric_shipped_example(APk-AdaptEpsDeltaPk TIMEOUT 900 ARGS --degree 3)
 endif()

@@ -38,7 +38,7 @@ void add_study_options(CLI::App& app, StudyCommandLine& c) {
   RunRequest& r = c.request;
   app.add_option("--case,-c", c.case_name, "PDE case ('list' to print them)")->capture_default_str();
   app.add_option("--norm,-n", r.norm, "error norm of the metric: L2 or H1")->capture_default_str()->check(CLI::IsMember({"L2", "H1", "l2", "h1"}));
-  app.add_option("--degree,-k", r.degree, "finite element degree 1 or 2")->capture_default_str()->check(CLI::IsMember({1, 2}));
+  app.add_option("--degree,-k", r.degree, "finite element degree 1, 2 or 3")->capture_default_str()->check(CLI::IsMember({1, 2, 3}));
   app.add_option("--alpha", c.alpha, help("alpha"));
   app.add_option("--targets,-t", c.targets, "comma-separated distinct triangle counts, each in [10, 5e6]")->capture_default_str();
   app.add_option("--iterations,-i", c.iterations, help("iterations"));
