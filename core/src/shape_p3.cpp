@@ -157,6 +157,7 @@ double max_quadratic_on_circle(double c, double s, double gx, double gy) {
   for (int it = 0; it < 40 && hi - lo > 1e-15 * hi; ++it) {
     const double a = g1 / d, b = g2 / (d + 2 * rho), n = 0.5 * std::sqrt(a * a + b * b);
     (n > 1 ? lo : hi) = d;
+    if (std::fabs(n - 1) <= 4e-16) break;  // |w| = 1 to rounding: w / |w| below is exact enough
     // dn/dd = -(a^2 / d + b^2 / (d + 2 rho)) / (4 n); Newton on 1/n - 1
     const double dn = -(a * a / d + b * b / (d + 2 * rho)) / (4 * n);
     double next = d + (1 / n - 1) * n * n / dn;
