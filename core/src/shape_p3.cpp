@@ -45,6 +45,10 @@ constexpr int kRays = 12;        // directions of the long axis in the scan (eve
 constexpr double kTieBreak = 1e-9;
 constexpr double kPi = 3.14159265358979323846;
 
+// |(a, b)| without hypot's overflow care (slow in glibc): every argument here is below 1e150
+// (canonical coefficients times stretches e^(3t) <= 1e90, t <= log 1e30).
+double norm(double a, double b) { return std::sqrt(a * a + b * b); }
+
 struct SampleTable {
   double cs[kSamples], sn[kSamples];
   SampleTable() {
@@ -134,7 +138,7 @@ namespace {
 // (|w| decreases there): safeguarded Newton on 1/|w(l)| - 1. When that root is closer to rho
 // than rounding resolves (g1 ~ 0, the "hard case"), l = rho and w1 completes w to the circle.
 double max_quadratic_on_circle(double c, double s, double gx, double gy) {
-  const double rho = std::hypot(c, s);
+  const double rho = norm(c, s);
   double ex = 1, ey = 0;  // eigenvector of +rho: half the angle of (c, s)
   if (rho > 0) {
     const double c2 = c / rho, s2 = s / rho;
@@ -142,7 +146,7 @@ double max_quadratic_on_circle(double c, double s, double gx, double gy) {
     else ey = std::copysign(std::sqrt(0.5 * (1 - c2)), s2), ex = s2 / (2 * ey);
   }
   const double g1 = ex * gx + ey * gy, g2 = -ey * gx + ex * gy;
-  const double gn = std::hypot(g1, g2);
+  const double gn = norm(g1, g2);
   if (gn == 0) return rho;
   auto value = [&](double w1, double w2) { return rho * (w1 * w1 - w2 * w2) + g1 * w1 + g2 * w2; };
   // unknown d = l - rho in (0, |g|/2] (no cancellation in l - rho near the hard case)
@@ -238,7 +242,7 @@ double stretched_max_quartic(const EvenForm& P, double p, double q, double t) {
 // D = diag(e^(-t/2), e^(t/2)): the rotation back is absorbed by the circle, and D multiplies
 // the coefficient q_i of P o R by e^((i - deg/2) t) exactly (no cancellation at large t).
 double stretched_max(const Problem& pb, double p, double q) {
-  const double t = std::hypot(p, q);
+  const double t = norm(p, q);
   // The harmonic form loses ~1e-16 e^(2t) to cancellation in the coefficients that the stretch
   // amplifies: used up to t = 4 (3e-13), the direct composition beyond.
   if (pb.P.deg == 4 && t <= 4) return stretched_max_quartic(pb.P, p, q, t);
@@ -252,12 +256,12 @@ double stretched_max(const Problem& pb, double p, double q) {
 }
 
 double scale_of(const Problem& pb, double p, double q) {
-  const double t = std::hypot(p, q);
+  const double t = norm(p, q);
   return std::fmax(root_n(stretched_max(pb, p, q), pb.n), pb.r * std::exp(t));
 }
 
 double objective(const Problem& pb, double p, double q) {
-  return scale_of(pb, p, q) * (1 + kTieBreak * std::hypot(p, q));
+  return scale_of(pb, p, q) * (1 + kTieBreak * norm(p, q));
 }
 
 struct Point {
@@ -349,7 +353,7 @@ Point minimise(const Problem& pb) {
   std::sort(best_on_ray, best_on_ray + nrays, [](const Point& a, const Point& b) { return a.f < b.f; });
   // Nelder-Mead from the best ray point, then from the centre and the next two ray points when
   // they are competitive (within 25% of the best found so far) and not next to a start already used.
-  auto refine = [&](const Point& s) { return nelder_mead(pb, s, std::fmax(0.1, 0.25 * std::hypot(s.p, s.q))); };
+  auto refine = [&](const Point& s) { return nelder_mead(pb, s, std::fmax(0.1, 0.25 * norm(s.p, s.q))); };
   Point best = refine(best_on_ray[0]);
   const Point starts[3] = {center, best_on_ray[1], best_on_ray[2]};
   Point used[4] = {best_on_ray[0]};
@@ -357,7 +361,7 @@ Point minimise(const Problem& pb) {
   for (const Point& s : starts) {
     if (!(s.f < 1.25 * best.f)) continue;
     bool near = false;
-    for (int k = 0; k < nused; ++k) near = near || std::hypot(s.p - used[k].p, s.q - used[k].q) < 0.2;
+    for (int k = 0; k < nused; ++k) near = near || norm(s.p - used[k].p, s.q - used[k].q) < 0.2;
     if (near) continue;
     used[nused++] = s;
     const Point r = refine(s);
@@ -396,7 +400,7 @@ EllipseResult max_ellipse_in_sublevel(const EvenForm& P_in, int n, double ratio)
     return res;
   }
   const Point opt = minimise(pb);
-  const double t = std::hypot(opt.p, opt.q);
+  const double t = norm(opt.p, opt.q);
   const double s = scale_of(pb, opt.p, opt.q);
   double cs, sn;
   axis_of(opt.p, opt.q, t, cs, sn);
