@@ -115,15 +115,15 @@ CircleMax max_abs_on_circle(const EvenForm& f) {
     if (v[k] > best.value) best = {v[k], tab.cs[k], tab.sn[k]};
     if (!(v[k] >= prev && v[k] >= next) || v[k] == 0) continue;
     // Newton on T'(phi) = 0 from the sampled local maximum of |T|
-    double phi = kPi * k / kSamples;
+    // (c, s, t0: the point phi and T there, reused by the next step)
+    double phi = kPi * k / kSamples, c = tab.cs[k], s = tab.sn[k], t0 = f(c, s);
     for (int it = 0; it < 4; ++it) {
-      const double c = std::cos(phi), s = std::sin(phi);
-      const double t0 = f(c, s), t1 = d1(c, s), t2 = d2(c, s);
+      const double t1 = d1(c, s), t2 = d2(c, s);
       if (!(t2 * t0 < 0)) break;  // not a maximum of |T| there
       const double step = std::clamp(-t1 / t2, -kPi / kSamples, kPi / kSamples);
       phi += step;
-      const double c1 = std::cos(phi), s1 = std::sin(phi), val = std::fabs(f(c1, s1));
-      if (val > best.value) best = {val, c1, s1};
+      c = std::cos(phi), s = std::sin(phi), t0 = f(c, s);
+      if (std::fabs(t0) > best.value) best = {std::fabs(t0), c, s};
       if (std::fabs(step) < 1e-15) break;
     }
   }
