@@ -151,7 +151,8 @@ double max_quadratic_on_circle(double c, double s, double gx, double gy) {
   auto value = [&](double w1, double w2) { return rho * (w1 * w1 - w2 * w2) + g1 * w1 + g2 * w2; };
   // unknown d = l - rho in (0, |g|/2] (no cancellation in l - rho near the hard case)
   const double d0 = 1e-300 + 1e-30 * gn;
-  if (rho > 0 && 0.5 * std::hypot(g1 / d0, g2 / (d0 + 2 * rho)) <= 1) {  // hard case
+  const double a0 = std::fabs(g1) / d0, b0 = std::fabs(g2) / (d0 + 2 * rho);  // 2 |w(d0)|
+  if (rho > 0 && a0 <= 2 && b0 <= 2 && a0 * a0 + b0 * b0 <= 4) {                 // hard case
     const double w2 = g2 / (4 * rho);
     return value(std::copysign(std::sqrt(std::fmax(0.0, 1 - w2 * w2)), g1), w2);
   }
