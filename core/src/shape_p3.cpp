@@ -45,6 +45,10 @@ constexpr int kRays = 12;        // directions of the long axis in the scan (eve
 constexpr double kTieBreak = 1e-9;
 constexpr double kPi = 3.14159265358979323846;
 
+// |(a, b)| without hypot's overflow care (slow in glibc): every argument here is below 1e150
+// (canonical coefficients times stretches e^(3t) <= 1e90, t <= log 1e30).
+double norm(double a, double b) { return std::sqrt(a * a + b * b); }
+
 struct SampleTable {
   double cs[kSamples], sn[kSamples];
   SampleTable() {
@@ -111,15 +115,15 @@ CircleMax max_abs_on_circle(const EvenForm& f) {
     if (v[k] > best.value) best = {v[k], tab.cs[k], tab.sn[k]};
     if (!(v[k] >= prev && v[k] >= next) || v[k] == 0) continue;
     // Newton on T'(phi) = 0 from the sampled local maximum of |T|
-    double phi = kPi * k / kSamples;
+    // (c, s, t0: the point phi and T there, reused by the next step)
+    double phi = kPi * k / kSamples, c = tab.cs[k], s = tab.sn[k], t0 = f(c, s);
     for (int it = 0; it < 4; ++it) {
-      const double c = std::cos(phi), s = std::sin(phi);
-      const double t0 = f(c, s), t1 = d1(c, s), t2 = d2(c, s);
+      const double t1 = d1(c, s), t2 = d2(c, s);
       if (!(t2 * t0 < 0)) break;  // not a maximum of |T| there
       const double step = std::clamp(-t1 / t2, -kPi / kSamples, kPi / kSamples);
       phi += step;
-      const double c1 = std::cos(phi), s1 = std::sin(phi), val = std::fabs(f(c1, s1));
-      if (val > best.value) best = {val, c1, s1};
+      c = std::cos(phi), s = std::sin(phi), t0 = f(c, s);
+      if (std::fabs(t0) > best.value) best = {std::fabs(t0), c, s};
       if (std::fabs(step) < 1e-15) break;
     }
   }
@@ -134,7 +138,7 @@ namespace {
 // (|w| decreases there): safeguarded Newton on 1/|w(l)| - 1. When that root is closer to rho
 // than rounding resolves (g1 ~ 0, the "hard case"), l = rho and w1 completes w to the circle.
 double max_quadratic_on_circle(double c, double s, double gx, double gy) {
-  const double rho = std::hypot(c, s);
+  const double rho = norm(c, s);
   double ex = 1, ey = 0;  // eigenvector of +rho: half the angle of (c, s)
   if (rho > 0) {
     const double c2 = c / rho, s2 = s / rho;
@@ -142,12 +146,13 @@ double max_quadratic_on_circle(double c, double s, double gx, double gy) {
     else ey = std::copysign(std::sqrt(0.5 * (1 - c2)), s2), ex = s2 / (2 * ey);
   }
   const double g1 = ex * gx + ey * gy, g2 = -ey * gx + ex * gy;
-  const double gn = std::hypot(g1, g2);
+  const double gn = norm(g1, g2);
   if (gn == 0) return rho;
   auto value = [&](double w1, double w2) { return rho * (w1 * w1 - w2 * w2) + g1 * w1 + g2 * w2; };
   // unknown d = l - rho in (0, |g|/2] (no cancellation in l - rho near the hard case)
   const double d0 = 1e-300 + 1e-30 * gn;
-  if (rho > 0 && 0.5 * std::hypot(g1 / d0, g2 / (d0 + 2 * rho)) <= 1) {  // hard case
+  const double a0 = std::fabs(g1) / d0, b0 = std::fabs(g2) / (d0 + 2 * rho);  // 2 |w(d0)|
+  if (rho > 0 && a0 <= 2 && b0 <= 2 && a0 * a0 + b0 * b0 <= 4) {                 // hard case
     const double w2 = g2 / (4 * rho);
     return value(std::copysign(std::sqrt(std::fmax(0.0, 1 - w2 * w2)), g1), w2);
   }
@@ -157,6 +162,7 @@ double max_quadratic_on_circle(double c, double s, double gx, double gy) {
   for (int it = 0; it < 40 && hi - lo > 1e-15 * hi; ++it) {
     const double a = g1 / d, b = g2 / (d + 2 * rho), n = 0.5 * std::sqrt(a * a + b * b);
     (n > 1 ? lo : hi) = d;
+    if (std::fabs(n - 1) <= 4e-16) break;  // |w| = 1 to rounding: w / |w| below is exact enough
     // dn/dd = -(a^2 / d + b^2 / (d + 2 rho)) / (4 n); Newton on 1/n - 1
     const double dn = -(a * a / d + b * b / (d + 2 * rho)) / (4 * n);
     double next = d + (1 / n - 1) * n * n / dn;
@@ -237,7 +243,7 @@ double stretched_max_quartic(const EvenForm& P, double p, double q, double t) {
 // D = diag(e^(-t/2), e^(t/2)): the rotation back is absorbed by the circle, and D multiplies
 // the coefficient q_i of P o R by e^((i - deg/2) t) exactly (no cancellation at large t).
 double stretched_max(const Problem& pb, double p, double q) {
-  const double t = std::hypot(p, q);
+  const double t = norm(p, q);
   // The harmonic form loses ~1e-16 e^(2t) to cancellation in the coefficients that the stretch
   // amplifies: used up to t = 4 (3e-13), the direct composition beyond.
   if (pb.P.deg == 4 && t <= 4) return stretched_max_quartic(pb.P, p, q, t);
@@ -251,12 +257,12 @@ double stretched_max(const Problem& pb, double p, double q) {
 }
 
 double scale_of(const Problem& pb, double p, double q) {
-  const double t = std::hypot(p, q);
+  const double t = norm(p, q);
   return std::fmax(root_n(stretched_max(pb, p, q), pb.n), pb.r * std::exp(t));
 }
 
 double objective(const Problem& pb, double p, double q) {
-  return scale_of(pb, p, q) * (1 + kTieBreak * std::hypot(p, q));
+  return scale_of(pb, p, q) * (1 + kTieBreak * norm(p, q));
 }
 
 struct Point {
@@ -348,7 +354,7 @@ Point minimise(const Problem& pb) {
   std::sort(best_on_ray, best_on_ray + nrays, [](const Point& a, const Point& b) { return a.f < b.f; });
   // Nelder-Mead from the best ray point, then from the centre and the next two ray points when
   // they are competitive (within 25% of the best found so far) and not next to a start already used.
-  auto refine = [&](const Point& s) { return nelder_mead(pb, s, std::fmax(0.1, 0.25 * std::hypot(s.p, s.q))); };
+  auto refine = [&](const Point& s) { return nelder_mead(pb, s, std::fmax(0.1, 0.25 * norm(s.p, s.q))); };
   Point best = refine(best_on_ray[0]);
   const Point starts[3] = {center, best_on_ray[1], best_on_ray[2]};
   Point used[4] = {best_on_ray[0]};
@@ -356,7 +362,7 @@ Point minimise(const Problem& pb) {
   for (const Point& s : starts) {
     if (!(s.f < 1.25 * best.f)) continue;
     bool near = false;
-    for (int k = 0; k < nused; ++k) near = near || std::hypot(s.p - used[k].p, s.q - used[k].q) < 0.2;
+    for (int k = 0; k < nused; ++k) near = near || norm(s.p - used[k].p, s.q - used[k].q) < 0.2;
     if (near) continue;
     used[nused++] = s;
     const Point r = refine(s);
@@ -395,7 +401,7 @@ EllipseResult max_ellipse_in_sublevel(const EvenForm& P_in, int n, double ratio)
     return res;
   }
   const Point opt = minimise(pb);
-  const double t = std::hypot(opt.p, opt.q);
+  const double t = norm(opt.p, opt.q);
   const double s = scale_of(pb, opt.p, opt.q);
   double cs, sn;
   axis_of(opt.p, opt.q, t, cs, sn);
