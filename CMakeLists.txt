@@ -13,6 +13,13 @@ option(ANISOMETRIC_WERROR "Treat warnings as errors" OFF)
 option(ANISOMETRIC_BUILD_ADAPT "Build the gmsh/VTK adaptation program" ON)
 option(ANISOMETRIC_BUILD_PLUGIN "Build the FreeFem++ plugin" ON)
 option(ANISOMETRIC_BUILD_TESTS "Build the tests" ON)
+option(ANISOMETRIC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (use a separate build dir)" OFF)
+
+if(ANISOMETRIC_SANITIZE)
+  # every undefined-behaviour report aborts, so a test under CTest fails on the first one
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_library(anisometric_warnings INTERFACE)
 target_compile_options(anisometric_warnings INTERFACE -Wall -Wextra $<$<BOOL:${ANISOMETRIC_WERROR}>:-Werror>)

@@ -144,8 +144,18 @@ bool ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) ||
 bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 bool digit(char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }
 
+// Bounds on what reaches GiNaC: its parser, its evaluator and the compiler below recurse once
+// per nesting level, so a deep text (8000 nested parentheses, sin(sin(...)) 7000 deep)
+// overflowed the stack. Real formulas stay far below both.
+constexpr std::size_t kMaxExpressionLength = 10000;  // characters
+constexpr std::size_t kMaxNesting = 100;             // parentheses open at once
+
 // Splits the text into tokens and rejects what GiNaC would report without a position.
 std::vector<Token> lexical_check(const std::string& s) {
+  if (s.size() > kMaxExpressionLength)
+    throw ExpressionError("the expression is too long (" + std::to_string(s.size()) + " characters; at most " +
+                              std::to_string(kMaxExpressionLength) + ")",
+                          kMaxExpressionLength);
   std::vector<Token> tokens;
   std::vector<std::size_t> open;
   std::size_t i = 0;
@@ -221,6 +231,8 @@ std::vector<Token> lexical_check(const std::string& s) {
     } else if (c == '(' || c == ')' || c == '+' || c == '-' || c == '*' || c == '/' || c == '^' || c == ',') {
       if (c == '*' && i + 1 < n && s[i + 1] == '*') throw ExpressionError("\"**\" is not an operator: write ^ for powers", i);
       if (c == '(') open.push_back(i);
+      if (open.size() > kMaxNesting)
+        throw ExpressionError("parentheses nested too deep (at most " + std::to_string(kMaxNesting) + " levels)", i);
       if (c == ')') {
         if (open.empty()) throw ExpressionError("unmatched ')'", i);
         open.pop_back();

@@ -152,3 +152,31 @@ TEST_CASE("expression: concurrent evaluation is consistent") {
   for (auto& th : threads) th.join();
   for (int t = 0; t < 4; ++t) CHECK(values[t] == doctest::Approx(20.0 * (1 + t)));
 }
+
+TEST_CASE("expression: deep or long input is refused with a message, not a stack overflow") {
+  auto nested = [](const std::string& open, int depth) {
+    std::string s;
+    for (int i = 0; i < depth; ++i) s += open;
+    s += "x";
+    for (int i = 0; i < depth; ++i) s += ")";
+    return s;
+  };
+  // the reproducers: 8000 nested parentheses, sin(sin(...x...)) 7000 deep (SIGSEGV before)
+  for (const std::string& text : {nested("(", 8000), nested("sin(", 7000)}) {
+    try {
+      (void)parse_expression(text);
+      FAIL("accepted a 7000-deep expression");
+    } catch (const ExpressionError& e) {
+      CHECK(std::string(e.what()).find("nested too deep") != std::string::npos);
+      CHECK(e.position() == 100);  // the first parenthesis beyond the limit
+    }
+  }
+  // 100 levels are fine and evaluate correctly
+  const auto f = parse_expression(nested("sin(", 99));
+  double v = 0.3;
+  for (int i = 0; i < 99; ++i) v = std::sin(v);
+  CHECK(f->taylor(0.3, 0, 0).f == doctest::Approx(v).epsilon(1e-14));
+  std::string sum = "x";
+  while (sum.size() <= 10000) sum += "+x";
+  CHECK_THROWS_WITH_AS(parse_expression(sum), doctest::Contains("too long"), ExpressionError);
+}

@@ -15,7 +15,8 @@
 // Usual conventions: -x^2 = -(x^2), x/y/2 = (x/y)/2, and a sign after an operator applies
 // to the next factor only (2*-x + 1 = -2x + 1, x^-2*y = y/x^2; GiNaC's own parser would
 // extend it to the rest of the expression, so such factors are parenthesised first).
-// a^b^c is rejected as ambiguous.
+// a^b^c is rejected as ambiguous. Limits: 10000 characters, 100 nested parentheses
+// (ExpressionError beyond).
 //
 // Measured (bench_recovery): derivatives of orders 0..3 agree with long-double closed forms
 // to 3e-16 (relative to the largest value of that order on [-1,1]^2) for exp(x) sin(y),
