@@ -152,6 +152,12 @@ constexpr std::size_t kMaxNesting = 100;             // parentheses open at once
 
 // Splits the text into tokens and rejects what GiNaC would report without a position.
 std::vector<Token> lexical_check(const std::string& s) {
+  std::size_t depth = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s[i] == '(' && ++depth > kMaxNesting)
+      throw ExpressionError("parentheses nested too deep (at most " + std::to_string(kMaxNesting) + " levels)", i);
+    else if (s[i] == ')' && depth > 0)
+      --depth;
   if (s.size() > kMaxExpressionLength)
     throw ExpressionError("the expression is too long (" + std::to_string(s.size()) + " characters; at most " +
                               std::to_string(kMaxExpressionLength) + ")",
@@ -231,8 +237,6 @@ std::vector<Token> lexical_check(const std::string& s) {
     } else if (c == '(' || c == ')' || c == '+' || c == '-' || c == '*' || c == '/' || c == '^' || c == ',') {
       if (c == '*' && i + 1 < n && s[i + 1] == '*') throw ExpressionError("\"**\" is not an operator: write ^ for powers", i);
       if (c == '(') open.push_back(i);
-      if (open.size() > kMaxNesting)
-        throw ExpressionError("parentheses nested too deep (at most " + std::to_string(kMaxNesting) + " levels)", i);
       if (c == ')') {
         if (open.empty()) throw ExpressionError("unmatched ')'", i);
         open.pop_back();

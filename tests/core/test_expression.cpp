@@ -162,13 +162,14 @@ TEST_CASE("expression: deep or long input is refused with a message, not a stack
     return s;
   };
   // the reproducers: 8000 nested parentheses, sin(sin(...x...)) 7000 deep (SIGSEGV before)
-  for (const std::string& text : {nested("(", 8000), nested("sin(", 7000)}) {
+  for (const auto& [text, limit_position] : {std::pair{nested("(", 8000), 100}, std::pair{nested("sin(", 7000), 403}}) {
     try {
       (void)parse_expression(text);
       FAIL("accepted a 7000-deep expression");
     } catch (const ExpressionError& e) {
       CHECK(std::string(e.what()).find("nested too deep") != std::string::npos);
-      CHECK(e.position() == 100);  // the first parenthesis beyond the limit
+      CHECK(e.position() == static_cast<std::size_t>(limit_position));  // the 101st '('
+
     }
   }
   // 100 levels are fine and evaluate correctly
