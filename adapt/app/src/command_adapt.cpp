@@ -103,6 +103,7 @@ std::string format_pass(const PassResult& p, double target, bool has_exact, int 
   s += fmt::format("\n  time    {:.2f} s: derivatives {:.3f}, metric {:.3f}, regularise {:.3f}, remesh {:.3f}, errors {:.3f}, output {:.3f}",
                    p.seconds.total(), p.seconds.derivatives, p.seconds.metric, p.seconds.regularise, p.seconds.remesh,
                    p.seconds.errors, p.seconds.output);
+  if (!p.remesh_note.empty()) s += "\n  warning: " + p.remesh_note;
   return s;
 }
 

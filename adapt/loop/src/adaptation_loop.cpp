@@ -189,6 +189,11 @@ Sampled derivatives_on(const TriangleMesh& mesh, const AdaptProblem& problem, co
   return s;
 }
 
+// BAMG fails ("area of Triangle < 0") on extremely anisotropic metrics, e.g. tanh(1e6 x) at
+// 500 triangles. After a failure the run goes on with the metric of --alpha 1000 (anisotropy
+// cond <= 1e6; measured: that case then meets its count), and the pass says so.
+constexpr double kFallbackAlpha = 1000;
+
 }  // namespace
 
 AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& options, Remesher& remesher,
@@ -233,6 +238,7 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
   std::size_t previous_count = 0;
   bool force_last = false;
   std::optional<MetricFieldResult> cached;
+  bool capped = false;  // the remesher failed once: the anisotropy is capped from then on
 
   for (int k = 1; k <= iterations; ++k) {
     PassResult pass;
@@ -241,6 +247,7 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
     carried = {};
     const bool last = k == iterations || force_last;
     MetricOptions mo = options.metric;
+    if (capped) mo.spec.alpha = kFallbackAlpha, cached.reset();
     TriangleMesh mesh;
     // (request, realised) of this pass' remeshings: the next request solves log N = a + b log r
     // by the secant through the last two (the count is not exactly proportional to the
@@ -275,7 +282,19 @@ AdaptResult run_adaptation(const AdaptProblem& problem, const AdaptOptions& opti
                        rep.updates, since(t0));
       }
       t0 = Clock::now();
-      mesh = remesher.remesh(problem.domain, current, field.metric);
+      try {
+        mesh = remesher.remesh(problem.domain, current, field.metric);
+      } catch (const std::invalid_argument&) {
+        throw;
+      } catch (const std::runtime_error& e) {
+        if (capped || (mo.spec.alpha > 0 && mo.spec.alpha <= kFallbackAlpha))
+          throw std::runtime_error(pass.remesh_note.empty() ? e.what() : pass.remesh_note + "; then: " + e.what());
+        capped = true;
+        mo.spec.alpha = kFallbackAlpha;
+        pass.remesh_note = fmt::format("{}; remeshing with the metric of --alpha {:g} (anisotropy cond <= {:g}) from now on",
+                                       e.what(), kFallbackAlpha, kFallbackAlpha * kFallbackAlpha);
+        continue;
+      }
       pass.seconds.remesh += since(t0);
       pass.remesh_timings = remesher.last_timings();
       pass.remeshings = attempt + 1;

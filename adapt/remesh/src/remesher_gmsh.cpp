@@ -4,7 +4,9 @@
 #include <gmsh.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <cmath>
 #include <stdexcept>
 
@@ -13,6 +15,7 @@
 #include "anisometric/adapt/remesh/gmsh_metric_fix.hpp"
 #include "anisometric/adapt/remesh/gmsh_session.hpp"
 #include "anisometric/adapt/remesh/remesher.hpp"
+#include "anisometric/adapt/remesh/isolated_call.hpp"
 
 namespace anisometric {
 
@@ -63,11 +66,30 @@ class GmshBamgRemesher final : public Remesher {
   explicit GmshBamgRemesher(const RemeshOptions& o) : options_(o) {}
   std::string name() const override { return "gmsh-bamg"; }
 
+  // BAMG runs in a child process (isolated_call.hpp): its fatal errors abort or crash.
   TriangleMesh remesh(const Domain& domain, const TriangleMesh& background, std::span<const Sym2> metric) override {
     check_metric_input(background, metric);
     timings_ = {};
-    TriangleMesh out;
     gmsh_session::set_verbosity(options_.verbosity);
+    std::string bytes;
+    try {
+      bytes = run_isolated("gmsh BAMG remeshing", [&] {
+        RemeshTimings t;
+        const TriangleMesh m = remesh_here(domain, background, metric, t);
+        return serialise(m, t);
+      });
+    } catch (const IsolatedFailure& e) {
+      throw GmshError(e.what());
+    }
+    TriangleMesh out = deserialise(bytes, timings_);
+    if (out.triangles.empty()) throw GmshError("gmsh: remeshing produced no triangle");
+    return out;
+  }
+
+ private:
+  TriangleMesh remesh_here(const Domain& domain, const TriangleMesh& background, std::span<const Sym2> metric,
+                           RemeshTimings& timings) const {
+    TriangleMesh out;
     gmsh_session::guarded("remeshing", [&] {
       gmsh::clear();
       set_options();
@@ -100,21 +122,23 @@ class GmshBamgRemesher final : public Remesher {
       const int field = gmsh::model::mesh::field::add("PostView");
       gmsh::model::mesh::field::setNumber(field, "ViewTag", view);
       gmsh::model::mesh::field::setAsBackgroundMesh(field);
-      timings_.background = since(t0);
+      timings.background = since(t0);
       t0 = Clock::now();
       gmsh::model::mesh::generate(2);
-      timings_.generate = since(t0);
+      timings.generate = since(t0);
       t0 = Clock::now();
       out = extract();
-      timings_.extract = since(t0);
+      timings.extract = since(t0);
       gmsh::clear();
     });
-    if (out.triangles.empty()) throw GmshError("gmsh: remeshing produced no triangle");
     return out;
   }
 
- private:
   void set_options() const {
+    // one thread: the child process must not use libgomp's pool of the parent (it would
+    // wait for threads that fork did not copy); one thread is also deterministic
+    gmsh::option::setNumber("General.NumThreads", 1);
+    gmsh::option::setNumber("Mesh.MaxNumThreads2D", 1);
     gmsh::option::setNumber("Mesh.Algorithm", 7);
     gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 0);
     gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
@@ -149,6 +173,31 @@ class GmshBamgRemesher final : public Remesher {
     }
     mesh.orient();
     return mesh;
+  }
+
+  // the child's result: counts, timings, coordinates, corner indices
+  static std::string serialise(const TriangleMesh& m, const RemeshTimings& t) {
+    const std::uint64_t nv = m.num_vertices(), nt = m.num_triangles();
+    std::string b;
+    auto put = [&b](const void* p, std::size_t n) { b.append(static_cast<const char*>(p), n); };
+    put(&nv, sizeof nv), put(&nt, sizeof nt), put(&t, sizeof t);
+    put(m.vertices.data(), nv * sizeof(Vec2)), put(m.triangles.data(), nt * sizeof(m.triangles[0]));
+    return b;
+  }
+  static TriangleMesh deserialise(const std::string& b, RemeshTimings& t) {
+    std::uint64_t nv = 0, nt = 0;
+    const std::size_t head = sizeof nv + sizeof nt + sizeof t;
+    if (b.size() >= head) {
+      std::memcpy(&nv, b.data(), sizeof nv), std::memcpy(&nt, b.data() + sizeof nv, sizeof nt);
+      std::memcpy(&t, b.data() + 2 * sizeof nv, sizeof t);
+    }
+    TriangleMesh m;
+    if (b.size() < head || b.size() != head + nv * sizeof(Vec2) + nt * sizeof(m.triangles[0]))
+      throw GmshError("gmsh: remeshing returned a truncated mesh");
+    m.vertices.resize(nv), m.triangles.resize(nt);
+    std::memcpy(m.vertices.data(), b.data() + head, nv * sizeof(Vec2));
+    std::memcpy(m.triangles.data(), b.data() + head + nv * sizeof(Vec2), nt * sizeof(m.triangles[0]));
+    return m;
   }
 
   RemeshOptions options_;

@@ -82,6 +82,7 @@ struct PassResult {
   double requested = 0;              // target handed to build_metric_field (after correction)
   double predicted_on_background = 0;
   int remeshings = 1;                // 1 + retries to meet the count
+  std::string remesh_note;           // non-empty when the remesher failed and a safer setting was used
   // on `mesh`:
   std::vector<double> field;         // the function's values at the vertices (if known)
   DerivativeField derivatives;       // sampled or recovered on `mesh`
