@@ -5,6 +5,7 @@ find_library(GMSH_LIBRARY gmsh REQUIRED)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
@@ -34,7 +35,7 @@ add_library(anisometric::adapt ALIAS anisometric_adapt)
 target_include_directories(anisometric_adapt PUBLIC ${ANISOMETRIC_ADAPT_INCLUDES})
 target_link_libraries(anisometric_adapt
   PUBLIC anisometric::core anisometric::settings gmsh_sdk Eigen3::Eigen fmt::fmt
-  PRIVATE ${VTK_LIBRARIES} PkgConfig::CAIRO CLI11::CLI11 nlohmann_json::nlohmann_json anisometric_warnings)
+  PRIVATE ${VTK_LIBRARIES} ZLIB::ZLIB PkgConfig::CAIRO CLI11::CLI11 nlohmann_json::nlohmann_json anisometric_warnings)
 if(TARGET anisometric_fem)
   target_link_libraries(anisometric_adapt PUBLIC anisometric_fem)
 endif()

@@ -5,7 +5,7 @@ packages=(
   cmake g++ ninja-build pkg-config
   libeigen3-dev libfmt-dev doctest-dev           # core: linear algebra, formatting, tests
   libginac-dev                                   # core: expression parsing (symbolic tree -> jets)
-  libgmsh-dev libvtk9-dev libcairo2-dev          # adapt: BAMG remeshing, VTK output, PNG pictures
+  libgmsh-dev libvtk9-dev libcairo2-dev zlib1g-dev  # adapt: BAMG remeshing, VTK output, PNG pictures, .vtu input
   libcli11-dev nlohmann-json3-dev                # adapt: command line, JSON summaries
   libsuitesparse-dev                             # fem: UMFPACK / CHOLMOD sparse direct solvers
   freefem++ libfreefem++-dev                     # plugin: FreeFem++ headers, and the peer MetricPk

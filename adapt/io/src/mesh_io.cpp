@@ -1,17 +1,10 @@
 #include "anisometric/adapt/io/mesh_io.hpp"
 
 #include <gmsh.h>
-#include <vtkCellArray.h>
-#include <vtkCellType.h>
-#include <vtkDataArray.h>
-#include <vtkNew.h>
-#include <vtkPointData.h>
-#include <vtkPoints.h>
-#include <vtkUnstructuredGrid.h>
-#include <vtkXMLUnstructuredGridReader.h>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -29,120 +22,17 @@ std::string lower_extension(const std::filesystem::path& p) {
   return e;
 }
 
-// Keep only the vertices used by triangles, orient, validate.
-MeshData finish(TriangleMesh raw, std::map<std::string, std::vector<double>> fields, const std::string& where) {
-  if (raw.triangles.empty()) throw std::runtime_error(where + ": no triangle in the file");
-  std::vector<int> index(raw.vertices.size(), -1);
-  MeshData out;
-  std::vector<std::size_t> kept;
-  for (auto& t : raw.triangles)
-    for (int& v : t) {
-      if (v < 0 || static_cast<std::size_t>(v) >= raw.vertices.size()) throw std::runtime_error(where + ": a triangle refers to a missing node");
-      if (index[static_cast<std::size_t>(v)] < 0) {
-        index[static_cast<std::size_t>(v)] = static_cast<int>(kept.size());
-        kept.push_back(static_cast<std::size_t>(v));
-      }
-      v = index[static_cast<std::size_t>(v)];
-    }
-  for (std::size_t k : kept) out.mesh.vertices.push_back(raw.vertices[k]);
-  out.mesh.triangles = std::move(raw.triangles);
-  out.mesh.orient();
-  try {
-    out.mesh.validate();
-  } catch (const std::exception& e) {
-    throw std::runtime_error(where + ": " + e.what());
-  }
-  for (auto& [name, values] : fields) {
-    std::vector<double> v(kept.size());
-    for (std::size_t i = 0; i < kept.size(); ++i) v[i] = values[kept[i]];
-    out.point_fields[name] = std::move(v);
-  }
-  return out;
-}
-
-MeshData read_msh(const std::filesystem::path& path, const std::string& where) {
-  TriangleMesh raw;
-  std::map<std::string, std::vector<double>> fields;
-  gmsh_session::guarded("reading " + path.string(), [&] {
-    gmsh::clear();
-    gmsh::open(path.string());
-    std::vector<std::size_t> node_tags;
-    std::vector<double> coords, param;
-    gmsh::model::mesh::getNodes(node_tags, coords, param, -1, -1, false, false);
-    std::size_t max_tag = 0;
-    for (std::size_t t : node_tags) max_tag = std::max(max_tag, t);
-    std::vector<int> index(max_tag + 1, -1);
-    for (std::size_t i = 0; i < node_tags.size(); ++i) {
-      index[node_tags[i]] = static_cast<int>(raw.vertices.size());
-      raw.vertices.push_back({coords[3 * i], coords[3 * i + 1]});
-    }
-    for (int type : {2, 9}) {  // 3-node and 6-node triangles (corners first)
-      std::vector<std::size_t> elem_tags, elem_nodes;
-      gmsh::model::mesh::getElementsByType(type, elem_tags, elem_nodes, -1);
-      const std::size_t per = type == 2 ? 3 : 6;
-      for (std::size_t e = 0; e + per <= elem_nodes.size(); e += per) {
-        std::array<int, 3> t{};
-        for (std::size_t k = 0; k < 3; ++k) {
-          const std::size_t tag = elem_nodes[e + k];
-          t[k] = tag <= max_tag ? index[tag] : -1;
-        }
-        raw.triangles.push_back(t);
-      }
-    }
-    std::vector<int> views;
-    gmsh::view::getTags(views);
-    for (int v : views) {
-      std::string name;
-      gmsh::option::getString(fmt::format("View[{}].Name", gmsh::view::getIndex(v)), name);
-      std::string type;
-      std::vector<std::size_t> tags;
-      std::vector<double> data;
-      double time = 0;
-      int comps = 0;
-      gmsh::view::getHomogeneousModelData(v, 0, type, tags, data, time, comps);
-      if (type != "NodeData" || comps != 1) continue;
-      std::vector<double> values(raw.vertices.size(), std::nan(""));
-      for (std::size_t i = 0; i < tags.size(); ++i)
-        if (tags[i] <= max_tag && index[tags[i]] >= 0) values[static_cast<std::size_t>(index[tags[i]])] = data[i];
-      fields[name] = std::move(values);
-    }
-    gmsh::clear();
-  });
-  return finish(std::move(raw), std::move(fields), where);
-}
-
-MeshData read_vtu(const std::filesystem::path& path, const std::string& where) {
-  vtkNew<vtkXMLUnstructuredGridReader> reader;
-  if (!reader->CanReadFile(path.c_str())) throw std::runtime_error(where + ": not a VTK XML unstructured grid file");
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  vtkUnstructuredGrid* grid = reader->GetOutput();
-  if (!grid || !grid->GetPoints()) throw std::runtime_error(where + ": no points in the file");
-  TriangleMesh raw;
-  const vtkIdType np = grid->GetNumberOfPoints();
-  for (vtkIdType i = 0; i < np; ++i) {
-    double p[3];
-    grid->GetPoint(i, p);
-    raw.vertices.push_back({p[0], p[1]});
-  }
-  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c) {
-    const int type = grid->GetCellType(c);
-    if (type != VTK_TRIANGLE && type != VTK_QUADRATIC_TRIANGLE) continue;
-    vtkIdType n = 0;
-    const vtkIdType* ids = nullptr;
-    grid->GetCellPoints(c, n, ids);
-    raw.triangles.push_back({static_cast<int>(ids[0]), static_cast<int>(ids[1]), static_cast<int>(ids[2])});
-  }
-  std::map<std::string, std::vector<double>> fields;
-  vtkPointData* pd = grid->GetPointData();
-  for (int a = 0; a < pd->GetNumberOfArrays(); ++a) {
-    vtkDataArray* arr = pd->GetArray(a);
-    if (!arr || arr->GetNumberOfComponents() != 1 || !arr->GetName()) continue;
-    std::vector<double> v(static_cast<std::size_t>(np));
-    for (vtkIdType i = 0; i < np; ++i) v[static_cast<std::size_t>(i)] = arr->GetComponent(i, 0);
-    fields[arr->GetName()] = std::move(v);
-  }
-  return finish(std::move(raw), std::move(fields), where);
+// The whole file in memory (bounded: the parsers check every count against its size).
+std::string slurp(const std::filesystem::path& path, const std::string& where) {
+  constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t{4} << 30;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw std::runtime_error(where + ": " + ec.message());
+  if (size > kMaxFileBytes) throw std::runtime_error(where + ": larger than 4 GiB");
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(size))) throw std::runtime_error(where + ": cannot read the file");
+  return bytes;
 }
 
 }  // namespace
@@ -152,13 +42,19 @@ MeshData read_mesh(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(where + ": no such file");
   if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(where + ": not a regular file");
   const std::string ext = lower_extension(path);
+  if (ext != ".msh" && ext != ".vtu" && ext != ".mesh")
+    throw std::runtime_error(where + ": unknown format (expected .msh, .vtu or medit .mesh)");
+  const std::string bytes = slurp(path, where);
   try {
-    if (ext == ".msh") return read_msh(path, where);
-    if (ext == ".vtu") return read_vtu(path, where);
-  } catch (const GmshError& e) {
+    if (ext == ".msh") return validate_mesh_data(parse_msh(bytes));
+    if (ext == ".vtu") return validate_mesh_data(parse_vtu(bytes));
+    std::filesystem::path sol = path;
+    sol.replace_extension(".sol");
+    const std::string sol_bytes = std::filesystem::is_regular_file(sol) ? slurp(sol, where) : std::string();
+    return validate_mesh_data(parse_medit(bytes, sol_bytes));
+  } catch (const std::runtime_error& e) {
     throw std::runtime_error(where + ": " + e.what());
   }
-  throw std::runtime_error(where + ": unknown format (expected .msh or .vtu)");
 }
 
 void write_msh(const std::filesystem::path& path, const TriangleMesh& mesh,

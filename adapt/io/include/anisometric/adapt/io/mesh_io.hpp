@@ -1,22 +1,19 @@
 #pragma once
-// Reading a user's mesh and nodal fields (gmsh .msh through the gmsh API, VTK .vtu through
-// VTK) and writing meshes in gmsh format.
+// Reading a user's mesh and nodal fields (.msh, .vtu, medit .mesh + .sol: our own parsers,
+// mesh_readers.hpp, never gmsh's or VTK's) and writing meshes in gmsh format.
 #include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "anisometric/adapt/io/mesh_readers.hpp"
 #include "anisometric/mesh.hpp"
 
 namespace anisometric {
 
-struct MeshData {
-  TriangleMesh mesh;                                   // corner nodes of the triangles, CCW
-  std::map<std::string, std::vector<double>> point_fields;  // scalar nodal fields by name
-};
-
 // Throws std::runtime_error with a one-line reason ("cannot read mesh 'f.msh': ...") for a
-// missing file, an unknown extension, a file without triangles, or unreadable content.
+// missing file, an unknown extension, a file without triangles, or unreadable content, and
+// for every check of validate_mesh_data. A medit "f.mesh" takes its field "sol" from "f.sol".
 MeshData read_mesh(const std::filesystem::path& path);
 
 // gmsh .msh (format 4.1, or 2.2 if `msh2`), with optional scalar nodal fields as $NodeData.
