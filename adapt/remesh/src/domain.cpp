@@ -74,6 +74,37 @@ Loop simplify(const Loop& in, double tol) {
   return l;
 }
 
+// A vertex of one loop on an edge it is not an end of (a loop touching itself or another).
+void check_no_touching(const std::vector<Loop>& loops, double scale) {
+  for (std::size_t a = 0; a < loops.size(); ++a)
+    for (std::size_t i = 0; i < loops[a].size(); ++i) {
+      const Vec2 p = loops[a][i];
+      for (std::size_t b = 0; b < loops.size(); ++b)
+        for (std::size_t j = 0, n = loops[b].size(); j < n; ++j) {
+          if (a == b && (j == i || (j + 1) % n == i)) continue;
+          const Vec2 q = loops[b][j], r = loops[b][(j + 1) % n];
+          const double len2 = (r.x - q.x) * (r.x - q.x) + (r.y - q.y) * (r.y - q.y);
+          const double t = ((p.x - q.x) * (r.x - q.x) + (p.y - q.y) * (r.y - q.y)) / len2;
+          if (t >= 0 && t <= 1 && std::fabs(cross(q, r, p)) <= 1e-12 * scale * std::sqrt(len2))
+            throw std::invalid_argument(fmt::format("polygon domain: the point ({},{}) lies on the edge ({},{})-({},{}): loops "
+                                                    "must not touch themselves or each other",
+                                                    p.x, p.y, q.x, q.y, r.x, r.y));
+        }
+    }
+}
+
+// The loops after the first of a typed polygon are holes: inside the first, outside each other.
+void check_holes(const std::vector<Loop>& loops, const std::string& text) {
+  for (std::size_t h = 1; h < loops.size(); ++h) {
+    if (loops[h].empty()) continue;
+    if (!point_in_loop(loops[0], loops[h][0]))
+      throw std::invalid_argument(fmt::format("domain '{}': hole {} is not inside the outer loop", text, h));
+    for (std::size_t k = 1; k < loops.size(); ++k)
+      if (k != h && !loops[k].empty() && point_in_loop(loops[k], loops[h][0]))
+        throw std::invalid_argument(fmt::format("domain '{}': hole {} lies inside hole {}", text, h, k));
+  }
+}
+
 std::vector<double> parse_numbers(const std::string& text, const std::string& context) {
   std::vector<double> v;
   std::string item;
@@ -135,6 +166,7 @@ Domain Domain::polygons(std::vector<Loop> loops) {
             throw std::invalid_argument(fmt::format(
                 "polygon domain: edges ({},{})-({},{}) and ({},{})-({},{}) cross", p.x, p.y, q.x, q.y, r.x, r.y, s.x, s.y));
         }
+  check_no_touching(loops, scale);
   // nesting depth decides outer (even) or hole (odd)
   Domain d;
   const std::size_t n = loops.size();
@@ -258,7 +290,9 @@ Domain Domain::parse(const std::string& text) {
       }
       loops.push_back(std::move(l));
     }
-    return polygons(std::move(loops));
+    Domain d = polygons(loops);  // first: the loops' own checks (points, crossings)
+    check_holes(loops, text);
+    return d;
   }
   throw std::invalid_argument(fmt::format(
       "unknown domain '{}' (expected rect:x0,x1,y0,y1, square, lshape, polygon:x,y;x,y;..., or a .geo file)", text));
