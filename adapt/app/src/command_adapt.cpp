@@ -23,6 +23,7 @@
 #include "anisometric/adapt/io/mesh_io.hpp"
 #include "anisometric/adapt/io/mesh_picture.hpp"
 #include "anisometric/adapt/remesh/remesher.hpp"
+#include "anisometric/adapt/io/staged_output.hpp"
 #include "anisometric/adapt/io/summary_json.hpp"
 #include "anisometric/adapt/loop/test_case.hpp"
 #include "anisometric/adapt/io/vtk_output.hpp"
@@ -52,6 +53,7 @@ struct Settings {
   bool no_swaps = false;
   bool no_moves = false;
   bool quiet = false;
+  bool accept_count_miss = false;
   int gmsh_verbosity = 0;
   std::string colour_by = "auto";
   std::string remesher = "gmsh";
@@ -109,6 +111,27 @@ std::string format_pass(const PassResult& p, double target, bool has_exact, int 
 
 std::string caret_message(const std::string& text, const ExpressionError& e) {
   return fmt::format("malformed --function: {}\n  {}\n  {}^", e.what(), text, std::string(std::min(e.position(), text.size()), ' '));
+}
+
+// A final count outside --tolerance of --target (the size bounds can forbid it: --hmin 0.5
+// on [-1,1]^2 leaves room for ~40 triangles, not 500): a warning and exit status 3, or 0
+// with --accept-count-miss. The outputs are written either way.
+int count_miss_status(bool accept, const Domain& domain, const MetricOptions& m, double tolerance, std::size_t triangles) {
+  const double target = m.target_triangles;
+  const double miss = static_cast<double>(triangles) / target - 1;
+  if (std::fabs(miss) <= tolerance) return 0;
+  const BoundingBox& b = domain.bounds();
+  const double area = domain.area() > 0 ? domain.area() : b.width() * b.height();
+  // equilateral triangles of side h have area sqrt(3)/4 h^2
+  const double most = 4 / std::sqrt(3.0) * area / (m.hmin * m.hmin), least = 4 / std::sqrt(3.0) * area / (m.hmax * m.hmax);
+  std::string why = "the remesher did not meet it";
+  if (target > 0.5 * most) why = fmt::format("--hmin {} leaves room for about {:.0f} triangles at most", m.hmin, most);
+  else if (target < 2 * least) why = fmt::format("--hmax {} needs about {:.0f} triangles at least", m.hmax, least);
+  std::cerr << fmt::format("anisometric adapt: warning: the final mesh has {} triangles, {:+.0f}% of --target {} (tolerance "
+                           "{:g}%): {}{}\n",
+                           triangles, 100 * miss, target, 100 * tolerance, why,
+                           accept ? "" : " (exit status 3; --accept-count-miss accepts it)");
+  return accept ? 0 : 3;
 }
 
 int run(const Settings& s, std::ostream& log) {
@@ -208,17 +231,15 @@ int run(const Settings& s, std::ostream& log) {
   else if (s.remesher == "ffbamg") remesher = make_ffbamg_remesher(ro);
   else throw BadInput(fmt::format("unknown --remesher '{}' (gmsh or ffbamg)", s.remesher));
 
+  std::vector<fs::path> extra_outputs;
   if (!s.output_mesh.empty()) {
     const std::string ext = fs::path(s.output_mesh).extension().string();
     if (ext != ".msh" && ext != ".vtu") throw BadInput(fmt::format("--output-mesh '{}': use a .msh or .vtu name", s.output_mesh));
-    const fs::path parent = fs::absolute(s.output_mesh).parent_path();
-    if (!fs::is_directory(parent)) throw BadInput(fmt::format("--output-mesh '{}': folder '{}' does not exist", s.output_mesh, parent.string()));
+    extra_outputs.push_back(s.output_mesh);
   }
-  const fs::path out = s.out;
-  if (fs::exists(out) && !fs::is_directory(out)) throw BadInput(fmt::format("--out '{}' exists and is not a folder", s.out));
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw BadInput(fmt::format("cannot create --out folder '{}': {}", s.out, ec.message()));
+  // all-or-nothing: the run writes into a staging folder, published only at the end
+  StagedOutput staged(s.out, extra_outputs);
+  const fs::path out = staged.dir();
 
   RunInfo info;
   info.norm = norm_name(options.metric.spec.norm, options.metric.spec.p);
@@ -296,8 +317,8 @@ int run(const Settings& s, std::ostream& log) {
   if (!last.field.empty()) fields[problem.input_mesh ? s.field_name : "field"] = last.field;
   write_msh(out / "final.msh", last.mesh, fields);
   if (!s.output_mesh.empty()) {
-    if (s.output_mesh.ends_with(".msh")) write_msh(s.output_mesh, last.mesh, fields);
-    else write_vtu(s.output_mesh, last.mesh, point_arrays(last, order), cell_arrays(last));
+    if (s.output_mesh.ends_with(".msh")) write_msh(staged.staged(0), last.mesh, fields);
+    else write_vtu(staged.staged(0), last.mesh, point_arrays(last, order), cell_arrays(last));
   }
   const double msh_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   std::vector<double> colour;
@@ -326,19 +347,16 @@ int run(const Settings& s, std::ostream& log) {
   if (std::getenv("ANISOMETRIC_TIMING"))
     std::cerr << fmt::format("final outputs: msh {:.3f} s, png {:.3f} s\n", msh_seconds,
                              std::chrono::duration<double>(Clock::now() - t0).count() - msh_seconds);
-  // stale passes of an earlier, longer run in the same folder
-  for (int k = static_cast<int>(result.passes.size()) + 1; k < 1000; ++k) {
-    const fs::path stale = out / fmt::format("iter_{:03d}.vtu", k);
-    if (!fs::exists(stale)) break;
-    fs::remove(stale, ec);
-  }
   // final.msh and the picture belong to the run, not to a pass: reported apart
   info.final_output_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   write_summary(out / "summary.json", info, done);
+  // the passes of an earlier, longer run in the same folder go; nothing else of the folder's
+  static const std::regex pass_file(R"(iter_\d{3}\.vtu)");
+  staged.commit([](const std::string& name) { return std::regex_match(name, pass_file); });
   if (!s.quiet)
     log << fmt::format("wrote {}/: iter_001..{:03d}.vtu, adapt.pvd, final.msh, final.png, summary.json{}\n", s.out,
                        result.passes.size(), result.converged ? " (stopped: the mesh settled)" : "");
-  return 0;
+  return count_miss_status(s.accept_count_miss, problem.domain, options.metric, options.target_tolerance, last.triangles);
 }
 
 
@@ -402,6 +420,9 @@ void add_program_options(CLI::App& app, Settings& s) {
   app.add_option("--remesher", s.remesher, "gmsh (BAMG in gmsh) or ffbamg (FreeFem's BAMG, cross-check)")->capture_default_str();
   app.add_option("--gmsh-verbosity", s.gmsh_verbosity, "gmsh's own messages (0..5)");
   app.add_flag("--quiet,-q", s.quiet, "no progress output");
+  app.add_flag("--accept-count-miss", s.accept_count_miss,
+               "exit 0 even when the final triangle count is outside --tolerance of --target (a warning is printed; "
+               "without this flag the exit status is then 3)");
   app.footer(
       "Examples:\n"
       "  anisometric adapt --case reference --norm H1 --alpha 100 --target 2000 --out out\n"
