@@ -1,6 +1,7 @@
 #include "anisometric/adapt/remesh/isolated_call.hpp"
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -29,9 +30,19 @@ void write_all(int fd, const std::string& bytes) {
   }
 }
 
+// The child's garbage made the same on every run: gmsh 4.8's BAMG gave 1972 or 1978 triangles
+// for one metric (run to run, ASLR off too), so it reads memory it never wrote. Stack below
+// this frame zeroed, new heap blocks filled with a fixed byte (glibc M_PERTURB).
+__attribute__((noinline)) void scrub_stack() {
+  char buffer[1 << 20];
+  ::explicit_bzero(buffer, sizeof buffer);
+}
+
 [[noreturn]] void child(int result_fd, int log_fd, const std::function<std::string()>& body) {
   ::dup2(log_fd, 1);
   ::dup2(log_fd, 2);
+  ::mallopt(M_PERTURB, 0x5a);
+  scrub_stack();
   char tag = 'O';
   std::string message;
   try {
