@@ -1,0 +1,16 @@
+// libFuzzer target: the gmsh .msh parser and the mesh validation (mesh_readers.hpp).
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string_view>
+
+#include "anisometric/adapt/mesh_readers.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  try {
+    (void)anisometric::validate_mesh_data(anisometric::parse_msh({reinterpret_cast<const char*>(data), size}));
+  } catch (const std::runtime_error&) {
+  } catch (const std::invalid_argument&) {
+  }
+  return 0;
+}
