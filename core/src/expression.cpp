@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <set>
@@ -229,6 +230,13 @@ std::vector<Token> lexical_check(const std::string& s) {
       }
       if (i < n && (s[i] == '.' || digit(s[i])))
         throw ExpressionError("malformed number \"" + s.substr(start, i + 1 - start) + "\"", start);
+      // GiNaC reads numbers exactly: 1E666666666 would be an integer of 666 million digits
+      // (found by fuzzing: a hang); beyond double's range a number is refused
+      const std::string number = s.substr(start, i - start);
+      const std::size_t e_at = number.find_first_of("eE");
+      if (number.size() > 400 || (e_at != std::string::npos && std::fabs(std::atof(number.c_str() + e_at + 1)) > 400) ||
+          !std::isfinite(std::strtod(number.c_str(), nullptr)))
+        throw ExpressionError("number \"" + number.substr(0, 40) + "\" is out of the range of double precision", start);
       if (i < n && ident_start(s[i]))
         throw ExpressionError("missing operator between \"" + s.substr(start, i - start) + "\" and \"" + s[i] +
                                   "...\" (write a '*')",

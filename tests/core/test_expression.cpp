@@ -181,3 +181,12 @@ TEST_CASE("expression: deep or long input is refused with a message, not a stack
   while (sum.size() <= 10000) sum += "+x";
   CHECK_THROWS_WITH_AS(parse_expression(sum), doctest::Contains("too long"), ExpressionError);
 }
+
+TEST_CASE("expression: numbers beyond double precision are refused (an exact 1E666666666 hung GiNaC)") {
+  // found by the expression fuzzer (fuzz/): "++ +6666666666666666E666666666+666.6++"
+  CHECK_THROWS_WITH_AS(parse_expression("++ +6666666666666666E666666666+666.6++"), doctest::Contains("out of the range"),
+                       ExpressionError);
+  CHECK_THROWS_AS(parse_expression("x + 1e-500"), ExpressionError);
+  CHECK_THROWS_AS(parse_expression("1e309 * x"), ExpressionError);
+  CHECK(parse_expression("1e300 * x")->taylor(1, 0, 0).f == doctest::Approx(1e300));
+}
