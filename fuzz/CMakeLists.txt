@@ -6,13 +6,14 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(ZLIB REQUIRED)
 
-set(ADAPT_SRC ${PROJECT_SOURCE_DIR}/adapt/src)
+set(IO ${PROJECT_SOURCE_DIR}/adapt/io)
+set(APP ${PROJECT_SOURCE_DIR}/adapt/app)
 add_library(anisometric_fuzz_code STATIC
-  ${ADAPT_SRC}/msh_reader.cpp ${ADAPT_SRC}/vtu_reader.cpp ${ADAPT_SRC}/medit_reader.cpp
-  ${ADAPT_SRC}/mesh_validation.cpp ${ADAPT_SRC}/command_metric.cpp)
-target_include_directories(anisometric_fuzz_code PUBLIC ${PROJECT_SOURCE_DIR}/adapt/include)
-target_link_libraries(anisometric_fuzz_code PUBLIC anisometric::core fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json ZLIB::ZLIB
-                      PRIVATE anisometric_warnings)
+  ${IO}/src/msh_reader.cpp ${IO}/src/vtu_reader.cpp ${IO}/src/medit_reader.cpp ${IO}/src/mesh_validation.cpp
+  ${APP}/src/command_metric.cpp ${APP}/src/command_line.cpp)
+target_include_directories(anisometric_fuzz_code PUBLIC ${IO}/include ${APP}/include ${PROJECT_SOURCE_DIR}/adapt/remesh/include)
+target_link_libraries(anisometric_fuzz_code PUBLIC anisometric::core anisometric::settings fmt::fmt CLI11::CLI11
+                      nlohmann_json::nlohmann_json ZLIB::ZLIB PRIVATE anisometric_warnings)
 
 set(ANISOMETRIC_FUZZ_TARGETS msh vtu medit expression metric)
 foreach(name IN LISTS ANISOMETRIC_FUZZ_TARGETS)

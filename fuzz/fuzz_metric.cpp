@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "anisometric/adapt/commands.hpp"
+#include "anisometric/adapt/app/commands.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::vector<std::string> args{"metric"};

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "anisometric/adapt/mesh_readers.hpp"
+#include "anisometric/adapt/io/mesh_readers.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

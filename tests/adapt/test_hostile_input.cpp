@@ -7,7 +7,7 @@
 #include <map>
 #include <string>
 
-#include "anisometric/adapt/domain.hpp"
+#include "anisometric/adapt/remesh/domain.hpp"
 #include "cli_runner.hpp"
 
 using namespace anisometric::test;
