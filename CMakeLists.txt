@@ -13,6 +13,22 @@ option(ANISOMETRIC_WERROR "Treat warnings as errors" OFF)
 option(ANISOMETRIC_BUILD_ADAPT "Build the gmsh/VTK adaptation program" ON)
 option(ANISOMETRIC_BUILD_PLUGIN "Build the FreeFem++ plugin" ON)
 option(ANISOMETRIC_BUILD_TESTS "Build the tests" ON)
+option(ANISOMETRIC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer (use a separate build dir)" OFF)
+
+option(ANISOMETRIC_FUZZ "Build the fuzz targets with libFuzzer (clang only; fuzz/README.md)" OFF)
+
+if(ANISOMETRIC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ANISOMETRIC_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(ANISOMETRIC_SANITIZE)
+  # every undefined-behaviour report aborts, so a test under CTest fails on the first one
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # The Python module (python/): Debian's interpreter, whose python3-numpy / python3-meshio /
 # python3-pytest the module is built and tested for (a pyenv or venv python3 first on PATH
@@ -54,4 +70,8 @@ if(ANISOMETRIC_BUILD_TESTS)
 endif()
 if(ANISOMETRIC_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+if(ANISOMETRIC_BUILD_TESTS OR ANISOMETRIC_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()

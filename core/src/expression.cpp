@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <set>
@@ -144,8 +145,24 @@ bool ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) ||
 bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
 bool digit(char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }
 
+// Bounds on what reaches GiNaC: its parser, its evaluator and the compiler below recurse once
+// per nesting level, so a deep text (8000 nested parentheses, sin(sin(...)) 7000 deep)
+// overflowed the stack. Real formulas stay far below both.
+constexpr std::size_t kMaxExpressionLength = 10000;  // characters
+constexpr std::size_t kMaxNesting = 100;             // parentheses open at once
+
 // Splits the text into tokens and rejects what GiNaC would report without a position.
 std::vector<Token> lexical_check(const std::string& s) {
+  std::size_t depth = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s[i] == '(' && ++depth > kMaxNesting)
+      throw ExpressionError("parentheses nested too deep (at most " + std::to_string(kMaxNesting) + " levels)", i);
+    else if (s[i] == ')' && depth > 0)
+      --depth;
+  if (s.size() > kMaxExpressionLength)
+    throw ExpressionError("the expression is too long (" + std::to_string(s.size()) + " characters; at most " +
+                              std::to_string(kMaxExpressionLength) + ")",
+                          kMaxExpressionLength);
   std::vector<Token> tokens;
   std::vector<std::size_t> open;
   std::size_t i = 0;
@@ -213,6 +230,13 @@ std::vector<Token> lexical_check(const std::string& s) {
       }
       if (i < n && (s[i] == '.' || digit(s[i])))
         throw ExpressionError("malformed number \"" + s.substr(start, i + 1 - start) + "\"", start);
+      // GiNaC reads numbers exactly: 1E666666666 would be an integer of 666 million digits
+      // (found by fuzzing: a hang); beyond double's range a number is refused
+      const std::string number = s.substr(start, i - start);
+      const std::size_t e_at = number.find_first_of("eE");
+      if (number.size() > 400 || (e_at != std::string::npos && std::fabs(std::atof(number.c_str() + e_at + 1)) > 400) ||
+          !std::isfinite(std::strtod(number.c_str(), nullptr)))
+        throw ExpressionError("number \"" + number.substr(0, 40) + "\" is out of the range of double precision", start);
       if (i < n && ident_start(s[i]))
         throw ExpressionError("missing operator between \"" + s.substr(start, i - start) + "\" and \"" + s[i] +
                                   "...\" (write a '*')",

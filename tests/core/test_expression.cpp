@@ -152,3 +152,41 @@ TEST_CASE("expression: concurrent evaluation is consistent") {
   for (auto& th : threads) th.join();
   for (int t = 0; t < 4; ++t) CHECK(values[t] == doctest::Approx(20.0 * (1 + t)));
 }
+
+TEST_CASE("expression: deep or long input is refused with a message, not a stack overflow") {
+  auto nested = [](const std::string& open, int depth) {
+    std::string s;
+    for (int i = 0; i < depth; ++i) s += open;
+    s += "x";
+    for (int i = 0; i < depth; ++i) s += ")";
+    return s;
+  };
+  // the reproducers: 8000 nested parentheses, sin(sin(...x...)) 7000 deep (SIGSEGV before)
+  for (const auto& [text, limit_position] : {std::pair{nested("(", 8000), 100}, std::pair{nested("sin(", 7000), 403}}) {
+    try {
+      (void)parse_expression(text);
+      FAIL("accepted a 7000-deep expression");
+    } catch (const ExpressionError& e) {
+      CHECK(std::string(e.what()).find("nested too deep") != std::string::npos);
+      CHECK(e.position() == static_cast<std::size_t>(limit_position));  // the 101st '('
+
+    }
+  }
+  // 100 levels are fine and evaluate correctly
+  const auto f = parse_expression(nested("sin(", 99));
+  double v = 0.3;
+  for (int i = 0; i < 99; ++i) v = std::sin(v);
+  CHECK(f->taylor(0.3, 0, 0).f == doctest::Approx(v).epsilon(1e-14));
+  std::string sum = "x";
+  while (sum.size() <= 10000) sum += "+x";
+  CHECK_THROWS_WITH_AS(parse_expression(sum), doctest::Contains("too long"), ExpressionError);
+}
+
+TEST_CASE("expression: numbers beyond double precision are refused (an exact 1E666666666 hung GiNaC)") {
+  // found by the expression fuzzer (fuzz/): "++ +6666666666666666E666666666+666.6++"
+  CHECK_THROWS_WITH_AS(parse_expression("++ +6666666666666666E666666666+666.6++"), doctest::Contains("out of the range"),
+                       ExpressionError);
+  CHECK_THROWS_AS(parse_expression("x + 1e-500"), ExpressionError);
+  CHECK_THROWS_AS(parse_expression("1e309 * x"), ExpressionError);
+  CHECK(parse_expression("1e300 * x")->taylor(1, 0, 0).f == doctest::Approx(1e300));
+}

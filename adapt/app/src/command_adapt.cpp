@@ -22,6 +22,7 @@
 #include "anisometric/adapt/remesh/gmsh_session.hpp"
 #include "anisometric/adapt/io/mesh_io.hpp"
 #include "anisometric/adapt/io/mesh_picture.hpp"
+#include "anisometric/adapt/io/staged_output.hpp"
 #include "anisometric/adapt/remesh/remesher.hpp"
 #include "anisometric/adapt/io/summary_json.hpp"
 #include "anisometric/adapt/loop/test_case.hpp"
@@ -53,6 +54,7 @@ struct Settings {
   bool no_swaps = false;
   bool no_moves = false;
   bool quiet = false;
+  bool accept_count_miss = false;
   int gmsh_verbosity = 0;
   std::string colour_by = "auto";
   std::string remesher = "gmsh";
@@ -108,7 +110,29 @@ std::string format_pass(const PassResult& p, double target, bool has_exact, int 
   s += fmt::format("\n  time    {:.2f} s: derivatives {:.3f}, metric {:.3f}, regularise {:.3f}, remesh {:.3f}, errors {:.3f}, output {:.3f}",
                    p.seconds.total(), p.seconds.derivatives, p.seconds.metric, p.seconds.regularise, p.seconds.remesh,
                    p.seconds.errors, p.seconds.output);
+  if (!p.remesh_note.empty()) s += "\n  warning: " + p.remesh_note;
   return s;
+}
+
+// A final count outside --tolerance of --target (the size bounds can forbid it: --hmin 0.5
+// on [-1,1]^2 leaves room for ~40 triangles, not 500): a warning and exit status 3, or 0
+// with --accept-count-miss. The outputs are written either way.
+int count_miss_status(bool accept, const Domain& domain, const MetricOptions& m, double tolerance, std::size_t triangles) {
+  const double target = m.target_triangles;
+  const double miss = static_cast<double>(triangles) / target - 1;
+  if (std::fabs(miss) <= tolerance) return 0;
+  const BoundingBox& b = domain.bounds();
+  const double area = domain.area() > 0 ? domain.area() : b.width() * b.height();
+  // equilateral triangles of side h have area sqrt(3)/4 h^2
+  const double most = 4 / std::sqrt(3.0) * area / (m.hmin * m.hmin), least = 4 / std::sqrt(3.0) * area / (m.hmax * m.hmax);
+  std::string why = "the remesher did not meet it";
+  if (target > 0.5 * most) why = fmt::format("--hmin {} leaves room for about {:.0f} triangles at most", m.hmin, most);
+  else if (target < 2 * least) why = fmt::format("--hmax {} needs about {:.0f} triangles at least", m.hmax, least);
+  std::cerr << fmt::format("anisometric adapt: warning: the final mesh has {} triangles, {:+.0f}% of --target {} (tolerance "
+                           "{:g}%): {}{}\n",
+                           triangles, 100 * miss, target, 100 * tolerance, why,
+                           accept ? "" : " (exit status 3; --accept-count-miss accepts it)");
+  return accept ? 0 : 3;
 }
 
 std::string caret_message(const std::string& text, const ExpressionError& e) {
@@ -232,19 +256,14 @@ std::unique_ptr<Remesher> make_remesher(const Settings& s, const RunSettings& rs
   throw BadInput(fmt::format("unknown --remesher '{}' (gmsh or ffbamg)", s.remesher));
 }
 
-// --output-mesh and --out checked, the output folder created.
-void prepare_outputs(const Settings& s) {
-  if (!s.output_mesh.empty()) {
-    const std::string ext = fs::path(s.output_mesh).extension().string();
-    if (ext != ".msh" && ext != ".vtu") throw BadInput(fmt::format("--output-mesh '{}': use a .msh or .vtu name", s.output_mesh));
-    const fs::path parent = fs::absolute(s.output_mesh).parent_path();
-    if (!fs::is_directory(parent)) throw BadInput(fmt::format("--output-mesh '{}': folder '{}' does not exist", s.output_mesh, parent.string()));
-  }
-  const fs::path out = s.out;
-  if (fs::exists(out) && !fs::is_directory(out)) throw BadInput(fmt::format("--out '{}' exists and is not a folder", s.out));
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw BadInput(fmt::format("cannot create --out folder '{}': {}", s.out, ec.message()));
+// --output-mesh checked; the files besides --out that the run writes (published with it).
+std::vector<fs::path> extra_outputs(const Settings& s) {
+  if (s.output_mesh.empty()) return {};
+  const std::string ext = fs::path(s.output_mesh).extension().string();
+  if (ext != ".msh" && ext != ".vtu") throw BadInput(fmt::format("--output-mesh '{}': use a .msh or .vtu name", s.output_mesh));
+  const fs::path parent = fs::absolute(s.output_mesh).parent_path();
+  if (!fs::is_directory(parent)) throw BadInput(fmt::format("--output-mesh '{}': folder '{}' does not exist", s.output_mesh, parent.string()));
+  return {s.output_mesh};
 }
 
 RunInfo run_info(const Settings& s, const Source& src, const AdaptOptions& options, const Remesher& remesher) {
@@ -325,8 +344,9 @@ std::vector<double> picture_values(const PassResult& last, const std::string& co
 // final.msh (and --output-mesh), final.png and the summary with the final outputs' time.
 class OutputWriter {
  public:
-  OutputWriter(const Settings& s, const Source& src, const AdaptOptions& options, RunInfo info, std::ostream& log)
-      : s_(s), src_(src), options_(options), info_(std::move(info)), log_(log), out_(s.out) {}
+  OutputWriter(const Settings& s, const Source& src, const AdaptOptions& options, RunInfo info, StagedOutput& staged,
+               std::ostream& log)
+      : s_(s), src_(src), options_(options), info_(std::move(info)), log_(log), staged_(staged), out_(staged.dir()) {}
 
   void on_pass(PassResult& p) {
     if (src_.solution_errors) {  // PDE case: the true error of the pass' u_h (timed as "errors")
@@ -364,10 +384,13 @@ class OutputWriter {
     write_mesh_png(out_ / "final.png", last.mesh, colour, po);
     if (std::getenv("ANISOMETRIC_TIMING"))
       std::cerr << fmt::format("final outputs: msh {:.3f} s, png {:.3f} s\n", msh_seconds, since(t0) - msh_seconds);
-    remove_stale_passes(static_cast<int>(result.passes.size()));
     // final.msh and the picture belong to the run, not to a pass: reported apart
     info_.final_output_seconds = since(t0);
     write_summary(out_ / "summary.json", info_, done_);
+    // all-or-nothing: the staging folder replaces the run's files in --out at once; the passes
+    // of an earlier, longer run in the same folder go, nothing else of the folder's
+    static const std::regex pass_file(R"(iter_\d{3}\.vtu)");
+    staged_.commit([](const std::string& name) { return std::regex_match(name, pass_file); });
     if (!s_.quiet)
       log_ << fmt::format("wrote {}/: iter_001..{:03d}.vtu, adapt.pvd, final.msh, final.png, summary.json{}\n", s_.out,
                           result.passes.size(), result.converged ? " (stopped: the mesh settled)" : "");
@@ -381,18 +404,8 @@ class OutputWriter {
     if (!last.field.empty()) fields[src_.problem.input_mesh ? s_.field_name : "field"] = last.field;
     write_msh(out_ / "final.msh", last.mesh, fields);
     if (s_.output_mesh.empty()) return;
-    if (s_.output_mesh.ends_with(".msh")) write_msh(s_.output_mesh, last.mesh, fields);
-    else write_vtu(s_.output_mesh, last.mesh, point_arrays(last, order()), cell_arrays(last));
-  }
-
-  // stale passes of an earlier, longer run in the same folder
-  void remove_stale_passes(int passes) {
-    std::error_code ec;
-    for (int k = passes + 1; k < 1000; ++k) {
-      const fs::path stale = out_ / fmt::format("iter_{:03d}.vtu", k);
-      if (!fs::exists(stale)) break;
-      fs::remove(stale, ec);
-    }
+    if (s_.output_mesh.ends_with(".msh")) write_msh(staged_.staged(0), last.mesh, fields);
+    else write_vtu(staged_.staged(0), last.mesh, point_arrays(last, order()), cell_arrays(last));
   }
 
   const Settings& s_;
@@ -400,6 +413,7 @@ class OutputWriter {
   const AdaptOptions& options_;
   RunInfo info_;
   std::ostream& log_;
+  StagedOutput& staged_;
   fs::path out_;
   std::vector<PassResult> done_;  // without meshes, for the summary
   std::vector<PvdEntry> series_;
@@ -416,14 +430,15 @@ int run(const Settings& s, std::ostream& log) {
   const AdaptOptions options = adapt_options(s, rs);
   check_function_on_domain(src.problem, options);
   const std::unique_ptr<Remesher> remesher = make_remesher(s, rs);
-  prepare_outputs(s);
+  StagedOutput staged(s.out, extra_outputs(s));  // all-or-nothing: published at the end
   RunInfo info = run_info(s, src, options, *remesher);
   if (!s.quiet) print_header(log, info, options, src.problem.input_mesh.has_value());
-  OutputWriter writer(s, src, options, std::move(info), log);
+  OutputWriter writer(s, src, options, std::move(info), staged, log);
   const AdaptResult result =
       run_adaptation(src.problem, options, *remesher, [&](PassResult& p) { writer.on_pass(p); });
   writer.finish(result);
-  return 0;
+  return count_miss_status(s.accept_count_miss, src.problem.domain, options.metric, options.target_tolerance,
+                           result.passes.back().triangles);
 }
 
 // The options whose defaults resolve_settings decides: typed into `v`, read back into the
@@ -492,6 +507,9 @@ void add_program_options(CLI::App& app, Settings& s) {
   app.add_option("--remesher", s.remesher, "gmsh (BAMG in gmsh) or ffbamg (FreeFem's BAMG, cross-check)")->capture_default_str();
   app.add_option("--gmsh-verbosity", s.gmsh_verbosity, "gmsh's own messages (0..5)");
   app.add_flag("--quiet,-q", s.quiet, "no progress output");
+  app.add_flag("--accept-count-miss", s.accept_count_miss,
+               "exit 0 even when the final triangle count is outside --tolerance of --target (a warning is printed; "
+               "without this flag the exit status is then 3)");
   app.footer(
       "Examples:\n"
       "  anisometric adapt --case reference --norm H1 --alpha 100 --target 2000 --out out\n"
