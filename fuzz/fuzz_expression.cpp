@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const std::invalid_argument&) {
     return 0;
   }
-  for (const auto [x, y] : {std::pair{0.3, -0.7}, std::pair{-1.0, 1.0}, std::pair{0.0, 0.0}}) {
+  for (const auto& [x, y] : {std::pair{0.3, -0.7}, std::pair{-1.0, 1.0}, std::pair{0.0, 0.0}}) {
     try {
       const anisometric::Taylor3 t = f->taylor(x, y, 3);
       if (!std::isfinite(t.f)) std::abort();  // a NaN or inf left the parser's function
