@@ -160,7 +160,7 @@ TEST_CASE("every meaningless value is refused with a message naming the option")
       {[](RunRequest& r) { r.sliverness_weight = kNan; }, "--sliverness-weight must be >= 0"},
       {[](RunRequest& r) { r.optimize = "maybe"; }, "--optimize must be auto, on or off"},
       {[](RunRequest& r) { r.norm = "L7"; }, "unknown norm"},
-      {[](RunRequest& r) { r.degree = 3; }, "--degree must be 1 (P1) or 2 (P2)"},
+      {[](RunRequest& r) { r.degree = 4; }, "--degree must be 1 (P1), 2 (P2) or 3 (P3)"},
   };
   for (const Bad& b : cases) {
     RunRequest r = request(Program::Adapt, "L2", 2);
