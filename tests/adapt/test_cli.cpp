@@ -148,8 +148,8 @@ TEST_CASE("bad input: clear message, non-zero exit, earlier outputs intact") {
 }
 
 TEST_CASE("arguments the parser refuses: exit status 2 and one line on stderr, as for every bad argument") {
-  for (const std::string bad : {"adapt --degree 3", "adapt --optimize maybe", "adapt --frobnicate 3", "adapt --target x",
-                                "study --degree 3", "study --optimize maybe"}) {
+  for (const std::string bad : {"adapt --degree 4", "adapt --optimize maybe", "adapt --frobnicate 3", "adapt --target x",
+                                "study --degree 4", "study --optimize maybe"}) {
     const Run r = run(bad + " --out " + (tmp_root / "never").string());
     INFO(bad << ": " << r.err);
     CHECK(r.status == 2);
