@@ -54,7 +54,7 @@ def test_non_spd_metrics_name_the_vertex(square):
     ({"nrom": "L2"}, r"metric_field: unknown option 'nrom' \(known: .*norm"),
     ({"norm": "L3"}, r"unknown norm 'L3'"),
     ({"norm": "H1", "p": 3}, r"norm H1 means p = 2; use norm W1p with p 3"),
-    ({"degree": 3}, r"degree must be 1 \(P1\) or 2 \(P2\), got 3"),
+    ({"degree": 4}, r"degree must be 1 \(P1\), 2 \(P2\) or 3 \(P3\), got 4"),
     ({"target": float("nan")}, r"option 'target' must be a finite number"),
     ({"target": "many"}, r"option 'target' must be a number, got 'many'"),
     ({"target": 100, "target_complexity": 200}, r"option 'target' given twice"),
