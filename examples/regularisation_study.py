@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Issue 7 study: what graded / quasi-acute regularisation of the metric (thesis Part III,
+"""Study: what graded / quasi-acute regularisation of the metric (thesis Part III,
 `anisometric adapt --grading G --lipschitz L`) does to the meshes BAMG realises, on the
 thesis' reference function at ~2000 triangles, WITHOUT the error-driven optimiser
 (`--optimize off`): the metric alone. The parts "defaults" and "sliverness" add the optimiser

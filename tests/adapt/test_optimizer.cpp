@@ -68,7 +68,7 @@ double rms_sliverness(const TriangleMesh& m) {
 }  // namespace
 
 TEST_CASE("the sliverness penalty keeps the optimised mesh free of slivers at a small cost in error") {
-  // Issue 7: the error alone drives the optimiser to obtuse slivers (the H1 error of the exact
+  // The error alone drives the optimiser to obtuse slivers (the H1 error of the exact
   // function tolerates them along level lines); error + w S(T)^2 keeps S bounded (thesis
   // Proposition propSTan: W^{1,p} needs bounded sliverness). A perturbed grid starts with S > 1.
   const auto f = reference_function();

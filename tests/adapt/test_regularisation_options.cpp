@@ -1,4 +1,4 @@
-// Issue 7: `anisometric adapt --grading G --lipschitz L` (thesis Part III, graded and
+// `anisometric adapt --grading G --lipschitz L` (thesis Part III, graded and
 // quasi-acute metrics) are accepted, recorded in summary.json, refused when negative, and the
 // regularised metric gives BAMG meshes with fewer slivers.
 #include <doctest/doctest.h>

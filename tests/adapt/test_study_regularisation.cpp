@@ -1,4 +1,4 @@
-// Issue 7 for the PDE studies: `anisometric study --grading G --lipschitz L --remesher R
+// For the PDE studies: `anisometric study --grading G --lipschitz L --remesher R
 // --gradation X --smoothing K` reach the adaptation loop (a 'regularise' time, S/rho/sigma and
 // the settings in study.csv), default per metric as in `anisometric adapt`, and bad values are
 // refused with exit status 2 and a one-line message.

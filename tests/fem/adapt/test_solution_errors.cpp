@@ -52,7 +52,7 @@ TEST_CASE("summary.json carries the solution errors of a PDE pass") {
 }
 
 TEST_CASE("PDE case: optimising the final mesh with the recovered derivatives' models lowers S and the FE error") {
-  // Issue 7: without the exact function the optimiser's objective is each triangle's local
+  // Without the exact function the optimiser's objective is each triangle's local
   // model (mean of its vertices' recovered Hessians) plus the sliverness penalty; measured at
   // 2000 triangles (median of 5) it lowers |u - u_h|_H1 by ~10% and S from 3.1 to 2.5.
   const TestCase* c = test_cases().find("interior_layer");
