@@ -13,37 +13,50 @@ add_library(gmsh_sdk INTERFACE)
 target_include_directories(gmsh_sdk SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
 target_link_libraries(gmsh_sdk INTERFACE ${GMSH_LIBRARY})
 
-# The parts, by dependency: remesh (gmsh, ffbamg, the domain), loop (the adaptation loop, the
-# optimiser, the test and PDE cases), io (VTK, JSON, PNG, mesh files), app (the commands, CLI11).
-set(ANISOMETRIC_ADAPT_PARTS remesh loop io app)
-set(ANISOMETRIC_ADAPT_SOURCES)
-set(ANISOMETRIC_ADAPT_INCLUDES)
-foreach(part ${ANISOMETRIC_ADAPT_PARTS})
-  file(GLOB part_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/src/*.cpp)
-  list(APPEND ANISOMETRIC_ADAPT_SOURCES ${part_sources})
-  list(APPEND ANISOMETRIC_ADAPT_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/${part}/include)
-endforeach()
-list(REMOVE_ITEM ANISOMETRIC_ADAPT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/src/main.cpp)
-
+# The parts, one static library each, by dependency: app -> loop -> remesh, io -> core.
+#   remesh: gmsh's BAMG (with the gmsh < 4.9 fix), FreeFem's ffbamg, the domain;
+#   io:     VTK (.vtu/.pvd), PNG pictures (cairo), mesh files in and out, atomic writes;
+#   loop:   the adaptation loop, the optimiser, the test and PDE cases, the convergence study;
+#   app:    the commands metric, adapt, study, measure (CLI11) and summary.json.
 # Static, so that the interposed gmsh symbol (gmsh_metric_fix.cpp) lands in each executable;
-# every executable linking it must export its symbols (anisometric_enable_gmsh_fix below).
-add_library(anisometric_adapt STATIC ${ANISOMETRIC_ADAPT_SOURCES})
-add_library(anisometric::adapt ALIAS anisometric_adapt)
-target_include_directories(anisometric_adapt PUBLIC ${ANISOMETRIC_ADAPT_INCLUDES})
-target_link_libraries(anisometric_adapt
-  PUBLIC anisometric::core anisometric::settings gmsh_sdk Eigen3::Eigen fmt::fmt
-  PRIVATE ${VTK_LIBRARIES} ZLIB::ZLIB PkgConfig::CAIRO CLI11::CLI11 nlohmann_json::nlohmann_json anisometric_warnings)
-target_link_libraries(anisometric_adapt PUBLIC anisometric_fem)
-target_compile_definitions(anisometric_adapt PRIVATE ANISOMETRIC_VERSION="${PROJECT_VERSION}")
+# every executable linking them must export its symbols (ENABLE_EXPORTS, -rdynamic below).
+function(anisometric_adapt_part part)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/src/*.cpp)
+  list(REMOVE_ITEM sources ${CMAKE_CURRENT_SOURCE_DIR}/app/src/main.cpp)
+  add_library(anisometric_adapt_${part} STATIC ${sources})
+  add_library(anisometric::adapt_${part} ALIAS anisometric_adapt_${part})
+  target_include_directories(anisometric_adapt_${part} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${part}/include)
+  target_link_libraries(anisometric_adapt_${part} PRIVATE anisometric_warnings)
+endfunction()
+
+anisometric_adapt_part(remesh)
+target_link_libraries(anisometric_adapt_remesh PUBLIC anisometric::core gmsh_sdk Eigen3::Eigen fmt::fmt)
 find_program(FFBAMG_EXECUTABLE ffbamg)
 if(FFBAMG_EXECUTABLE)
-  target_compile_definitions(anisometric_adapt PRIVATE ANISOMETRIC_FFBAMG="${FFBAMG_EXECUTABLE}")
+  target_compile_definitions(anisometric_adapt_remesh PRIVATE ANISOMETRIC_FFBAMG="${FFBAMG_EXECUTABLE}")
 endif()
 # -rdynamic: libgmsh's internal calls to intersection(SMetric3, SMetric3) resolve to ours.
-set_target_properties(anisometric_adapt PROPERTIES INTERFACE_LINK_OPTIONS "-rdynamic")
+set_target_properties(anisometric_adapt_remesh PROPERTIES INTERFACE_LINK_OPTIONS "-rdynamic")
+
+anisometric_adapt_part(io)
+target_link_libraries(anisometric_adapt_io PUBLIC anisometric::core fmt::fmt
+  PRIVATE anisometric_adapt_remesh ${VTK_LIBRARIES} ZLIB::ZLIB PkgConfig::CAIRO)
+
+anisometric_adapt_part(loop)
+target_link_libraries(anisometric_adapt_loop PUBLIC anisometric_adapt_remesh anisometric::core anisometric_fem
+  anisometric::settings PRIVATE anisometric_adapt_io)
+
+anisometric_adapt_part(app)
+target_link_libraries(anisometric_adapt_app PUBLIC anisometric_adapt_loop anisometric_adapt_io
+  PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# The whole adaptation library (tests, benchmarks, the Python module).
+add_library(anisometric_adapt INTERFACE)
+add_library(anisometric::adapt ALIAS anisometric_adapt)
+target_link_libraries(anisometric_adapt INTERFACE anisometric_adapt_app)
 
 add_executable(anisometric app/src/main.cpp)
 set_target_properties(anisometric PROPERTIES ENABLE_EXPORTS ON)
-target_link_libraries(anisometric PRIVATE anisometric_adapt anisometric_warnings)
+target_link_libraries(anisometric PRIVATE anisometric_adapt_app anisometric_warnings)
 target_compile_definitions(anisometric PRIVATE
   ANISOMETRIC_VERSION="${PROJECT_VERSION}")

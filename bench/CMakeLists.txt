@@ -5,6 +5,7 @@ foreach(src ${ANISOMETRIC_CORE_BENCHES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE anisometric::core anisometric_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # bench_timing.hpp
 endforeach()
 if(TARGET anisometric_adapt)
   file(GLOB ANISOMETRIC_ADAPT_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/adapt/*.cpp)

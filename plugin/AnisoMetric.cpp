@@ -119,7 +119,7 @@ class AnisoMetric : public E_F0mps {
   // The options of one call, resolved (both spellings) and validated.
   struct Call {
     am::MetricOptions metric;
-    double grading = 0, lipschitz = 0;
+    am::RegularisationOptions regularisation;  // graded / Lipschitz-size metrics (0 = off)
     KN<double>* derivatives_out = nullptr;
     bool derivatives_sized = false;  // MetricPk's Derivatives=: the array must have (m+1) nv entries
   };
@@ -202,7 +202,7 @@ AnisoMetric::Call AnisoMetric::read_options(Stack stack, const am::TriangleMesh&
   for (const std::string& note : names.notes) cout << "  -- anisoMetric note: " << note << endl;
   Call call;
   call.metric = settings.metric;
-  call.grading = settings.grading, call.lipschitz = settings.lipschitz;
+  call.regularisation = settings.regularisation;
   KN<double>* none = nullptr;
   call.derivatives_out = names.derivatives == amp::DerivativesArray::MetricPk ? arg(kDerivativesPk, stack, none)
                                                                               : arg(kDerivatives, stack, none);
@@ -374,9 +374,8 @@ AnyType AnisoMetric::compute(Stack stack) const {
 
   // Optional thesis Part III regularisation (graded / Lipschitz-size metrics), rescaled to the
   // same target: only ever refines, so the clamps and SPD-ness are kept.
-  const am::MetricRegularisation regularisation{call.grading, call.lipschitz};
-  if (regularisation.enabled()) {
-    am::regularise_metric_field(mesh, field, options, regularisation);
+  if (call.regularisation.enabled()) {
+    am::regularise_metric_field(mesh, field, options, call.regularisation);
     stage("regularisation");
   }
   export_derivatives(call.derivatives_out, call.derivatives_sized, derivatives);

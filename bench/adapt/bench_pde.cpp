@@ -38,10 +38,10 @@ int main(int argc, char** argv) {
         ao.metric.spec.alpha = degree == 1 ? 10 : 0;  // the study defaults
         ao.metric.target_triangles = target;
         ao.metric.hmax = std::max(problem.domain.bounds().width(), problem.domain.bounds().height());
-        ao.iterations = 2;
-        ao.max_count_retries = 0;
-        ao.compute_errors = false;
-        ao.optimize_edges = ao.relocate_vertices = false;
+        ao.loop.iterations = 2;
+        ao.loop.max_count_retries = 0;
+        ao.loop.compute_errors = false;
+        ao.optimiser = {.swap_edges = false, .relocate_vertices = false};
         auto observer = [&](PassResult& p) {
           const auto& rec = *solver->last();
           const auto t0 = std::chrono::steady_clock::now();

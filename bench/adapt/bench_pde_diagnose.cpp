@@ -30,9 +30,9 @@ int main(int argc, char** argv) {
     ao.metric.spec.degree = degree;
     ao.metric.target_triangles = target;
     ao.metric.hmax = hmax;
-    ao.iterations = 3;
-    ao.compute_errors = false;
-    ao.optimize_edges = ao.relocate_vertices = false;
+    ao.loop.iterations = 3;
+    ao.loop.compute_errors = false;
+    ao.optimiser = {.swap_edges = false, .relocate_vertices = false};
     AdaptResult res = run_adaptation(problem, ao, *remesher, [&](PassResult& p) {
       const SolutionErrors e = solver->errors(p.mesh, solver->last()->u);
       std::printf("pass %d: %zu triangles  FE L2 %.4e H1 %.4e  I L2 %.4e H1 %.4e\n", p.index, p.triangles, e.l2, e.h1, e.interp_l2, e.interp_h1);
@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
     const EdgeTable edges = build_edges(mesh);
     const FeFunction uh = solver->solve(mesh, degree);
     const FeFunction iu = interpolate(mesh, edges, *pde.exact, degree);
-    const ErrorRequest rq[] = {{&uh, ErrorNorm::Lp}, {&iu, ErrorNorm::Lp}, {&uh, ErrorNorm::W1p}, {&iu, ErrorNorm::W1p}};
+    const ErrorRequest rq[] = {{&uh, Norm::Lp}, {&iu, Norm::Lp}, {&uh, Norm::W1p}, {&iu, Norm::W1p}};
     const auto r = fe_errors(mesh, edges, rq, *pde.exact, 2);
     double in[4] = {}, out[4] = {};
     std::size_t nin = 0;

@@ -13,20 +13,11 @@
 #include "anisometric/expression.hpp"
 #include "anisometric/interpolation_error.hpp"
 #include "anisometric/reference_function.hpp"
+#include "anisometric/test_functions.hpp"
 
 using namespace anisometric;
 
 namespace {
-
-class Cubic final : public SmoothFunction {
- public:
-  Taylor3 taylor(double x, double y, int order) const override {
-    Taylor3 t;
-    t.f = x * x * x + x * y * y;
-    if (order >= 1) t.d1 = {3 * x * x + y * y, 2 * x * y};
-    return t;
-  }
-};
 
 double cpu_since(std::clock_t c0) { return static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC; }
 
@@ -46,8 +37,8 @@ int bench_p3(const SmoothFunction& layer) {
       c0 = std::clock();
       const FeFunction p3 = interpolate(mesh, edges, layer, 3);
       ti3 = std::fmin(ti3, cpu_since(c0));
-      const ErrorRequest q2[2] = {{&p2, ErrorNorm::Lp}, {&p2, ErrorNorm::W1p}};
-      const ErrorRequest q3[2] = {{&p3, ErrorNorm::Lp}, {&p3, ErrorNorm::W1p}};
+      const ErrorRequest q2[2] = {{&p2, Norm::Lp}, {&p2, Norm::W1p}};
+      const ErrorRequest q3[2] = {{&p3, Norm::Lp}, {&p3, Norm::W1p}};
       c0 = std::clock();
       const auto e2 = fe_errors(mesh, edges, q2, layer, 2.0);
       tf2 = std::fmin(tf2, cpu_since(c0));
@@ -63,12 +54,9 @@ int bench_p3(const SmoothFunction& layer) {
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const SmoothFunction& layer = *thesis_reference_function();  // f = tanh((2x - sin 5y)/0.1) + x^3 + x y^2
-  if (argc > 1 && std::strcmp(argv[1], "--accuracy") == 0) {
-    for (int n : {32, 8}) {
+// Relative change of the four errors with the subdivision s, and the adaptive rule's accuracy.
+int accuracy(const SmoothFunction& layer) {
+  for (int n : {32, 8}) {
     const TriangleMesh mesh = structured_rectangle(-1, 1, -1, 1, n, n);
     std::printf("mesh: %zu triangles; f = tanh((2x - sin 5y)/0.1) + x^3 + x y^2, degree-6 rule\n",
                 mesh.num_triangles());
@@ -98,10 +86,13 @@ int main(int argc, char** argv) {
     std::printf("fixed s=4:       192.0 points/triangle, rel. error vs s=32: %.1e %.1e %.1e %.1e\n",
                 std::fabs(s4.L2_P1 / ref.L2_P1 - 1), std::fabs(s4.H1_P1 / ref.H1_P1 - 1),
                 std::fabs(s4.L2_P2 / ref.L2_P2 - 1), std::fabs(s4.H1_P2 / ref.H1_P2 - 1));
-    }
-    return 0;
   }
-  const Cubic cubic;
+  return 0;
+}
+
+// Timings of interpolation_errors() and its parts at ~2k / 20k / 200k triangles.
+int timings(const SmoothFunction& layer) {
+  const testing::CubicPolynomial cubic({0, 0, 0, 0, 0, 0, 1, 0, 1, 0});  // x^3 + x y^2
   std::printf("interpolation_errors (L2/H1 x P1/P2, p = 2, s = 4, degree 6: 192 points per triangle)\n"
               "CPU seconds (std::clock, min over repetitions); 'edges' = build_edges, 'interp' = P2 interpolant,\n"
               "'errors' = fe_errors for the 4 errors, 'total' = interpolation_errors() (all of it)\n");
@@ -120,7 +111,7 @@ int main(int argc, char** argv) {
       const FeFunction p2 = interpolate(mesh, edges, layer, 2);
       ti = std::fmin(ti, cpu_since(c0));
       const FeFunction p1{1, p2.vertex_values, {}, {}};
-      const ErrorRequest req[4] = {{&p1, ErrorNorm::Lp}, {&p1, ErrorNorm::W1p}, {&p2, ErrorNorm::Lp}, {&p2, ErrorNorm::W1p}};
+      const ErrorRequest req[4] = {{&p1, Norm::Lp}, {&p1, Norm::W1p}, {&p2, Norm::Lp}, {&p2, Norm::W1p}};
       c0 = std::clock();
       const auto errs = fe_errors(mesh, edges, req, layer, 2.0);
       tf = std::fmin(tf, cpu_since(c0));
@@ -147,5 +138,14 @@ int main(int argc, char** argv) {
     std::printf("%10zu %9.4f %9.4f %9.4f %9.4f %14.1f %12.4f %13.4f %15.4f\n", mesh.num_triangles(), te, ti, tf, tl,
                 1e9 * tf / (192.0 * mesh.num_triangles()), tc, tp, ta);
   }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const SmoothFunction& layer = *thesis_reference_function();  // f = tanh((2x - sin 5y)/0.1) + x^3 + x y^2
+  if (argc > 1 && std::strcmp(argv[1], "--accuracy") == 0) return accuracy(layer);
+  if (const int status = timings(layer)) return status;
   return bench_p3(layer);
 }

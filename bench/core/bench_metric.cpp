@@ -16,6 +16,7 @@
 
 #include "anisometric/metric_field.hpp"
 #include "anisometric/shape_matrix.hpp"
+#include "bench_timing.hpp"
 
 using namespace anisometric;
 
@@ -23,17 +24,7 @@ namespace {
 
 template <class F>
 double time_per_call(std::size_t n, F&& f) {
-  // best of 3 runs
-  double best = 1e300;
-  for (int rep = 0; rep < 3; ++rep) {
-    timespec t0{}, t1{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
-    f();
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
-    const double s = static_cast<double>(t1.tv_sec - t0.tv_sec) + 1e-9 * static_cast<double>(t1.tv_nsec - t0.tv_nsec);
-    best = std::min(best, s);
-  }
-  return n / best / 1e6;  // million per second
+  return n / bench::best_cpu_seconds(3, f) / 1e6;  // million per second, best of 3 runs
 }
 
 }  // namespace

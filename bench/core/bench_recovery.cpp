@@ -69,13 +69,11 @@ Errors compare(const DerivativeField& rec, const DerivativeField& ex, const Edge
 //   d^m f(s) ~ -(3 / |patch|) sum_T |T| d^(m-1) u_T (x) grad lambda_s|_T   (symmetrised),
 // boundary vertices take the mean of their neighbours closer to the interior, then
 // `iters` Jacobi sweeps average each vertex over its triangles.
-DerivativeField green_jacobi(const TriangleMesh& mesh, const EdgeTable& edges, const std::vector<double>& vv,
-                             const std::vector<double>& ev, int order, int iters = 3) {
+// The Green formula on every triangle, divided by the patch areas.
+void green_formula(const TriangleMesh& mesh, const EdgeTable& edges, const std::vector<double>& vv,
+                   const std::vector<double>& ev, DerivativeField& d) {
   const std::size_t nv = mesh.num_vertices();
-  const int m1 = order + 1;
-  DerivativeField d;
-  d.order = order;
-  d.values.assign(nv * m1, 0.0);
+  const int order = d.order, m1 = order + 1;
   std::vector<double> area(nv, 0.0);
   for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
     const auto& tri = mesh.triangles[t];
@@ -128,7 +126,11 @@ DerivativeField green_jacobi(const TriangleMesh& mesh, const EdgeTable& edges, c
   }
   for (std::size_t v = 0; v < nv; ++v)
     for (int k = 0; k < m1; ++k) d.values[v * m1 + k] *= 3 / area[v];
-  // boundary: breadth-first from the interior, mean of the closer neighbours
+}
+
+// Boundary vertices: breadth-first from the interior, the mean of the closer neighbours.
+void fill_boundary(const EdgeTable& edges, std::size_t nv, DerivativeField& d) {
+  const int m1 = d.order + 1;
   std::vector<std::vector<int>> nb(nv);
   for (const auto& e : edges.edges) {
     nb[e[0]].push_back(e[1]);
@@ -157,6 +159,12 @@ DerivativeField green_jacobi(const TriangleMesh& mesh, const EdgeTable& edges, c
       }
     for (int k = 0; k < m1; ++k) d.values[v * m1 + k] = acc[k] / count;
   }
+}
+
+// `iters` Jacobi sweeps: each vertex the mean over its triangles' vertices.
+void jacobi_smoothing(const TriangleMesh& mesh, int iters, DerivativeField& d) {
+  const std::size_t nv = mesh.num_vertices();
+  const int m1 = d.order + 1;
   std::vector<int> card(nv, 0);
   for (const auto& t : mesh.triangles)
     for (int k : t) card[k] += 3;
@@ -171,6 +179,16 @@ DerivativeField green_jacobi(const TriangleMesh& mesh, const EdgeTable& edges, c
     for (std::size_t v = 0; v < nv; ++v)
       for (int k = 0; k < m1; ++k) d.values[v * m1 + k] = next[v * m1 + k] / card[v];
   }
+}
+
+DerivativeField green_jacobi(const TriangleMesh& mesh, const EdgeTable& edges, const std::vector<double>& vv,
+                             const std::vector<double>& ev, int order, int iters = 3) {
+  DerivativeField d;
+  d.order = order;
+  d.values.assign(mesh.num_vertices() * static_cast<std::size_t>(order + 1), 0.0);
+  green_formula(mesh, edges, vv, ev, d);
+  fill_boundary(edges, mesh.num_vertices(), d);
+  jacobi_smoothing(mesh, iters, d);
   return d;
 }
 

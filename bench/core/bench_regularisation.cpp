@@ -23,8 +23,38 @@
 #include "anisometric/metric_field.hpp"
 #include "anisometric/recovery.hpp"
 #include "anisometric/regularisation.hpp"
+#include "bench_timing.hpp"
 
 using namespace anisometric;
+
+namespace {
+
+// The metrics against a saved run: per vertex the log-distance d_x (how far in relative
+// size/shape) and the size ratio; 1 when the file cannot be read.
+int compare_with(const std::vector<Sym2>& h, const std::string& compare) {
+  std::vector<Sym2> ref(h.size());
+  std::ifstream in(compare, std::ios::binary);
+  in.read(reinterpret_cast<char*>(ref.data()), static_cast<std::streamsize>(ref.size() * sizeof(Sym2)));
+  if (!in) {
+    std::fprintf(stderr, "cannot read %zu metrics from %s\n", ref.size(), compare.c_str());
+    return 1;
+  }
+  std::vector<double> dx(h.size()), ratio(h.size());
+  for (std::size_t v = 0; v < h.size(); ++v) {
+    const Eigen2 p = eigen(h[v]), q = eigen(ref[v]);
+    dx[v] = std::fabs(0.25 * std::log(h[v].det() / ref[v].det()));
+    ratio[v] = std::fmax(std::fabs(std::log(p.l1 / q.l1)), std::fabs(std::log(p.l2 / q.l2))) / 2;
+  }
+  std::sort(dx.begin(), dx.end());
+  std::sort(ratio.begin(), ratio.end());
+  auto q = [](const std::vector<double>& x, double f) { return x[std::min(x.size() - 1, static_cast<std::size_t>(f * x.size()))]; };
+  std::printf("vs %s: |log size ratio| (det^1/4) median %.2e p99 %.2e max %.2e; "
+              "|log eigen-size ratio| median %.2e p99 %.2e max %.2e\n",
+              compare.c_str(), q(dx, 0.5), q(dx, 0.99), dx.back(), q(ratio, 0.5), q(ratio, 0.99), ratio.back());
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   double target = 200000, lipschitz = 0.5, grading = 0;
@@ -61,19 +91,14 @@ int main(int argc, char** argv) {
   RegularisationOptions ro;
   ro.grading = grading;
   ro.lipschitz = lipschitz;
-  ro.target_triangles = target;
-  ro.hmin = mo.hmin;
-  ro.hmax = mo.hmax;
   std::vector<double> seconds;
   std::vector<Sym2> h;
   RegularisationReport rep;
   for (int r = 0; r < std::max(repeats, 1); ++r) {
     h = field.metric;
-    timespec t0{}, t1{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0);
-    rep = regularise_metric(mesh, h, ro);
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1);
-    seconds.push_back(static_cast<double>(t1.tv_sec - t0.tv_sec) + 1e-9 * static_cast<double>(t1.tv_nsec - t0.tv_nsec));
+    const double t0 = bench::thread_cpu_seconds();
+    rep = regularise_metric(mesh, h, ro, {target, mo.hmin, mo.hmax});
+    seconds.push_back(bench::thread_cpu_seconds() - t0);
   }
   std::sort(seconds.begin(), seconds.end());
   const EdgeTable edges = build_edges(mesh);
@@ -91,27 +116,6 @@ int main(int argc, char** argv) {
     std::ofstream out(save, std::ios::binary);
     out.write(reinterpret_cast<const char*>(h.data()), static_cast<std::streamsize>(h.size() * sizeof(Sym2)));
   }
-  if (!compare.empty()) {
-    std::vector<Sym2> ref(h.size());
-    std::ifstream in(compare, std::ios::binary);
-    in.read(reinterpret_cast<char*>(ref.data()), static_cast<std::streamsize>(ref.size() * sizeof(Sym2)));
-    if (!in) {
-      std::fprintf(stderr, "cannot read %zu metrics from %s\n", ref.size(), compare.c_str());
-      return 1;
-    }
-    // per vertex: the log-distance d_x (how far in relative size/shape), and the size ratio
-    std::vector<double> dx(h.size()), ratio(h.size());
-    for (std::size_t v = 0; v < h.size(); ++v) {
-      const Eigen2 p = eigen(h[v]), q = eigen(ref[v]);
-      dx[v] = std::fabs(0.25 * std::log(h[v].det() / ref[v].det()));
-      ratio[v] = std::fmax(std::fabs(std::log(p.l1 / q.l1)), std::fabs(std::log(p.l2 / q.l2))) / 2;
-    }
-    std::sort(dx.begin(), dx.end());
-    std::sort(ratio.begin(), ratio.end());
-    auto q = [](const std::vector<double>& x, double f) { return x[std::min(x.size() - 1, static_cast<std::size_t>(f * x.size()))]; };
-    std::printf("vs %s: |log size ratio| (det^1/4) median %.2e p99 %.2e max %.2e; "
-                "|log eigen-size ratio| median %.2e p99 %.2e max %.2e\n",
-                compare.c_str(), q(dx, 0.5), q(dx, 0.99), dx.back(), q(ratio, 0.5), q(ratio, 0.99), ratio.back());
-  }
+  if (!compare.empty()) return compare_with(h, compare);
   return 0;
 }

@@ -11,14 +11,9 @@
 
 #include "anisometric/detail/cubic_shape.hpp"
 #include "anisometric/shape_matrix.hpp"
+#include "bench_timing.hpp"
 
 using namespace anisometric;
-
-static double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 int main(int argc, char** argv) {
   const int n = argc > 1 ? std::atoi(argv[1]) : 1000000;
@@ -39,15 +34,13 @@ int main(int argc, char** argv) {
   auto run = [&](const char* name, const std::vector<int>& idx, bool constrained) {
     if (idx.empty()) return;
     const int m = int(idx.size());
-    double best = HUGE_VAL, sink = 0;
-    for (int r = 0; r < repeats; ++r) {
-      const double t0 = cpu_now();
+    double sink = 0;
+    const double best = bench::best_cpu_seconds(repeats, [&] {
       for (int k = 0; k < n; ++k) {
         const int i = idx[k % m];
         sink += constrained ? shape_lp_p2(pis[i], alphas[i]).trace() : shape_lp_p2(pis[i]).trace();
       }
-      best = std::fmin(best, cpu_now() - t0);
-    }
+    });
     std::printf("%-46s %7.3f M evals/s  (%6.1f ns/eval)  [checksum %.6g]\n", name, n / best * 1e-6, best / n * 1e9, sink);
   };
   std::vector<int> all(n);

@@ -10,14 +10,9 @@
 #include <vector>
 
 #include "anisometric/shape_matrix.hpp"
+#include "bench_timing.hpp"
 
 using namespace anisometric;
-
-static double cpu_now() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 int main(int argc, char** argv) {
   const int n = argc > 1 ? std::atoi(argv[1]) : 20000;
@@ -31,12 +26,10 @@ int main(int argc, char** argv) {
   const Quartic base[3] = {{1, 0, 0, 0, 0}, {0, 0.25, 0, 0, 0}, {0, 0, 1.0 / 6, 0, 0}};
   for (int i = 0; i < n; ++i) degen[i] = base[i % 3].compose(Mat2::rotation(U(rng)));
   auto run = [&](const char* name, const std::vector<Quartic>& in, double ratio, bool w1p) {
-    double best = HUGE_VAL, sink = 0;
-    for (int r = 0; r < repeats; ++r) {
-      const double t0 = cpu_now();
+    double sink = 0;
+    const double best = bench::best_cpu_seconds(repeats, [&] {
       for (int i = 0; i < n; ++i) sink += (w1p ? shape_w1p_p3(in[i], ratio) : shape_lp_p3_relative(in[i], ratio)).trace();
-      best = std::fmin(best, cpu_now() - t0);
-    }
+    });
     std::printf("%-44s ratio %-6g %8.4f M evals/s  (%8.1f ns/eval)  [checksum %.6g]\n", name, ratio, n / best * 1e-6,
                 best / n * 1e9, sink);
   };

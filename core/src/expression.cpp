@@ -151,8 +151,8 @@ bool digit(char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }
 constexpr std::size_t kMaxExpressionLength = 10000;  // characters
 constexpr std::size_t kMaxNesting = 100;             // parentheses open at once
 
-// Splits the text into tokens and rejects what GiNaC would report without a position.
-std::vector<Token> lexical_check(const std::string& s) {
+// The size limits: nesting depth and length.
+void check_limits(const std::string& s) {
   std::size_t depth = 0;
   for (std::size_t i = 0; i < s.size(); ++i)
     if (s[i] == '(' && ++depth > kMaxNesting)
@@ -163,6 +163,93 @@ std::vector<Token> lexical_check(const std::string& s) {
     throw ExpressionError("the expression is too long (" + std::to_string(s.size()) + " characters; at most " +
                               std::to_string(kMaxExpressionLength) + ")",
                           kMaxExpressionLength);
+}
+
+bool is_variable_or_constant(const std::string& name) { return name == "x" || name == "y" || name == "pi" || name == "e"; }
+
+// The arity of a call whose '(' is at j (GiNaC's reader would take "f()" for any arity and crash).
+void check_arity(const std::string& s, const std::string& name, std::size_t j, std::size_t start) {
+  const std::size_t n = s.size();
+  int depth = 0, args = 1;
+  bool empty = true;
+  for (std::size_t k = j; k < n; ++k) {
+    const char ch = s[k];
+    if (ch == '(') {
+      if (depth++ > 0) empty = false;
+    } else if (ch == ')') {
+      if (--depth == 0) break;
+      empty = false;
+    } else if (ch == ',' && depth == 1) {
+      ++args;
+    } else if (!std::isspace(static_cast<unsigned char>(ch))) {
+      empty = false;
+    }
+  }
+  const int arity = (name == "pow" || name == "atan2") ? 2 : 1;
+  if (depth == 0 && (empty || args != arity))
+    throw ExpressionError("function \"" + name + "\" takes " + std::to_string(arity) + (arity == 1 ? " argument" : " arguments") +
+                              ", got " + std::to_string(empty ? 0 : args),
+                          start);
+}
+
+// An identifier at i: a known function followed by '(' with its arity, or x, y, pi, e.
+std::size_t scan_identifier(const std::string& s, std::size_t i, std::vector<Token>& tokens) {
+  const std::size_t n = s.size(), start = i;
+  while (i < n && ident_char(s[i])) ++i;
+  std::string name = s.substr(start, i - start);
+  std::size_t j = i;
+  while (j < n && std::isspace(static_cast<unsigned char>(s[j]))) ++j;
+  if (j < n && s[j] == '(') {
+    if (!function_names().count(name)) {
+      if (is_variable_or_constant(name))
+        throw ExpressionError("\"" + name + "\" is not a function (missing '*' before '('?)", start);
+      throw ExpressionError("unknown function \"" + name + "\"", start);
+    }
+    check_arity(s, name, j, start);
+  } else if (!is_variable_or_constant(name)) {
+    if (function_names().count(name))
+      throw ExpressionError("function \"" + name + "\" needs its argument in parentheses", start);
+    throw ExpressionError("unknown identifier \"" + name + "\" (the variables are x and y, the constants pi and e)", start);
+  }
+  tokens.push_back({std::move(name), start});
+  return i;
+}
+
+// A number at i: digits, an optional fraction and exponent, within the range of double.
+std::size_t scan_number(const std::string& s, std::size_t i, std::vector<Token>& tokens) {
+  const std::size_t n = s.size(), start = i;
+  while (i < n && digit(s[i])) ++i;
+  if (i < n && s[i] == '.') {
+    ++i;
+    while (i < n && digit(s[i])) ++i;
+  }
+  if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+    std::size_t j = i + 1;
+    if (j < n && (s[j] == '+' || s[j] == '-')) ++j;
+    if (j < n && digit(s[j])) {
+      i = j;
+      while (i < n && digit(s[i])) ++i;
+    }
+  }
+  if (i < n && (s[i] == '.' || digit(s[i])))
+    throw ExpressionError("malformed number \"" + s.substr(start, i + 1 - start) + "\"", start);
+  // GiNaC reads numbers exactly: 1E666666666 would be an integer of 666 million digits
+  // (found by fuzzing: a hang); beyond double's range a number is refused
+  const std::string number = s.substr(start, i - start);
+  const std::size_t e_at = number.find_first_of("eE");
+  if (number.size() > 400 || (e_at != std::string::npos && std::fabs(std::atof(number.c_str() + e_at + 1)) > 400) ||
+      !std::isfinite(std::strtod(number.c_str(), nullptr)))
+    throw ExpressionError("number \"" + number.substr(0, 40) + "\" is out of the range of double precision", start);
+  if (i < n && ident_start(s[i]))
+    throw ExpressionError("missing operator between \"" + s.substr(start, i - start) + "\" and \"" + s[i] + "...\" (write a '*')",
+                          i);
+  tokens.push_back({number, start});
+  return i;
+}
+
+// Splits the text into tokens and rejects what GiNaC would report without a position.
+std::vector<Token> lexical_check(const std::string& s) {
+  check_limits(s);
   std::vector<Token> tokens;
   std::vector<std::size_t> open;
   std::size_t i = 0;
@@ -172,76 +259,9 @@ std::vector<Token> lexical_check(const std::string& s) {
     if (std::isspace(static_cast<unsigned char>(c))) {
       ++i;
     } else if (ident_start(c)) {
-      const std::size_t start = i;
-      while (i < n && ident_char(s[i])) ++i;
-      std::string name = s.substr(start, i - start);
-      std::size_t j = i;
-      while (j < n && std::isspace(static_cast<unsigned char>(s[j]))) ++j;
-      const bool call = j < n && s[j] == '(';
-      if (call) {
-        if (!function_names().count(name)) {
-          if (name == "x" || name == "y" || name == "pi" || name == "e")
-            throw ExpressionError("\"" + name + "\" is not a function (missing '*' before '('?)", start);
-          throw ExpressionError("unknown function \"" + name + "\"", start);
-        }
-        // arity check (GiNaC's reader would take "f()" for any arity and crash)
-        int depth = 0, args = 1;
-        bool empty = true;
-        for (std::size_t k = j; k < n; ++k) {
-          const char ch = s[k];
-          if (ch == '(') {
-            if (depth++ > 0) empty = false;
-          } else if (ch == ')') {
-            if (--depth == 0) break;
-            empty = false;
-          } else if (ch == ',' && depth == 1) {
-            ++args;
-          } else if (!std::isspace(static_cast<unsigned char>(ch))) {
-            empty = false;
-          }
-        }
-        const int arity = (name == "pow" || name == "atan2") ? 2 : 1;
-        if (depth == 0 && (empty || args != arity))
-          throw ExpressionError("function \"" + name + "\" takes " + std::to_string(arity) +
-                                    (arity == 1 ? " argument" : " arguments") + ", got " +
-                                    std::to_string(empty ? 0 : args),
-                                start);
-      } else if (name != "x" && name != "y" && name != "pi" && name != "e") {
-        if (function_names().count(name))
-          throw ExpressionError("function \"" + name + "\" needs its argument in parentheses", start);
-        throw ExpressionError("unknown identifier \"" + name + "\" (the variables are x and y, the constants pi and e)",
-                              start);
-      }
-      tokens.push_back({std::move(name), start});
+      i = scan_identifier(s, i, tokens);
     } else if (digit(c) || (c == '.' && i + 1 < n && digit(s[i + 1]))) {
-      const std::size_t start = i;
-      while (i < n && digit(s[i])) ++i;
-      if (i < n && s[i] == '.') {
-        ++i;
-        while (i < n && digit(s[i])) ++i;
-      }
-      if (i < n && (s[i] == 'e' || s[i] == 'E')) {
-        std::size_t j = i + 1;
-        if (j < n && (s[j] == '+' || s[j] == '-')) ++j;
-        if (j < n && digit(s[j])) {
-          i = j;
-          while (i < n && digit(s[i])) ++i;
-        }
-      }
-      if (i < n && (s[i] == '.' || digit(s[i])))
-        throw ExpressionError("malformed number \"" + s.substr(start, i + 1 - start) + "\"", start);
-      // GiNaC reads numbers exactly: 1E666666666 would be an integer of 666 million digits
-      // (found by fuzzing: a hang); beyond double's range a number is refused
-      const std::string number = s.substr(start, i - start);
-      const std::size_t e_at = number.find_first_of("eE");
-      if (number.size() > 400 || (e_at != std::string::npos && std::fabs(std::atof(number.c_str() + e_at + 1)) > 400) ||
-          !std::isfinite(std::strtod(number.c_str(), nullptr)))
-        throw ExpressionError("number \"" + number.substr(0, 40) + "\" is out of the range of double precision", start);
-      if (i < n && ident_start(s[i]))
-        throw ExpressionError("missing operator between \"" + s.substr(start, i - start) + "\" and \"" + s[i] +
-                                  "...\" (write a '*')",
-                              i);
-      tokens.push_back({s.substr(start, i - start), start});
+      i = scan_number(s, i, tokens);
     } else if (c == '(' || c == ')' || c == '+' || c == '-' || c == '*' || c == '/' || c == '^' || c == ',') {
       if (c == '*' && i + 1 < n && s[i + 1] == '*') throw ExpressionError("\"**\" is not an operator: write ^ for powers", i);
       if (c == '(') open.push_back(i);
@@ -416,86 +436,9 @@ class Compiler {
       if (real_numeric(f, &v)) return constant(v);
       throw ExpressionError("constant subexpression \"" + to_string(e) + "\" is not a real number", 0);
     }
-    if (is_a<add>(e)) {
-      int acc = -1;
-      double c = 0;
-      for (std::size_t i = 0; i < e.nops(); ++i) {
-        double v;
-        if (real_numeric(e.op(i), &v)) {
-          c += v;
-          continue;
-        }
-        const int t = compile(e.op(i));
-        acc = acc < 0 ? t : binary(Op::Add, acc, t);
-      }
-      if (!std::isfinite(c)) throw ExpressionError("a constant in \"" + to_string(e) + "\" overflows a double", 0);
-      if (c != 0) {
-        Instr in{Op::AddC};
-        in.a = acc;
-        in.k = c;
-        acc = emit(in);
-      }
-      return acc;
-    }
-    if (is_a<mul>(e)) {
-      int num = -1, den = -1;
-      double c = 1;
-      for (std::size_t i = 0; i < e.nops(); ++i) {
-        const ex f = e.op(i);
-        double v;
-        if (real_numeric(f, &v)) {
-          c *= v;
-          continue;
-        }
-        // factors b^(-p) go to a denominator (one reciprocal instead of several)
-        if (is_a<power>(f) && real_numeric(f.op(1), &v) && v < 0 && (f.op(0).has(x_) || f.op(0).has(y_))) {
-          const int t = compile(pow(f.op(0), -f.op(1)));
-          den = den < 0 ? t : binary(Op::Mul, den, t);
-          continue;
-        }
-        const int t = compile(f);
-        num = num < 0 ? t : binary(Op::Mul, num, t);
-      }
-      if (!std::isfinite(c)) throw ExpressionError("a constant in \"" + to_string(e) + "\" overflows a double", 0);
-      if (num < 0) num = constant(1.0);
-      if (den >= 0) num = binary(Op::Div, num, den);
-      if (c != 1) {
-        Instr in{Op::MulC};
-        in.a = num;
-        in.k = c;
-        num = emit(in);
-      }
-      return num;
-    }
-    if (is_a<power>(e)) {
-      const ex base = e.op(0), expo = e.op(1);
-      double p;
-      if (real_numeric(expo, &p)) {
-        const int b = compile(base);
-        if (p == std::nearbyint(p) && std::fabs(p) <= 1024) {
-          Instr in{Op::PowI};
-          in.a = b;
-          in.n = static_cast<int>(p);
-          return emit(in);
-        }
-        if (p == 0.5) return unary(Op::Sqrt, b);
-        if (p == -0.5) return binary(Op::Div, constant(1.0), unary(Op::Sqrt, b));
-        Instr in{Op::PowD};
-        in.a = b;
-        in.k = p;
-        return emit(in);
-      }
-      if (!base.has(x_) && !base.has(y_)) {  // c^g = exp(g log c)
-        double c;
-        if (!real_numeric(evalf(base), &c) || !(c > 0))
-          throw ExpressionError("power \"" + to_string(e) + "\" has a base that is not a positive constant", 0);
-        Instr in{Op::MulC};
-        in.a = compile(expo);
-        in.k = std::log(c);
-        return unary(Op::Exp, emit(in));
-      }
-      return binary(Op::PowJ, compile(base), compile(expo));
-    }
+    if (is_a<add>(e)) return compile_sum(e);
+    if (is_a<mul>(e)) return compile_product(e);
+    if (is_a<power>(e)) return compile_power(e);
     if (is_a<function>(e)) {
       const std::string name = ex_to<function>(e).get_name();
       if (name == "atan2" && e.nops() == 2) return binary(Op::Atan2, compile(e.op(0)), compile(e.op(1)));
@@ -504,6 +447,92 @@ class Compiler {
       throw ExpressionError("function \"" + name + "\" is not supported", position_of(name));
     }
     throw ExpressionError("unsupported subexpression \"" + to_string(e) + "\"", 0);
+  }
+
+  // The terms, their numeric constants summed into one AddC.
+  int compile_sum(const GiNaC::ex& e) {
+    int acc = -1;
+    double c = 0;
+    for (std::size_t i = 0; i < e.nops(); ++i) {
+      double v;
+      if (real_numeric(e.op(i), &v)) {
+        c += v;
+        continue;
+      }
+      const int t = compile(e.op(i));
+      acc = acc < 0 ? t : binary(Op::Add, acc, t);
+    }
+    if (!std::isfinite(c)) throw ExpressionError("a constant in \"" + to_string(e) + "\" overflows a double", 0);
+    if (c != 0) {
+      Instr in{Op::AddC};
+      in.a = acc;
+      in.k = c;
+      acc = emit(in);
+    }
+    return acc;
+  }
+
+  // The factors, numeric constants multiplied into one MulC, factors b^(-p) in a denominator
+  // (one reciprocal instead of several).
+  int compile_product(const GiNaC::ex& e) {
+    int num = -1, den = -1;
+    double c = 1;
+    for (std::size_t i = 0; i < e.nops(); ++i) {
+      const GiNaC::ex f = e.op(i);
+      double v;
+      if (real_numeric(f, &v)) {
+        c *= v;
+        continue;
+      }
+      if (GiNaC::is_a<GiNaC::power>(f) && real_numeric(f.op(1), &v) && v < 0 && (f.op(0).has(x_) || f.op(0).has(y_))) {
+        const int t = compile(GiNaC::pow(f.op(0), -f.op(1)));
+        den = den < 0 ? t : binary(Op::Mul, den, t);
+        continue;
+      }
+      const int t = compile(f);
+      num = num < 0 ? t : binary(Op::Mul, num, t);
+    }
+    if (!std::isfinite(c)) throw ExpressionError("a constant in \"" + to_string(e) + "\" overflows a double", 0);
+    if (num < 0) num = constant(1.0);
+    if (den >= 0) num = binary(Op::Div, num, den);
+    if (c != 1) {
+      Instr in{Op::MulC};
+      in.a = num;
+      in.k = c;
+      num = emit(in);
+    }
+    return num;
+  }
+
+  // b^p: integer powers, square roots, real powers; c^g = exp(g log c); else the jet power.
+  int compile_power(const GiNaC::ex& e) {
+    const GiNaC::ex base = e.op(0), expo = e.op(1);
+    double p;
+    if (real_numeric(expo, &p)) {
+      const int b = compile(base);
+      if (p == std::nearbyint(p) && std::fabs(p) <= 1024) {
+        Instr in{Op::PowI};
+        in.a = b;
+        in.n = static_cast<int>(p);
+        return emit(in);
+      }
+      if (p == 0.5) return unary(Op::Sqrt, b);
+      if (p == -0.5) return binary(Op::Div, constant(1.0), unary(Op::Sqrt, b));
+      Instr in{Op::PowD};
+      in.a = b;
+      in.k = p;
+      return emit(in);
+    }
+    if (!base.has(x_) && !base.has(y_)) {
+      double c;
+      if (!real_numeric(GiNaC::evalf(base), &c) || !(c > 0))
+        throw ExpressionError("power \"" + to_string(e) + "\" has a base that is not a positive constant", 0);
+      Instr in{Op::MulC};
+      in.a = compile(expo);
+      in.k = std::log(c);
+      return unary(Op::Exp, emit(in));
+    }
+    return binary(Op::PowJ, compile(base), compile(expo));
   }
 
   static std::string to_string(const GiNaC::ex& e) {

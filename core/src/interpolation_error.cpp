@@ -309,7 +309,7 @@ class TriangleEvaluator {
                     const SmoothFunction& u, double p, int mode)
       : mesh_(mesh), edges_(edges), req_(requests), u_(u), p_(p), mode_(mode), coef_(requests.size()) {
     for (const auto& r : requests) {
-      const bool grad = r.norm == ErrorNorm::W1p;
+      const bool grad = r.norm == Norm::W1p;
       kernel_.push_back(pick(mode, r.uh->degree, grad));
       fallback_.push_back(pick(0, r.uh->degree, grad));  // scaled, for |e|^2 overflowing
       order_ = std::max(order_, grad ? 1 : 0);
@@ -479,13 +479,13 @@ std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& ed
 std::size_t last_error_evaluation_count() { return last_evaluation_count_; }
 
 ErrorResult fe_error(const TriangleMesh& mesh, const EdgeTable& edges, const FeFunction& uh, const SmoothFunction& u,
-                     ErrorNorm norm, double p, const QuadratureOptions& quadrature) {
+                     Norm norm, double p, const QuadratureOptions& quadrature) {
   const ErrorRequest r{&uh, norm};
   return std::move(fe_errors(mesh, edges, std::span<const ErrorRequest>(&r, 1), u, p, quadrature)[0]);
 }
 
 ErrorResult interpolation_error(const TriangleMesh& mesh, const EdgeTable& edges, const SmoothFunction& f, int degree,
-                                ErrorNorm norm, double p, const QuadratureOptions& quadrature) {
+                                Norm norm, double p, const QuadratureOptions& quadrature) {
   check_p(p);
   return fe_error(mesh, edges, interpolate(mesh, edges, f, degree), f, norm, p, quadrature);
 }
@@ -495,7 +495,7 @@ InterpolationErrors interpolation_errors(const TriangleMesh& mesh, const SmoothF
   const EdgeTable edges = build_edges(mesh);
   FeFunction p2 = interpolate(mesh, edges, f, 2);
   FeFunction p1{1, p2.vertex_values, {}, {}};
-  const ErrorRequest req[4] = {{&p1, ErrorNorm::Lp}, {&p1, ErrorNorm::W1p}, {&p2, ErrorNorm::Lp}, {&p2, ErrorNorm::W1p}};
+  const ErrorRequest req[4] = {{&p1, Norm::Lp}, {&p1, Norm::W1p}, {&p2, Norm::Lp}, {&p2, Norm::W1p}};
   const auto e = fe_errors(mesh, edges, req, f, 2.0, quadrature);
   InterpolationErrors out;
   out.L2_P1 = e[0].total, out.H1_P1 = e[1].total, out.L2_P2 = e[2].total, out.H1_P2 = e[3].total;

@@ -1,5 +1,5 @@
-// From derivatives to a Riemannian metric field. Spec "From shape matrix to metric";
-// thesis secOptAniso4p2 (L^p) and eq. optMetric (W^{1,p}).
+// From derivatives to a Riemannian metric field: shape matrix -> metric; thesis
+// secOptAniso4p2 (L^p) and eq. optMetric (W^{1,p}).
 #include "anisometric/metric_field.hpp"
 
 #include <algorithm>
@@ -23,10 +23,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // shape matrix (det [pi] = 0 in P1, for instance) would otherwise make (det H)^e infinite.
 constexpr double kMaxAnisotropy = 1e6;
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
 
 // P3 (m = 4): no closed form (thesis section secOptAniso5), both generators are the numerical
 // optimum with a floor relative to the largest inscribed disc (ratio 1/alpha^2), then the cap
@@ -49,22 +45,6 @@ void MetricSpec::validate() const {
   // beyond kMaxAnisotropy the safety net binds anyway (and 1/alpha^2 would underflow)
   if (!(alpha == 0 || (alpha >= 1 && alpha <= kMaxAnisotropy)))
     throw std::invalid_argument(fmt::format("alpha must be 0 (no limit) or in [1, 1e6], got {}", alpha));
-}
-
-Norm parse_norm(const std::string& name, double* p_if_fixed) {
-  const std::string n = lower(name);
-  if (n == "l2" || n == "h1") {
-    if (p_if_fixed) *p_if_fixed = 2;
-    return n == "l2" ? Norm::Lp : Norm::W1p;
-  }
-  if (n == "lp") return Norm::Lp;
-  if (n == "w1p") return Norm::W1p;
-  throw std::invalid_argument(fmt::format("unknown norm '{}' (expected L2, Lp, H1 or W1p)", name));
-}
-
-std::string norm_name(Norm norm, double p) {
-  if (p == 2) return norm == Norm::Lp ? "L2" : "H1";
-  return norm == Norm::Lp ? "Lp" : "W1p";
 }
 
 Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> v) { return shape_matrix(spec, v, 0.0); }

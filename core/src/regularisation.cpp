@@ -204,7 +204,7 @@ double size_variation_violation(const TriangleMesh& mesh, const EdgeTable& edges
 }
 
 RegularisationReport regularise_metric(const TriangleMesh& mesh, std::vector<Sym2>& metric,
-                                       const RegularisationOptions& options) {
+                                       const RegularisationOptions& options, const RescaleTarget& rescale) {
   RegularisationReport total;
   if (options.grading <= 0 && options.lipschitz <= 0) return total;
   const Graph graph(mesh);
@@ -224,7 +224,7 @@ RegularisationReport regularise_metric(const TriangleMesh& mesh, std::vector<Sym
     }
     ++total.evaluations;
   };
-  if (options.target_triangles <= 0) {
+  if (rescale.triangles <= 0) {
     regularise(metric);
     return total;
   }
@@ -237,8 +237,8 @@ RegularisationReport regularise_metric(const TriangleMesh& mesh, std::vector<Sym
   // (log c, log count(R)) instead: the first round's factor is the plain rescaling's, the
   // following are secant steps to count(R(c X)) = target, so the rounds' path (and result)
   // is the old one to rounding where it converged, in 3 rounds instead of 5-8.
-  const double target = options.target_triangles;
-  const double lmin = 1 / (options.hmax * options.hmax), lmax = 1 / (options.hmin * options.hmin);
+  const double target = rescale.triangles;
+  const double lmin = 1 / (rescale.hmax * rescale.hmax), lmax = 1 / (rescale.hmin * rescale.hmin);
   std::vector<double> weight(metric.size(), 0.0);
   for (std::size_t t = 0; t < mesh.num_triangles(); ++t)
     for (int k : mesh.triangles[t]) weight[k] += mesh.area(t) / 3;
@@ -258,7 +258,7 @@ RegularisationReport regularise_metric(const TriangleMesh& mesh, std::vector<Sym
     double next;
     if (std::isnan(prev_x) || x == prev_x) {
       // the plain rescaling (as the first of the rounds; clamps included)
-      next = x + std::log(rescale_to_target(mesh, h, target, options.hmin, options.hmax));
+      next = x + std::log(rescale_to_target(mesh, h, target, rescale.hmin, rescale.hmax));
     } else {
       next = x - y / std::clamp((y - prev_y) / (x - prev_x), 0.05, 2.0);  // secant
       if (!std::isnan(above_x) && !std::isnan(below_x) && !(next > below_x && next < above_x))
@@ -273,7 +273,7 @@ RegularisationReport regularise_metric(const TriangleMesh& mesh, std::vector<Sym
     prev_x = x, prev_y = y;
     x = next;
   }
-  rescale_to_target(mesh, metric, target, options.hmin, options.hmax);
+  rescale_to_target(mesh, metric, target, rescale.hmin, rescale.hmax);
   return total;
 }
 

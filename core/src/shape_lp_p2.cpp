@@ -271,6 +271,113 @@ bool h2_admissible(double C, double D, double al) {
   return true;
 }
 
+// Regime 3 (Proposition family3, part 3): the quadri-tangent family, lambda from
+// det(H_lambda - alpha Id) = 0, a quartic (a cubic for x^2 y) solved by (lazy) root isolation +
+// safeguarded Newton. The reference ellipses (Proposition propEllipseMax's proof: k(h) is the
+// x-coefficient, h the y-one) are diag((4 -+ l^3) / (3 l^2), l) for x(x^2 -+ 3y^2) and
+// diag(l, 4 / (27 l^2)) for x^2 y. Every root where H_lambda - alpha Id is PSD is an admissible
+// ellipse; the optimum is the one of least det H_lambda = g l1 l2. With n_i = |psi_i|^2:
+// det(l1 A1 + l2 A2 - al Id) = g l1 l2 - al (l1 n1 + l2 n2) + al^2.
+//
+// Every family member lies in Lambda_p, so its largest eigenvalue is >= mu_p = 1 > alpha and
+// sign det(H_lambda - alpha Id) = sign(lambda_min(H_lambda) - alpha): the admissible lambdas are
+// where the polynomial is >= 0, and it is < 0 at the unconstrained optimum (regime 4 excluded).
+// det H_lambda is monotone on each side of that optimum, so the answer is the root closest to
+// it on each side: the largest root in (0, 1] (x(x^2 - 3y^2), for each of the three V), the
+// largest in (0, hi] (x^2 y), the largest in (0, 2^(1/3)] and the smallest in [2^(1/3), 2]
+// (x(x^2 + 3y^2)). Only those roots are refined. If rounding defeats the PSD guard, all roots
+// are examined instead (the second pass of quadri_tangent).
+struct FamilyPolynomial {
+  double c[5] = {0, 0, 0, 0, 0};
+  int deg = 4;
+  double hi = 1;  // lambda in (0, hi]
+};
+
+// det(H_lambda - al Id) as a polynomial in lambda for the member V with n1 = |psi1|^2, n2 = |psi2|^2.
+FamilyPolynomial family_polynomial(const Family& fam, double al, double n1, double n2) {
+  const double g = fam.g;
+  FamilyPolynomial p;
+  double* c = p.c;
+  if (fam.kind == 1) {  // x(x^2 - 3y^2): diag((4 - l^3) / (3 l^2), l), 0 < l <= 1
+    c[0] = -4 * al * n1, c[1] = 4 * g, c[2] = 3 * al * al, c[3] = al * (n1 - 3 * n2), c[4] = -g;
+    p.hi = 1;
+  } else if (fam.kind == -1) {  // x(x^2 + 3y^2): diag((4 + l^3) / (3 l^2), l), 0 < l <= 2
+    c[0] = -4 * al * n1, c[1] = 4 * g, c[2] = 3 * al * al, c[3] = -al * (3 * n2 + n1), c[4] = g;
+    p.hi = 2;
+  } else {  // x^2 y: diag(l, 4 / (27 l^2)), l > 0; lambda_min(H) <= 4 g / (27 l^2 n1)
+    c[0] = -4 * al * n2, c[1] = 4 * g, c[2] = 27 * al * al, c[3] = -27 * al * n1;
+    p.deg = 3;
+    p.hi = 2 * std::sqrt(4 * g / (27 * al * n1));
+  }
+  return p;
+}
+
+// The candidate roots: pass 0 the one closest to the unconstrained optimum on each side
+// (x(x^2 + 3y^2): the right side [2^(1/3), 2], where 1 <= k <= 2^(1/3), is skipped when an
+// interval bound shows det(H - al Id) < 0 on all of it); pass 1 every root in (0, hi].
+int candidate_roots(const Family& fam, const FamilyPolynomial& p, double al, double n1, double n2, int pass,
+                    double roots[4]) {
+  if (pass != 0) return detail::poly_roots_in(p.c, p.deg, 0, p.hi, roots);
+  int nr = 0;
+  if (fam.kind == -1) {
+    if (detail::poly_extreme_root(p.c, p.deg, 0, kCbrt2, true, roots[nr])) ++nr;
+    const double tmax = 2 * fam.g - al * n1;
+    const bool skip_right = (tmax <= 0 ? tmax : kCbrt2 * tmax) - al * kCbrt2 * n2 + al * al < 0;
+    if (!skip_right && detail::poly_extreme_root(p.c, p.deg, kCbrt2, 2, false, roots[nr])) ++nr;
+  } else if (detail::poly_extreme_root(p.c, p.deg, 0, p.hi, true, roots[nr])) {
+    ++nr;
+  }
+  return nr;
+}
+
+// x(x^2 - 3y^2): V cannot beat the best lambda* found so far: for lambda in [lambda*, 1],
+// lambda_min(H) >= alpha needs trace H <= 2 det H / alpha, while trace H >= n1 + lambda* n2
+// (k >= 1) and det H <= det H_{lambda*}; and the interval bound of the polynomial on
+// [lambda*, 1]: det(H - al Id) = k (g l - al n1) - al l n2 + al^2 with 1 <= k <= k(lambda*),
+// lambda* <= l <= 1; < 0 means no admissible l.
+bool cannot_beat(const Family& fam, double al, double n1, double n2, double best_l, double best_det) {
+  if (n1 + best_l * n2 > 2 * best_det / al) return true;
+  const double kmax = (4 - best_l * best_l * best_l) / (3 * best_l * best_l);
+  const double tmax = fam.g - al * n1;
+  return (tmax <= 0 ? tmax : kmax * tmax) - al * best_l * n2 + al * al < 0;
+}
+
+// The least-det admissible member of the family, or false when rounding left none.
+bool quadri_tangent(const Family& fam, double al, Sym2& best) {
+  double best_det = HUGE_VAL;
+  // x(x^2 - 3y^2): the three V are tried by increasing |psi1|^2 (a heuristic for the winner)
+  int order[3] = {0, 1, 2};
+  double nn1[3], nn2[3];
+  for (int o = 0; o < fam.count; ++o) {
+    nn1[o] = fam.psi1[o].x * fam.psi1[o].x + fam.psi1[o].y * fam.psi1[o].y;
+    nn2[o] = fam.psi2[o].x * fam.psi2[o].x + fam.psi2[o].y * fam.psi2[o].y;
+  }
+  if (fam.count == 3) std::sort(order, order + 3, [&](int i, int j) { return nn1[i] < nn1[j]; });
+  for (int pass = 0; pass < 2 && best_det == HUGE_VAL; ++pass) {
+    double best_l = 0;
+    for (int oi = 0; oi < fam.count; ++oi) {
+      const int o = order[oi];
+      const double n1 = nn1[o], n2 = nn2[o];
+      if (pass == 0 && fam.kind == 1 && best_det < HUGE_VAL && cannot_beat(fam, al, n1, n2, best_l, best_det)) continue;
+      const FamilyPolynomial p = family_polynomial(fam, al, n1, n2);
+      double roots[4];
+      const int nr = candidate_roots(fam, p, al, n1, n2, pass, roots);
+      for (int i = 0; i < nr; ++i) {
+        const double l = roots[i];
+        if (!(l > 0)) continue;
+        // (x-coefficient, y-coefficient) of the reference ellipse
+        const double k = (fam.kind == 1) ? (4 - l * l * l) / (3 * l * l) : (4 + l * l * l) / (3 * l * l);
+        const double e1 = (fam.kind == 0) ? l : k, e2 = (fam.kind == 0) ? 4 / (27 * l * l) : l;
+        const Sym2 H = family_member(fam, o, e1, e2);
+        if (H.trace() - 2 * al < -1e-9 * H.trace()) continue;  // the other eigenvalue is < alpha
+        const double det = fam.g * e1 * e2;
+        if (det < best_det) best_det = det, best = H, best_l = l;
+      }
+    }
+  }
+  return best_det < HUGE_VAL;
+}
+
 detail::P2Result canonical_constrained(double C, double D, double al) {
   // Regime 1 (Proposition family3, part 1): alpha >= mu_p = 1 -> alpha Id. Exact.
   if (al >= 1) return {Sym2::identity(al), 1};
@@ -294,93 +401,8 @@ detail::P2Result canonical_constrained(double C, double D, double al) {
     if (lambda_min(h) >= al) return {h, 4};
   }
   if (fam.kind == 2 || h2_ok) return {h2, 2};
-  // Regime 3 (part 3): quadri-tangent family, lambda from det(H_lambda - alpha Id) = 0, a quartic
-  // (a cubic for x^2 y) solved by (lazy) root isolation + safeguarded Newton. The reference
-  // ellipses (Proposition propEllipseMax's proof: k(h) is the x-coefficient, h the y-one) are
-  // diag((4 -+ l^3) / (3 l^2), l) for x(x^2 -+ 3y^2) and diag(l, 4 / (27 l^2)) for x^2 y. Every root
-  // where H_lambda - alpha Id is PSD is an admissible ellipse; the optimum is the one of least
-  // det H_lambda = g l1 l2. With n_i = |psi_i|^2: det(l1 A1 + l2 A2 - al Id)
-  //   = g l1 l2 - al (l1 n1 + l2 n2) + al^2.
-  //
-  // Every family member lies in Lambda_p, so its largest eigenvalue is >= mu_p = 1 > alpha and
-  // sign det(H_lambda - alpha Id) = sign(lambda_min(H_lambda) - alpha): the admissible lambdas are
-  // where the polynomial is >= 0, and it is < 0 at the unconstrained optimum (regime 4 excluded).
-  // det H_lambda is monotone on each side of that optimum, so the answer is the root closest to
-  // it on each side: the largest root in (0, 1] (x(x^2 - 3y^2), for each of the three V), the
-  // largest in (0, hi] (x^2 y), the largest in (0, 2^(1/3)] and the smallest in [2^(1/3), 2]
-  // (x(x^2 + 3y^2)). Only those roots are refined. If rounding defeats the PSD guard below, all
-  // roots are examined instead.
-  double best_det = HUGE_VAL;
   Sym2 best{};
-  const double g = fam.g;
-  // x(x^2 - 3y^2): the three V are tried by increasing |psi1|^2 (a heuristic for the winner),
-  // and V is skipped when it provably cannot beat the best lambda* found so far: for
-  // lambda in [lambda*, 1], lambda_min(H) >= alpha needs trace H <= 2 det H / alpha, while
-  // trace H >= n1 + lambda* n2 (k >= 1) and det H <= det H_{lambda*}.
-  int order[3] = {0, 1, 2};
-  double nn1[3], nn2[3];
-  for (int o = 0; o < fam.count; ++o) {
-    nn1[o] = fam.psi1[o].x * fam.psi1[o].x + fam.psi1[o].y * fam.psi1[o].y;
-    nn2[o] = fam.psi2[o].x * fam.psi2[o].x + fam.psi2[o].y * fam.psi2[o].y;
-  }
-  if (fam.count == 3) std::sort(order, order + 3, [&](int i, int j) { return nn1[i] < nn1[j]; });
-  for (int pass = 0; pass < 2 && best_det == HUGE_VAL; ++pass) {
-    double best_l = 0;
-    for (int oi = 0; oi < fam.count; ++oi) {
-      const int o = order[oi];
-      const double n1 = nn1[o], n2 = nn2[o];
-      if (pass == 0 && fam.kind == 1 && best_det < HUGE_VAL) {
-        if (n1 + best_l * n2 > 2 * best_det / al) continue;
-        // interval bound of the polynomial on [lambda*, 1]: det(H - al Id) = k (g l - al n1)
-        // - al l n2 + al^2 with 1 <= k <= k(lambda*), lambda* <= l <= 1; < 0 means no admissible l
-        const double kmax = (4 - best_l * best_l * best_l) / (3 * best_l * best_l);
-        const double tmax = g - al * n1;
-        if ((tmax <= 0 ? tmax : kmax * tmax) - al * best_l * n2 + al * al < 0) continue;
-      }
-      double c[5];
-      int deg = 4;
-      double hi;
-      if (fam.kind == 1) {  // x(x^2 - 3y^2): diag((4 - l^3) / (3 l^2), l), 0 < l <= 1
-        c[0] = -4 * al * n1, c[1] = 4 * g, c[2] = 3 * al * al, c[3] = al * (n1 - 3 * n2), c[4] = -g;
-        hi = 1;
-      } else if (fam.kind == -1) {  // x(x^2 + 3y^2): diag((4 + l^3) / (3 l^2), l), 0 < l <= 2
-        c[0] = -4 * al * n1, c[1] = 4 * g, c[2] = 3 * al * al, c[3] = -al * (3 * n2 + n1), c[4] = g;
-        hi = 2;
-      } else {  // x^2 y: diag(l, 4 / (27 l^2)), l > 0; lambda_min(H) <= 4 g / (27 l^2 n1)
-        c[0] = -4 * al * n2, c[1] = 4 * g, c[2] = 27 * al * al, c[3] = -27 * al * n1;
-        deg = 3;
-        hi = 2 * std::sqrt(4 * g / (27 * al * n1));
-      }
-      double roots[4];
-      int nr = 0;
-      if (pass == 0) {
-        if (fam.kind == -1) {
-          if (detail::poly_extreme_root(c, deg, 0, kCbrt2, true, roots[nr])) ++nr;
-          // right side [2^(1/3), 2] (there 1 <= k <= 2^(1/3)), skipped when an interval bound
-          // shows det(H - al Id) < 0 on all of it (no admissible lambda there)
-          const double tmax = 2 * g - al * n1;
-          const bool skip_right = (tmax <= 0 ? tmax : kCbrt2 * tmax) - al * kCbrt2 * n2 + al * al < 0;
-          if (!skip_right && detail::poly_extreme_root(c, deg, kCbrt2, 2, false, roots[nr])) ++nr;
-        } else if (detail::poly_extreme_root(c, deg, 0, hi, true, roots[nr])) {
-          ++nr;
-        }
-      } else {
-        nr = detail::poly_roots_in(c, deg, 0, hi, roots);
-      }
-      for (int i = 0; i < nr; ++i) {
-        const double l = roots[i];
-        if (!(l > 0)) continue;
-        // (x-coefficient, y-coefficient) of the reference ellipse
-        const double k = (fam.kind == 1) ? (4 - l * l * l) / (3 * l * l) : (4 + l * l * l) / (3 * l * l);
-        const double e1 = (fam.kind == 0) ? l : k, e2 = (fam.kind == 0) ? 4 / (27 * l * l) : l;
-        const Sym2 H = family_member(fam, o, e1, e2);
-        if (H.trace() - 2 * al < -1e-9 * H.trace()) continue;  // the other eigenvalue is < alpha
-        const double det = g * e1 * e2;
-        if (det < best_det) best_det = det, best = H, best_l = l;
-      }
-    }
-  }
-  if (best_det < HUGE_VAL) return {best, 3};
+  if (quadri_tangent(fam, al, best)) return {best, 3};
   // No admissible root found: only possible at rounding level next to alpha = alpha_p, where
   // the family meets regime 2; return that limit.
   return {h2, 2};

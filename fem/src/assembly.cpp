@@ -5,7 +5,7 @@
 #include <string>
 
 #include "anisometric/fem/convection_diffusion.hpp"
-#include "anisometric/fem/quadrature.hpp"
+#include "anisometric/quadrature.hpp"
 
 namespace anisometric::fem {
 namespace {

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "anisometric/fem/quadrature.hpp"
+#include "anisometric/quadrature.hpp"
 
 namespace anisometric::fem {
 

@@ -2,6 +2,8 @@
 // numpy <-> the core's types for the Python module: input checks that name the offending
 // argument, shape or vertex (ValueError, through std::invalid_argument), and outputs that hand
 // a moved std::vector to numpy without copying it.
+// Inputs: numpy arrays and the expected shapes. Throws std::invalid_argument (Python ValueError)
+// naming the array and the shape.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 

@@ -14,6 +14,7 @@
 #include "anisometric/adapt/remesh/remesher.hpp"
 #include "anisometric/expression.hpp"
 #include "anisometric/interpolation_error.hpp"
+#include "anisometric/point_location.hpp"
 #include "arrays.hpp"
 #include "options.hpp"
 #include "py_mesh.hpp"

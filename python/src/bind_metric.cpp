@@ -11,7 +11,7 @@
 #include "anisometric/metric_field.hpp"
 #include "anisometric/quality.hpp"
 #include "anisometric/recovery.hpp"
-#include "anisometric/regularisation.hpp"
+#include "anisometric/regularised_metric_field.hpp"
 #include "anisometric/settings/run_settings.hpp"
 #include "anisometric/shape_matrix.hpp"
 #include "arrays.hpp"
@@ -99,9 +99,6 @@ py::tuple metric_field(const Mesh& mesh, const py::kwargs& kwargs) {
                                       {{"h_min"}}, {{"h_max"}}, {{"grading"}}, {{"lipschitz"}}}));
   const RunSettings settings = program_settings(o, &*mesh);
   const MetricOptions& mo = settings.metric;
-  RegularisationOptions ro;
-  ro.grading = settings.grading;
-  ro.lipschitz = settings.lipschitz;
   if (o.has("values") == o.has("derivatives")) o.fail("give exactly one of values= or derivatives=");
   DerivativeField d;
   if (o.has("values")) {
@@ -118,13 +115,7 @@ py::tuple metric_field(const Mesh& mesh, const py::kwargs& kwargs) {
   std::vector<Sym2> metric;
   {
     py::gil_scoped_release release;
-    metric = build_metric_field(*mesh, d, mo).metric;
-    if (ro.grading > 0 || ro.lipschitz > 0) {
-      ro.target_triangles = mo.target_triangles;
-      ro.hmin = mo.hmin;
-      ro.hmax = mo.hmax;
-      regularise_metric(*mesh, metric, ro);
-    }
+    metric = build_regularised_metric_field(*mesh, d, mo, settings.regularisation).metric;
   }
   py::dict remesh;  // what `anisometric adapt` hands the remesher with this metric
   if (settings.remesh.gradation >= 0) remesh["gradation"] = settings.remesh.gradation;

@@ -2,6 +2,8 @@
 // Keyword options of the module's functions, read from **kwargs so that an unknown name, a
 // duplicate (an option and its alias), a wrong type or a non-finite number is a ValueError
 // naming the function and the option, with the list of known options.
+// Inputs: a function name, its keyword arguments and the accepted names. Throws
+// std::invalid_argument (Python ValueError) naming the option.
 #include <pybind11/pybind11.h>
 
 #include <optional>

@@ -1,6 +1,8 @@
 #pragma once
 // The Python `Mesh`: a shared, immutable TriangleMesh and the nodal fields read with it.
 // Bindings of the module live in one file per part (bind_*.cpp), registered by module.cpp.
+// Inputs: numpy points and triangles. Throws std::invalid_argument (Python ValueError) for shapes,
+// indices or folded triangles.
 #include <pybind11/pybind11.h>
 
 #include <memory>

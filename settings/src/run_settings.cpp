@@ -84,10 +84,9 @@ MetricOptions resolve_metric(const RunRequest& r) {
 }
 
 void resolve_regularisation(const RunRequest& r, RunSettings& s) {
-  const RegularisationDefaults d =
-      r.program == Program::Plugin ? RegularisationDefaults{0, 0} : default_regularisation(s.metric.spec);
-  s.grading = checked(r.program, "grading", r.grading, d.grading, 0, kHuge, ">= 0 (0 = off)");
-  s.lipschitz = checked(r.program, "lipschitz", r.lipschitz, d.lipschitz, 0, kHuge, ">= 0 (0 = off)");
+  const RegularisationOptions d = r.program == Program::Plugin ? RegularisationOptions{} : default_regularisation(s.metric.spec);
+  s.regularisation.grading = checked(r.program, "grading", r.grading, d.grading, 0, kHuge, ">= 0 (0 = off)");
+  s.regularisation.lipschitz = checked(r.program, "lipschitz", r.lipschitz, d.lipschitz, 0, kHuge, ">= 0 (0 = off)");
   // A Lipschitz-bounded metric is already graded: BAMG's own isotropic gradation and gmsh's
   // smoothing then only spoil it (H1-P1 alpha=100, lipschitz 0.5: 1.45 -> 1.35, median of 5;
   // ffbamg's default is already "-ratio 0"), so they are off unless asked for.
@@ -132,11 +131,11 @@ void resolve_loop(const RunRequest& r, RunSettings& s) {
 
 }  // namespace
 
-RegularisationDefaults default_regularisation(const MetricSpec& s) {
+RegularisationOptions default_regularisation(const MetricSpec& s) {
   const bool stretched_w1p_p1 =
       s.norm == Norm::W1p && s.degree == 1 && (s.alpha == 0 || s.alpha >= defaults::stretched_alpha_from);
-  return stretched_w1p_p1 ? RegularisationDefaults{0, defaults::lipschitz_stretched}
-                          : RegularisationDefaults{defaults::grading, 0};
+  return stretched_w1p_p1 ? RegularisationOptions{0, defaults::lipschitz_stretched}
+                          : RegularisationOptions{defaults::grading, 0};
 }
 
 double default_sliverness_weight(const MetricSpec& s) {

@@ -1,5 +1,8 @@
 #pragma once
 // Runs the `anisometric` executable from tests: exit status, stdout and stderr.
+// Inputs: the program's arguments (a shell command line) and a scratch folder. Throws
+// std::filesystem::filesystem_error when the folder cannot be created; a program killed by a
+// signal gives status -1.
 #include <sys/wait.h>
 #include <unistd.h>
 

@@ -19,7 +19,7 @@ AdaptOptions small_options(double target, Norm norm, int degree) {
   o.metric.spec.degree = degree;
   o.metric.target_triangles = target;
   o.metric.hmax = 2;
-  o.iterations = 2;
+  o.loop.iterations = 2;
   return o;
 }
 }  // namespace
@@ -29,7 +29,7 @@ TEST_CASE("the final triangle count is within 3% of the target") {
   AdaptProblem problem{Domain::rectangle(-1, 1, -1, 1), reference_function(), {}, {}, {}};
   for (double target : {500.0, 1000.0}) {
     AdaptOptions o = small_options(target, Norm::Lp, 1);
-    o.optimize_edges = o.relocate_vertices = false;
+    o.optimiser = {.swap_edges = false, .relocate_vertices = false};
     const AdaptResult r = run_adaptation(problem, o, *remesher);
     REQUIRE(!r.passes.empty());
     const PassResult& last = r.passes.back();
@@ -76,18 +76,6 @@ TEST_CASE("adaptation on an L-shaped domain, H1 P2 metric with swaps and moves")
   CHECK(last.errors.H1_P2 < 0.75 * uniform_error);
 }
 
-TEST_CASE("uniform refinement splits each triangle into four") {
-  const TriangleMesh m = structured_rectangle(0, 1, 0, 1, 3, 2);
-  const TriangleMesh r = refine_uniformly(m, 2);
-  CHECK(r.num_triangles() == 16 * m.num_triangles());
-  double area = 0;
-  for (std::size_t t = 0; t < r.num_triangles(); ++t) {
-    CHECK(r.signed_area(t) > 0);
-    area += r.area(t);
-  }
-  CHECK(area == doctest::Approx(1));
-}
-
 TEST_CASE("a .geo file domain (a disk through OpenCASCADE)") {
   const std::filesystem::path geo = std::filesystem::temp_directory_path() / "anisometric_test_disk.geo";
   { std::ofstream(geo) << "SetFactory(\"OpenCASCADE\");\nDisk(1) = {0, 0, 0, 1, 0.5};\n"; }
@@ -97,7 +85,7 @@ TEST_CASE("a .geo file domain (a disk through OpenCASCADE)") {
   auto remesher = make_gmsh_bamg_remesher();
   AdaptProblem problem{d, reference_function(), {}, {}, {}};
   AdaptOptions o = small_options(500, Norm::Lp, 1);
-  o.optimize_edges = o.relocate_vertices = false;
+  o.optimiser = {.swap_edges = false, .relocate_vertices = false};
   const AdaptResult r = run_adaptation(problem, o, *remesher);
   const PassResult& last = r.passes.back();
   double area = 0;

@@ -21,9 +21,9 @@ TEST_CASE("edge swaps align a structured mesh with an anisotropic quadratic") {
   for (double s : {1.0, -1.0}) {
     auto f = make_analytic([s](auto x, auto y) { return (x - s * y) * (x - s * y); });
     TriangleMesh m = structured_rectangle(0, 1, 0, 1, 6, 6);
-    const double before = interpolation_error(m, build_edges(m), *f, 1, ErrorNorm::Lp, 2).total;
+    const double before = interpolation_error(m, build_edges(m), *f, 1, Norm::Lp, 2).total;
     const EdgeSwapReport r = optimize_edges(m, *f, EdgeSwapOptions{});
-    const double after = interpolation_error(m, build_edges(m), *f, 1, ErrorNorm::Lp, 2).total;
+    const double after = interpolation_error(m, build_edges(m), *f, 1, Norm::Lp, 2).total;
     MESSAGE("s = " << s << ": L2 error " << before << " -> " << after << ", " << r.swaps << " swaps");
     CHECK(m.num_triangles() == 72);
     CHECK_NOTHROW(m.validate());
@@ -43,7 +43,7 @@ TEST_CASE("swaps and moves lower the H1 error of the reference function") {
   TriangleMesh m = structured_rectangle(-1, 1, -1, 1, 12, 12);
   const double before = interpolation_errors(m, *f).H1_P1;
   EdgeSwapOptions o;
-  o.gradient = true;
+  o.norm = Norm::W1p;
   const MeshOptimizationReport r = optimize_mesh(m, *f, o);
   const double after = interpolation_errors(m, *f).H1_P1;
   MESSAGE("H1-P1 " << before << " -> " << after << " (" << r.swaps << " swaps, " << r.moves << " moves)");
@@ -79,13 +79,13 @@ TEST_CASE("the sliverness penalty keeps the optimised mesh free of slivers at a 
       p = {p.x + 0.03 * std::sin(7.0 * static_cast<double>(v)), p.y + 0.03 * std::cos(11.0 * static_cast<double>(v))};
   }
   EdgeSwapOptions o;
-  o.gradient = true;
+  o.norm = Norm::W1p;
   const double e0 = interpolation_errors(start, *f).H1_P1, s0 = rms_sliverness(start);
   double e[3], s[3];
   const double weights[3] = {0, 0.01, 1};
   for (int i = 0; i < 3; ++i) {
     TriangleMesh m = start;
-    optimize_mesh(m, *f, o, true, weights[i]);
+    optimize_mesh(m, *f, o, {.sliverness_weight = weights[i]});
     CHECK_NOTHROW(m.validate());
     CHECK(m.num_triangles() == start.num_triangles());
     e[i] = interpolation_errors(m, *f).H1_P1, s[i] = rms_sliverness(m);
@@ -109,11 +109,12 @@ TEST_CASE("without the exact function: the derivative-model objective equals the
     DerivativeField d;
     d.order = 2;
     for (std::size_t v = 0; v < b.num_vertices(); ++v) d.values.insert(d.values.end(), {2.0, -2.0 * s, 2.0});
-    for (bool gradient : {false, true}) {
+    for (Norm norm : {Norm::Lp, Norm::W1p}) {
       EdgeSwapOptions o;
-      o.gradient = gradient;
+      o.norm = norm;
       TriangleMesh ea = a, mb = b;
-      const MeshOptimizationReport ra = optimize_mesh(ea, *f, o, true, 0.01), rb = optimize_mesh(mb, d, o, true, 0.01);
+      const MeshOptimizationOptions weighted{.sliverness_weight = 0.01};
+      const MeshOptimizationReport ra = optimize_mesh(ea, *f, o, weighted), rb = optimize_mesh(mb, d, o, weighted);
       CHECK(ra.swaps == rb.swaps);
       CHECK(ra.moves == rb.moves);
       CHECK(ea.triangles == mb.triangles);
@@ -121,8 +122,8 @@ TEST_CASE("without the exact function: the derivative-model objective equals the
         CHECK(ea.vertices[v].x == doctest::Approx(mb.vertices[v].x).epsilon(1e-12));
         CHECK(ea.vertices[v].y == doctest::Approx(mb.vertices[v].y).epsilon(1e-12));
       }
-      const double e_exact = interpolation_error(ea, build_edges(ea), *f, 1, gradient ? ErrorNorm::W1p : ErrorNorm::Lp, 2).total;
-      const double e_model = interpolation_error(mb, build_edges(mb), *f, 1, gradient ? ErrorNorm::W1p : ErrorNorm::Lp, 2).total;
+      const double e_exact = interpolation_error(ea, build_edges(ea), *f, 1, norm, 2).total;
+      const double e_model = interpolation_error(mb, build_edges(mb), *f, 1, norm, 2).total;
       CHECK(e_model == doctest::Approx(e_exact).epsilon(1e-12));
     }
   }
@@ -142,6 +143,6 @@ TEST_CASE("the derivative-model optimiser refuses derivatives of the wrong order
   d.values[4] = NAN;
   CHECK_THROWS_AS(optimize_mesh(m, d, o), std::invalid_argument);
   d.values[4] = 1.0;
-  CHECK_THROWS_AS(optimize_mesh(m, d, o, true, -1.0), std::invalid_argument);
+  CHECK_THROWS_AS(optimize_mesh(m, d, o, {.sliverness_weight = -1.0}), std::invalid_argument);
   CHECK_NOTHROW(optimize_mesh(m, d, o));
 }

@@ -30,10 +30,10 @@ TEST_CASE("regularised metric: fewer slivers (lower mean S) for the H1-P1 alpha=
   o.metric.spec.alpha = 100;
   o.metric.target_triangles = 1000;
   o.metric.hmax = 2;
-  o.iterations = 2;
-  o.optimize_edges = o.relocate_vertices = false;
+  o.loop.iterations = 2;
+  o.optimiser = {.swap_edges = false, .relocate_vertices = false};
   const AdaptResult raw = run_adaptation(problem, o, *remesher);
-  o.lipschitz = 0.35;  // a firm bound: S drops by ~30% (0.5: ~20-25%, too close to run-to-run noise)
+  o.regularisation.lipschitz = 0.35;  // a firm bound: S drops by ~30% (0.5: ~20-25%, too close to run-to-run noise)
   const AdaptResult reg = run_adaptation(problem, o, *remesher);
   const PassResult &a = raw.passes.back(), &b = reg.passes.back();
   MESSAGE("S " << a.quality.S << " -> " << b.quality.S << ", H1-P1 " << a.errors.H1_P1 << " -> " << b.errors.H1_P1
@@ -49,10 +49,10 @@ TEST_CASE("the loop refuses negative or non-finite regularisation strengths") {
   AdaptProblem problem{Domain::rectangle(-1, 1, -1, 1), reference_function(), {}, {}, {}};
   AdaptOptions o;
   o.metric.target_triangles = 200;
-  o.grading = -1;
+  o.regularisation.grading = -1;
   CHECK_THROWS_AS(run_adaptation(problem, o, *remesher), std::invalid_argument);
-  o.grading = 0;
-  o.lipschitz = NAN;
+  o.regularisation.grading = 0;
+  o.regularisation.lipschitz = NAN;
   CHECK_THROWS_AS(run_adaptation(problem, o, *remesher), std::invalid_argument);
 }
 

@@ -44,12 +44,12 @@ TEST_CASE("run_study refuses negative or non-finite regularisation and unknown r
   StudyOptions o;
   o.targets = {300};
   o.uniform = false;
-  o.grading = -1;
+  o.regularisation.grading = -1;
   CHECK_THROWS_AS(run_study(o), std::invalid_argument);
-  o.grading = 0;
-  o.lipschitz = INFINITY;
+  o.regularisation.grading = 0;
+  o.regularisation.lipschitz = INFINITY;
   CHECK_THROWS_AS(run_study(o), std::invalid_argument);
-  o.lipschitz = 0;
+  o.regularisation.lipschitz = 0;
   o.remesher = "triangle";
   CHECK_THROWS_AS(run_study(o), std::invalid_argument);
 }

@@ -2,6 +2,7 @@
 // Test helper: an independent brute-force search for the largest ellipse {z^T H z <= 1} in the
 // sublevel set {|P| <= 1} of an even form P of degree 2n, with the floor H >= floor Id, and an
 // inclusion check on dense directions. Used by the P3 shape tests and the `metric` command tests.
+// Inputs: a homogeneous polynomial and the search resolution. Throws nothing.
 #include <algorithm>
 #include <cmath>
 #include <vector>

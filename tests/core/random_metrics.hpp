@@ -1,6 +1,7 @@
 #pragma once
 // Random metric fields for the tests of the metric algebra and the regularisation: SPD
 // matrices with log-uniform eigenvalues and a uniform orientation, on a jittered grid.
+// Inputs: a seed and ranges. Throws nothing.
 #include <cmath>
 #include <numbers>
 #include <random>

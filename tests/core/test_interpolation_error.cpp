@@ -8,39 +8,17 @@
 
 #include "anisometric/interpolation_error.hpp"
 #include "anisometric/quadrature.hpp"
+#include "anisometric/perturbed_mesh.hpp"
 #include "anisometric/reference_function.hpp"
+#include "anisometric/test_functions.hpp"
 
 using namespace anisometric;
+using testing::CubicPolynomial;
+using testing::SinExp;
 
 namespace {
 
 const double kInf = std::numeric_limits<double>::infinity();
-
-// c0 + c1 x + c2 y + c3 x^2 + c4 x y + c5 y^2 + c6 x^3 + c7 x y^2
-class Poly final : public SmoothFunction {
- public:
-  std::array<double, 8> c{};
-  explicit Poly(std::array<double, 8> coef) : c(coef) {}
-  Taylor3 taylor(double x, double y, int order) const override {
-    Taylor3 t;
-    t.f = c[0] + c[1] * x + c[2] * y + c[3] * x * x + c[4] * x * y + c[5] * y * y + c[6] * x * x * x + c[7] * x * y * y;
-    if (order >= 1)
-      t.d1 = {c[1] + 2 * c[3] * x + c[4] * y + 3 * c[6] * x * x + c[7] * y * y, c[2] + c[4] * x + 2 * c[5] * y + 2 * c[7] * x * y};
-    return t;
-  }
-};
-
-// u = sin(2x + 1) exp(y): smooth, not polynomial.
-class Smooth final : public SmoothFunction {
- public:
-  Taylor3 taylor(double x, double y, int order) const override {
-    const double s = std::sin(2 * x + 1), e = std::exp(y);
-    Taylor3 t;
-    t.f = s * e;
-    if (order >= 1) t.d1 = {2 * std::cos(2 * x + 1) * e, s * e};
-    return t;
-  }
-};
 
 // NaN in the half plane x > 0.5.
 class Bad final : public SmoothFunction {
@@ -51,20 +29,6 @@ class Bad final : public SmoothFunction {
     return t;
   }
 };
-
-// A structured mesh of [-1,1]^2 with interior vertices moved: triangles of varied shapes.
-TriangleMesh perturbed_mesh(int n) {
-  TriangleMesh m = structured_rectangle(-1, 1, -1, 1, n, n);
-  const double h = 2.0 / n;
-  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
-    Vec2& p = m.vertices[v];
-    if (std::fabs(std::fabs(p.x) - 1) < 1e-12 || std::fabs(std::fabs(p.y) - 1) < 1e-12) continue;
-    p.x += 0.25 * h * std::sin(7.0 * v);
-    p.y += 0.25 * h * std::cos(3.0 * v);
-  }
-  m.validate();
-  return m;
-}
 
 double slope(const std::vector<double>& h, const std::vector<double>& e) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -135,12 +99,12 @@ TEST_CASE("triangle rules and the composite rule are exact to their degree") {
 }
 
 TEST_CASE("interpolation errors vanish on polynomials of the FE degree") {
-  const TriangleMesh mesh = perturbed_mesh(5);
+  const TriangleMesh mesh = testing::perturbed_square(5);
   const EdgeTable edges = build_edges(mesh);
-  const Poly linear({0.3, -1.2, 2.5, 0, 0, 0, 0, 0});
-  const Poly quadratic({0.3, -1.2, 2.5, 1.7, -0.8, 3.1, 0, 0});
+  const CubicPolynomial linear({0.3, -1.2, 2.5, 0, 0, 0, 0, 0, 0, 0});
+  const CubicPolynomial quadratic({0.3, -1.2, 2.5, 1.7, -0.8, 3.1, 0, 0, 0, 0});
   for (double p : {1.0, 2.0, 3.5, kInf})
-    for (ErrorNorm norm : {ErrorNorm::Lp, ErrorNorm::W1p}) {
+    for (Norm norm : {Norm::Lp, Norm::W1p}) {
       CHECK(interpolation_error(mesh, edges, linear, 1, norm, p).total < 1e-12);
       CHECK(interpolation_error(mesh, edges, linear, 2, norm, p).total < 1e-12);
       CHECK(interpolation_error(mesh, edges, quadratic, 2, norm, p).total < 1e-12);
@@ -160,22 +124,22 @@ TEST_CASE("interpolation error of x^2 on the reference triangle, by hand") {
   // ||.||_L2^2 = int (1-2x)^2 (1-x) = 1/6, max = 1 (at the vertices).
   const TriangleMesh mesh = reference_triangle();
   const EdgeTable edges = build_edges(mesh);
-  const Poly f({0, 0, 0, 1, 0, 0, 0, 0});
-  CHECK(interpolation_error(mesh, edges, f, 1, ErrorNorm::Lp, 1).total == doctest::Approx(1.0 / 12).epsilon(1e-13));
-  CHECK(interpolation_error(mesh, edges, f, 1, ErrorNorm::Lp, 2).total == doctest::Approx(std::sqrt(1.0 / 60)).epsilon(1e-13));
-  CHECK(interpolation_error(mesh, edges, f, 1, ErrorNorm::Lp, 3).total == doctest::Approx(std::cbrt(1.0 / 280)).epsilon(1e-12));
-  CHECK(interpolation_error(mesh, edges, f, 1, ErrorNorm::Lp, kInf).total == doctest::Approx(0.25).epsilon(1e-14));
-  CHECK(interpolation_error(mesh, edges, f, 1, ErrorNorm::W1p, 2).total == doctest::Approx(std::sqrt(1.0 / 6)).epsilon(1e-13));
-  CHECK(interpolation_error(mesh, edges, f, 1, ErrorNorm::W1p, kInf).total == doctest::Approx(1.0).epsilon(1e-14));
+  const CubicPolynomial f({0, 0, 0, 1, 0, 0, 0, 0, 0, 0});
+  CHECK(interpolation_error(mesh, edges, f, 1, Norm::Lp, 1).total == doctest::Approx(1.0 / 12).epsilon(1e-13));
+  CHECK(interpolation_error(mesh, edges, f, 1, Norm::Lp, 2).total == doctest::Approx(std::sqrt(1.0 / 60)).epsilon(1e-13));
+  CHECK(interpolation_error(mesh, edges, f, 1, Norm::Lp, 3).total == doctest::Approx(std::cbrt(1.0 / 280)).epsilon(1e-12));
+  CHECK(interpolation_error(mesh, edges, f, 1, Norm::Lp, kInf).total == doctest::Approx(0.25).epsilon(1e-14));
+  CHECK(interpolation_error(mesh, edges, f, 1, Norm::W1p, 2).total == doctest::Approx(std::sqrt(1.0 / 6)).epsilon(1e-13));
+  CHECK(interpolation_error(mesh, edges, f, 1, Norm::W1p, kInf).total == doctest::Approx(1.0).epsilon(1e-14));
   // P2 of x^3 + x y^2 on the reference triangle equals P2 of the same triangle scaled: error
   // scales like |T|^(1/2) h^3 in L2 -> check the scaling law exactly (cubic f is homogeneous).
   TriangleMesh big = mesh;
   for (auto& v : big.vertices) v = {3 * v.x, 3 * v.y};
-  const Poly cubic({0, 0, 0, 0, 0, 0, 1, 1});
-  const double e1 = interpolation_error(mesh, edges, cubic, 2, ErrorNorm::Lp, 2).total;
-  const double e3 = interpolation_error(big, edges, cubic, 2, ErrorNorm::Lp, 2).total;
-  const double g1 = interpolation_error(mesh, edges, cubic, 2, ErrorNorm::W1p, 2).total;
-  const double g3 = interpolation_error(big, edges, cubic, 2, ErrorNorm::W1p, 2).total;
+  const CubicPolynomial cubic({0, 0, 0, 0, 0, 0, 1, 0, 1, 0});
+  const double e1 = interpolation_error(mesh, edges, cubic, 2, Norm::Lp, 2).total;
+  const double e3 = interpolation_error(big, edges, cubic, 2, Norm::Lp, 2).total;
+  const double g1 = interpolation_error(mesh, edges, cubic, 2, Norm::W1p, 2).total;
+  const double g3 = interpolation_error(big, edges, cubic, 2, Norm::W1p, 2).total;
   CHECK(e1 > 1e-3);
   CHECK(e3 / e1 == doctest::Approx(81.0).epsilon(1e-12));  // 3^3 * 3 (from |T|^(1/2))
   CHECK(g3 / g1 == doctest::Approx(27.0).epsilon(1e-12));  // 3^2 * 3
@@ -186,10 +150,10 @@ TEST_CASE("large p and huge values do not overflow") {
   // c = 1e10 is ~1e563 and |e|^2 for c = 1e200 is ~1e399, both beyond the double range.
   const TriangleMesh mesh = reference_triangle();
   const EdgeTable edges = build_edges(mesh);
-  const Poly f1({0, 0, 0, 1, 0, 0, 0, 0});
+  const CubicPolynomial f1({0, 0, 0, 1, 0, 0, 0, 0, 0, 0});
   for (auto [c, p] : {std::pair{1e10, 60.0}, std::pair{1e200, 2.0}, std::pair{1e200, 7.0}}) {
-    const Poly fc({0, 0, 0, c, 0, 0, 0, 0});
-    for (ErrorNorm norm : {ErrorNorm::Lp, ErrorNorm::W1p}) {
+    const CubicPolynomial fc({0, 0, 0, c, 0, 0, 0, 0, 0, 0});
+    for (Norm norm : {Norm::Lp, Norm::W1p}) {
       const double e1 = interpolation_error(mesh, edges, f1, 1, norm, p).total;
       const double ec = interpolation_error(mesh, edges, fc, 1, norm, p).total;
       CHECK(std::isfinite(ec));
@@ -199,7 +163,7 @@ TEST_CASE("large p and huge values do not overflow") {
   // L^p -> L^inf: ||e||_p <= |T|^(1/p) ||e||_inf, and ||e||_p / |T|^(1/p) increases with p
   double prev = 0;
   for (double p : {1.0, 2.0, 4.0, 16.0, 64.0}) {
-    const double ep = interpolation_error(mesh, edges, f1, 1, ErrorNorm::Lp, p).total / std::pow(0.5, 1 / p);
+    const double ep = interpolation_error(mesh, edges, f1, 1, Norm::Lp, p).total / std::pow(0.5, 1 / p);
     CHECK(ep > prev);
     CHECK(ep <= 0.25 + 1e-15);
     prev = ep;
@@ -210,16 +174,16 @@ TEST_CASE("large p and huge values do not overflow") {
 TEST_CASE("L^inf interpolation error of x^2 on a structured mesh is h^2/4") {
   const TriangleMesh mesh = structured_rectangle(0, 1, 0, 1, 8, 8);
   const EdgeTable edges = build_edges(mesh);
-  const Poly f({0, 0, 0, 1, 0, 0, 0, 0});
-  const ErrorResult r = interpolation_error(mesh, edges, f, 1, ErrorNorm::Lp, kInf);
+  const CubicPolynomial f({0, 0, 0, 1, 0, 0, 0, 0, 0, 0});
+  const ErrorResult r = interpolation_error(mesh, edges, f, 1, Norm::Lp, kInf);
   CHECK(r.total == doctest::Approx(1.0 / 256).epsilon(1e-13));
   for (double et : r.per_triangle) CHECK(et == doctest::Approx(1.0 / 256).epsilon(1e-13));
   // gradient: grad(I f - f) = (h(2i+1) - 2x, 0), max over T = h
-  CHECK(interpolation_error(mesh, edges, f, 1, ErrorNorm::W1p, kInf).total == doctest::Approx(1.0 / 8).epsilon(1e-13));
+  CHECK(interpolation_error(mesh, edges, f, 1, Norm::W1p, kInf).total == doctest::Approx(1.0 / 8).epsilon(1e-13));
 }
 
 TEST_CASE("convergence rates on uniform meshes") {
-  const Smooth u;
+  const SinExp u;
   std::vector<double> h, l2p1, h1p1, l2p2, h1p2;
   for (int n : {4, 8, 16, 32}) {
     const TriangleMesh mesh = structured_rectangle(-1, 1, -1, 1, n, n);
@@ -239,9 +203,9 @@ TEST_CASE("convergence rates on uniform meshes") {
 }
 
 TEST_CASE("fe_error of an FE function against its own polynomial vanishes; totals and per-triangle agree") {
-  const TriangleMesh mesh = perturbed_mesh(4);
+  const TriangleMesh mesh = testing::perturbed_square(4);
   const EdgeTable edges = build_edges(mesh);
-  const Poly q({1.0, 0.5, -0.25, 2.0, 1.5, -1.0, 0, 0});
+  const CubicPolynomial q({1.0, 0.5, -0.25, 2.0, 1.5, -1.0, 0, 0, 0, 0});
   // P2 nodal values set by hand: vertices, then edge midpoints in build_edges order
   FeFunction uh;
   uh.degree = 2;
@@ -251,74 +215,74 @@ TEST_CASE("fe_error of an FE function against its own polynomial vanishes; total
     uh.edge_values.push_back(q.value(0.5 * (a.x + b.x), 0.5 * (a.y + b.y)));
   }
   for (double p : {1.0, 2.0, kInf}) {
-    CHECK(fe_error(mesh, edges, uh, q, ErrorNorm::Lp, p).total < 1e-12);
-    CHECK(fe_error(mesh, edges, uh, q, ErrorNorm::W1p, p).total < 1e-12);
+    CHECK(fe_error(mesh, edges, uh, q, Norm::Lp, p).total < 1e-12);
+    CHECK(fe_error(mesh, edges, uh, q, Norm::W1p, p).total < 1e-12);
   }
   // swapping two edge values breaks it (the edge numbering is used)
   FeFunction wrong = uh;
   std::swap(wrong.edge_values[0], wrong.edge_values[5]);
-  CHECK(fe_error(mesh, edges, wrong, q, ErrorNorm::Lp, 2).total > 1e-3);
+  CHECK(fe_error(mesh, edges, wrong, q, Norm::Lp, 2).total > 1e-3);
   // P1 with arbitrary values against the affine function on one triangle
   const TriangleMesh one = reference_triangle();
   const EdgeTable one_edges = build_edges(one);
   FeFunction lin{1, {0.7, -2.0, 4.0}, {}, {}};
-  const Poly aff({0.7, -2.7, 3.3, 0, 0, 0, 0, 0});  // 0.7 + (-2 - 0.7) x + (4 - 0.7) y
-  CHECK(fe_error(one, one_edges, lin, aff, ErrorNorm::Lp, 2).total < 1e-14);
-  CHECK(fe_error(one, one_edges, lin, aff, ErrorNorm::W1p, kInf).total < 1e-14);
+  const CubicPolynomial aff({0.7, -2.7, 3.3, 0, 0, 0, 0, 0, 0, 0});  // 0.7 + (-2 - 0.7) x + (4 - 0.7) y
+  CHECK(fe_error(one, one_edges, lin, aff, Norm::Lp, 2).total < 1e-14);
+  CHECK(fe_error(one, one_edges, lin, aff, Norm::W1p, kInf).total < 1e-14);
 
   // total = (sum e_T^p)^(1/p) and = max for p = inf
-  const Smooth u;
+  const SinExp u;
   for (double p : {1.0, 2.0, 3.0}) {
-    const ErrorResult r = fe_error(mesh, edges, uh, u, ErrorNorm::W1p, p);
+    const ErrorResult r = fe_error(mesh, edges, uh, u, Norm::W1p, p);
     double s = 0;
     for (double et : r.per_triangle) s += std::pow(et, p);
     CHECK(r.total == doctest::Approx(std::pow(s, 1 / p)).epsilon(1e-12));
   }
-  const ErrorResult ri = fe_error(mesh, edges, uh, u, ErrorNorm::Lp, kInf);
+  const ErrorResult ri = fe_error(mesh, edges, uh, u, Norm::Lp, kInf);
   double mx = 0;
   for (double et : ri.per_triangle) mx = std::fmax(mx, et);
   CHECK(ri.total == mx);
   // L^inf dominates the L^2 mean: ||e||_2 <= |Omega|^(1/2) ||e||_inf
-  CHECK(fe_error(mesh, edges, uh, u, ErrorNorm::Lp, 2).total <= 2 * ri.total);
+  CHECK(fe_error(mesh, edges, uh, u, Norm::Lp, 2).total <= 2 * ri.total);
   // interpolation_errors agrees with the individual calls
   const InterpolationErrors all = interpolation_errors(mesh, u, {3});
   const QuadratureOptions q3{3};
-  CHECK(all.L2_P1 == doctest::Approx(interpolation_error(mesh, edges, u, 1, ErrorNorm::Lp, 2, q3).total).epsilon(1e-14));
-  CHECK(all.H1_P1 == doctest::Approx(interpolation_error(mesh, edges, u, 1, ErrorNorm::W1p, 2, q3).total).epsilon(1e-14));
-  CHECK(all.L2_P2 == doctest::Approx(interpolation_error(mesh, edges, u, 2, ErrorNorm::Lp, 2, q3).total).epsilon(1e-14));
-  CHECK(all.H1_P2 == doctest::Approx(interpolation_error(mesh, edges, u, 2, ErrorNorm::W1p, 2, q3).total).epsilon(1e-14));
+  CHECK(all.L2_P1 == doctest::Approx(interpolation_error(mesh, edges, u, 1, Norm::Lp, 2, q3).total).epsilon(1e-14));
+  CHECK(all.H1_P1 == doctest::Approx(interpolation_error(mesh, edges, u, 1, Norm::W1p, 2, q3).total).epsilon(1e-14));
+  CHECK(all.L2_P2 == doctest::Approx(interpolation_error(mesh, edges, u, 2, Norm::Lp, 2, q3).total).epsilon(1e-14));
+  CHECK(all.H1_P2 == doctest::Approx(interpolation_error(mesh, edges, u, 2, Norm::W1p, 2, q3).total).epsilon(1e-14));
 }
 
 TEST_CASE("fe_error: bad input throws") {
   const TriangleMesh mesh = structured_rectangle(0, 1, 0, 1, 3, 3);
   const EdgeTable edges = build_edges(mesh);
-  const Smooth u;
+  const SinExp u;
   const FeFunction p1 = interpolate(mesh, edges, u, 1);
   const FeFunction p2 = interpolate(mesh, edges, u, 2);
   CHECK(p2.edge_values.size() == edges.edges.size());
-  CHECK_NOTHROW(fe_error(mesh, edges, p2, u, ErrorNorm::Lp, 2));
-  CHECK_THROWS_AS(fe_error(mesh, edges, p1, Bad{}, ErrorNorm::Lp, 2), std::invalid_argument);
+  CHECK_NOTHROW(fe_error(mesh, edges, p2, u, Norm::Lp, 2));
+  CHECK_THROWS_AS(fe_error(mesh, edges, p1, Bad{}, Norm::Lp, 2), std::invalid_argument);
   CHECK_THROWS_AS(interpolate(mesh, edges, Bad{}, 1), std::invalid_argument);
   CHECK_THROWS_AS(interpolate(mesh, edges, u, 0), std::invalid_argument);
   CHECK_THROWS_AS(interpolate(mesh, edges, u, 4), std::invalid_argument);
   FeFunction short_p1 = p1;
   short_p1.vertex_values.pop_back();
-  CHECK_THROWS_AS(fe_error(mesh, edges, short_p1, u, ErrorNorm::Lp, 2), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, short_p1, u, Norm::Lp, 2), std::invalid_argument);
   FeFunction short_p2 = p2;
   short_p2.edge_values.pop_back();
-  CHECK_THROWS_AS(fe_error(mesh, edges, short_p2, u, ErrorNorm::W1p, 2), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, short_p2, u, Norm::W1p, 2), std::invalid_argument);
   FeFunction nan_p1 = p1;
   nan_p1.vertex_values[2] = std::numeric_limits<double>::quiet_NaN();
-  CHECK_THROWS_AS(fe_error(mesh, edges, nan_p1, u, ErrorNorm::Lp, 2), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, nan_p1, u, Norm::Lp, 2), std::invalid_argument);
   FeFunction deg3 = p1;
   deg3.degree = 3;
-  CHECK_THROWS_AS(fe_error(mesh, edges, deg3, u, ErrorNorm::Lp, 2), std::invalid_argument);
-  CHECK_THROWS_AS(fe_error(mesh, edges, p1, u, ErrorNorm::Lp, 0.5), std::invalid_argument);
-  CHECK_THROWS_AS(fe_error(mesh, edges, p1, u, ErrorNorm::Lp, std::nan("")), std::invalid_argument);
-  CHECK_THROWS_AS(fe_error(mesh, edges, p1, u, ErrorNorm::Lp, 2, {0}), std::invalid_argument);
-  CHECK_THROWS_AS(fe_error(mesh, edges, p1, u, ErrorNorm::Lp, 2, {4, 9}), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, deg3, u, Norm::Lp, 2), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, p1, u, Norm::Lp, 0.5), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, p1, u, Norm::Lp, std::nan("")), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, p1, u, Norm::Lp, 2, {0}), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, p1, u, Norm::Lp, 2, {4, 9}), std::invalid_argument);
   const EdgeTable other = build_edges(structured_rectangle(0, 1, 0, 1, 2, 2));
-  CHECK_THROWS_AS(fe_error(mesh, other, p2, u, ErrorNorm::Lp, 2), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, other, p2, u, Norm::Lp, 2), std::invalid_argument);
 }
 
 TEST_CASE("composite rule across a sharp layer: s = 4 is converged, adaptive matches") {
@@ -341,7 +305,7 @@ TEST_CASE("composite rule across a sharp layer: s = 4 is converged, adaptive mat
   CHECK(last_error_evaluation_count() > 60 * mesh.num_triangles());  // it did refine
 
   // where u is resolved the adaptive rule stops at s = 2: 12 + 48 points per triangle
-  const Smooth u;
+  const SinExp u;
   const TriangleMesh fine = structured_rectangle(-1, 1, -1, 1, 16, 16);
   adaptive.adaptive_tolerance = 1e-2;
   const InterpolationErrors b = interpolation_errors(fine, u, adaptive);
@@ -351,9 +315,9 @@ TEST_CASE("composite rule across a sharp layer: s = 4 is converged, adaptive mat
   CHECK(b.L2_P1 == doctest::Approx(c.L2_P1).epsilon(1e-4));
   CHECK(b.H1_P2 == doctest::Approx(c.H1_P2).epsilon(1e-4));
   // still exact on polynomials
-  const Poly quadratic({0.3, -1.2, 2.5, 1.7, -0.8, 3.1, 0, 0});
+  const CubicPolynomial quadratic({0.3, -1.2, 2.5, 1.7, -0.8, 3.1, 0, 0, 0, 0});
   const EdgeTable edges = build_edges(fine);
-  CHECK(interpolation_error(fine, edges, quadratic, 2, ErrorNorm::W1p, 3.0, adaptive).total < 1e-12);
+  CHECK(interpolation_error(fine, edges, quadratic, 2, Norm::W1p, 3.0, adaptive).total < 1e-12);
   adaptive.adaptive_tolerance = -1;
   CHECK_THROWS_AS(interpolation_errors(fine, u, adaptive), std::invalid_argument);
 }

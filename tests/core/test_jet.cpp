@@ -78,7 +78,7 @@ TEST_CASE("jet: elementary functions satisfy their identities to all orders") {
 }
 
 TEST_CASE("jet: chain rule for the reference function matches the closed form") {
-  // f = tanh((2x - sin 5y)/0.1) + x^3 + x y^2 (spec, reference experiment).
+  // f = tanh((2x - sin 5y)/0.1) + x^3 + x y^2 (the thesis' reference experiment).
   auto f = [](auto x, auto y) {
     using std::sin;
     using std::tanh;

@@ -7,47 +7,15 @@
 
 #include "anisometric/interpolation_error.hpp"
 #include "anisometric/lagrange_basis.hpp"
+#include "anisometric/perturbed_mesh.hpp"
+#include "anisometric/test_functions.hpp"
 
 using namespace anisometric;
 
 namespace {
 
-// A full cubic: c0 + x + 2y - x^2 + 3xy + y^2/2 + x^3 - 2 x^2 y + x y^2 + 4 y^3 / 3.
-class Cubic final : public SmoothFunction {
- public:
-  Taylor3 taylor(double x, double y, int order) const override {
-    Taylor3 t;
-    t.f = 0.3 + x + 2 * y - x * x + 3 * x * y + 0.5 * y * y + x * x * x - 2 * x * x * y + x * y * y + 4 * y * y * y / 3;
-    if (order >= 1)
-      t.d1 = {1 - 2 * x + 3 * y + 3 * x * x - 4 * x * y + y * y, 2 + 3 * x + y - 2 * x * x + 2 * x * y + 4 * y * y};
-    return t;
-  }
-};
-
-// u = sin(2x + 1) exp(y)
-class Smooth final : public SmoothFunction {
- public:
-  Taylor3 taylor(double x, double y, int order) const override {
-    const double s = std::sin(2 * x + 1), e = std::exp(y);
-    Taylor3 t;
-    t.f = s * e;
-    if (order >= 1) t.d1 = {2 * std::cos(2 * x + 1) * e, s * e};
-    return t;
-  }
-};
-
-TriangleMesh perturbed_mesh(int n) {
-  TriangleMesh m = structured_rectangle(-1, 1, -1, 1, n, n);
-  const double h = 2.0 / n;
-  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
-    Vec2& p = m.vertices[v];
-    if (std::fabs(std::fabs(p.x) - 1) < 1e-12 || std::fabs(std::fabs(p.y) - 1) < 1e-12) continue;
-    p.x += 0.25 * h * std::sin(7.0 * v);
-    p.y += 0.25 * h * std::cos(3.0 * v);
-  }
-  m.validate();
-  return m;
-}
+// A full cubic: 0.3 + x + 2y - x^2 + 3xy + y^2/2 + x^3 - 2 x^2 y + x y^2 + 4 y^3 / 3.
+const testing::CubicPolynomial kCubic({0.3, 1, 2, -1, 3, 0.5, 1, -2, 1, 4.0 / 3});
 
 }  // namespace
 
@@ -85,27 +53,27 @@ TEST_CASE("Lagrange basis: Kronecker delta at the nodes, partition of unity, der
 }
 
 TEST_CASE("P3 interpolation reproduces cubics on a perturbed mesh (both edge orientations)") {
-  const TriangleMesh mesh = perturbed_mesh(6);
+  const TriangleMesh mesh = testing::perturbed_square(6);
   const EdgeTable edges = build_edges(mesh);
-  const Cubic f;
+  const SmoothFunction& f = kCubic;
   const FeFunction uh = interpolate(mesh, edges, f, 3);
   CHECK(uh.edge_values.size() == 2 * edges.edges.size());
   CHECK(uh.cell_values.size() == mesh.num_triangles());
-  for (ErrorNorm norm : {ErrorNorm::Lp, ErrorNorm::W1p})
+  for (Norm norm : {Norm::Lp, Norm::W1p})
     for (double p : {1.0, 2.0, 3.5, std::numeric_limits<double>::infinity()})
       CHECK(interpolation_error(mesh, edges, f, 3, norm, p).total < 1e-12);
   // P2 does not reproduce it: the check above is not vacuous
-  CHECK(interpolation_error(mesh, edges, f, 2, ErrorNorm::Lp, 2).total > 1e-3);
+  CHECK(interpolation_error(mesh, edges, f, 2, Norm::Lp, 2).total > 1e-3);
 }
 
 TEST_CASE("P3 interpolation error converges like h^4 (L2) and h^3 (H1)") {
-  const Smooth u;
+  const testing::SinExp u;
   std::vector<double> l2, h1;
   for (int n : {4, 8, 16, 32}) {
     const TriangleMesh mesh = structured_rectangle(-1, 1, -1, 1, n, n);
     const EdgeTable edges = build_edges(mesh);
-    l2.push_back(interpolation_error(mesh, edges, u, 3, ErrorNorm::Lp, 2).total);
-    h1.push_back(interpolation_error(mesh, edges, u, 3, ErrorNorm::W1p, 2).total);
+    l2.push_back(interpolation_error(mesh, edges, u, 3, Norm::Lp, 2).total);
+    h1.push_back(interpolation_error(mesh, edges, u, 3, Norm::W1p, 2).total);
   }
   for (std::size_t i = 1; i < l2.size(); ++i) {
     const double r2 = std::log2(l2[i - 1] / l2[i]), r1 = std::log2(h1[i - 1] / h1[i]);
@@ -118,20 +86,20 @@ TEST_CASE("P3 interpolation error converges like h^4 (L2) and h^3 (H1)") {
 TEST_CASE("P3 FE functions: bad sizes and non-finite values throw") {
   const TriangleMesh mesh = structured_rectangle(0, 1, 0, 1, 2, 2);
   const EdgeTable edges = build_edges(mesh);
-  const Smooth u;
+  const testing::SinExp u;
   FeFunction uh = interpolate(mesh, edges, u, 3);
   FeFunction bad = uh;
   bad.cell_values.pop_back();
-  CHECK_THROWS_AS(fe_error(mesh, edges, bad, u, ErrorNorm::Lp, 2), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, bad, u, Norm::Lp, 2), std::invalid_argument);
   bad = uh;
   bad.edge_values.resize(edges.edges.size());  // one per edge: a P2 layout
-  CHECK_THROWS_AS(fe_error(mesh, edges, bad, u, ErrorNorm::Lp, 2), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, bad, u, Norm::Lp, 2), std::invalid_argument);
   bad = uh;
   bad.cell_values[0] = std::nan("");
-  CHECK_THROWS_AS(fe_error(mesh, edges, bad, u, ErrorNorm::W1p, 2), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, bad, u, Norm::W1p, 2), std::invalid_argument);
   bad = uh;
   bad.degree = 4;
-  CHECK_THROWS_AS(fe_error(mesh, edges, bad, u, ErrorNorm::Lp, 2), std::invalid_argument);
+  CHECK_THROWS_AS(fe_error(mesh, edges, bad, u, Norm::Lp, 2), std::invalid_argument);
   CHECK_THROWS_AS(interpolate(mesh, edges, u, 4), std::invalid_argument);
-  CHECK(fe_error(mesh, edges, uh, u, ErrorNorm::Lp, 2).total > 0);
+  CHECK(fe_error(mesh, edges, uh, u, Norm::Lp, 2).total > 0);
 }

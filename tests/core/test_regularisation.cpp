@@ -131,10 +131,8 @@ TEST_CASE("regularise then rescale: the requested count is still met") {
   RegularisationOptions opt;
   opt.grading = 1.0;
   opt.lipschitz = 0.5;
-  opt.target_triangles = 3000;
-  opt.hmin = 1e-5;
-  opt.hmax = 1;
+  const RescaleTarget to{3000, 1e-5, 1};
   std::vector<Sym2> h = f.metric;
-  regularise_metric(f.mesh, h, opt);
+  regularise_metric(f.mesh, h, opt, to);
   CHECK(predicted_triangle_count(f.mesh, h) == doctest::Approx(3000).epsilon(1e-6));
 }

@@ -75,11 +75,9 @@ TEST_CASE("regularise_metric: count met, bounds met up to the last factor, idemp
     RegularisationOptions opt;
     opt.grading = grading;
     opt.lipschitz = lipschitz;
-    opt.target_triangles = 4000;
-    opt.hmin = 1e-5;
-    opt.hmax = 1;
+    const RescaleTarget to{4000, 1e-5, 1};
     std::vector<Sym2> h = f.metric;
-    const RegularisationReport r = regularise_metric(f.mesh, h, opt);
+    const RegularisationReport r = regularise_metric(f.mesh, h, opt, to);
     CHECK(r.converged);
     CHECK(r.evaluations >= 2);  // the random field violates the bounds
     CHECK(r.evaluations <= 6);
@@ -90,7 +88,7 @@ TEST_CASE("regularise_metric: count met, bounds met up to the last factor, idemp
     if (grading > 0 && lipschitz == 0) CHECK(grading_violation(f.mesh, edges, h, grading) <= 1.01);
     // regularising the result again hardly changes it
     std::vector<Sym2> twice = h;
-    const RegularisationReport r2 = regularise_metric(f.mesh, twice, opt);
+    const RegularisationReport r2 = regularise_metric(f.mesh, twice, opt, to);
     CHECK(r2.evaluations <= 2);
     CHECK(max_rel_diff(twice, h) < 2e-2);
     // rotate the whole configuration
@@ -99,7 +97,7 @@ TEST_CASE("regularise_metric: count met, bounds met up to the last factor, idemp
     for (Vec2& z : rotated.vertices) z = u.apply(z);
     std::vector<Sym2> hr(f.metric.size());
     for (std::size_t v = 0; v < hr.size(); ++v) hr[v] = congruence(f.metric[v], u.inverse());
-    regularise_metric(rotated, hr, opt);
+    regularise_metric(rotated, hr, opt, to);
     std::vector<Sym2> back(hr.size());
     for (std::size_t v = 0; v < hr.size(); ++v) back[v] = congruence(hr[v], u);
     CHECK(max_rel_diff(back, h) < 1e-6);
@@ -117,13 +115,12 @@ TEST_CASE("regularise_metric without a target is the two propagations; unreachab
   CHECK(size_variation_violation(f.mesh, edges, h, 0.5) <= 1 + 1e-6);
   for (std::size_t v = 0; v < h.size(); ++v) CHECK(dominates(h[v], f.metric[v]));
   // a target beyond the clamps: saturates, finite SPD
-  opt.target_triangles = 1e12;
-  opt.hmin = 1e-2;
+  RescaleTarget to{1e12, 1e-2, 1};
   h = f.metric;
-  regularise_metric(f.mesh, h, opt);
+  regularise_metric(f.mesh, h, opt, to);
   for (const Sym2& m : h) CHECK((m.finite() && m.det() > 0));
-  opt.target_triangles = 1e-3;
+  to.triangles = 1e-3;
   h = f.metric;
-  regularise_metric(f.mesh, h, opt);
+  regularise_metric(f.mesh, h, opt, to);
   for (const Sym2& m : h) CHECK((m.finite() && m.det() > 0));
 }

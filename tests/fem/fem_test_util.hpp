@@ -1,11 +1,13 @@
 #pragma once
 // Test helpers: polynomial SmoothFunctions and a local error routine (an independent check
 // of the solver output with a high-order quadrature).
+// Inputs: a mesh, a finite element function, the exact solution. Throws what fem/lagrange.hpp
+// throws (std::invalid_argument for a bad degree).
 #include <cmath>
 #include <functional>
 
 #include "anisometric/fem/lagrange.hpp"
-#include "anisometric/fem/quadrature.hpp"
+#include "anisometric/quadrature.hpp"
 #include "anisometric/interpolation_error.hpp"
 #include "anisometric/jet.hpp"
 
@@ -21,7 +23,7 @@ inline Errors errors(const TriangleMesh& mesh, const EdgeTable& edges, const FeF
                      int quadrature_degree = 12) {
   const fem::DofMap dofs = fem::build_dof_map(mesh, edges, uh.degree);
   const std::vector<double> x = fem::to_coefficients(dofs, uh);
-  const fem::TriangleRule& rule = fem::triangle_rule(quadrature_degree);
+  const TriangleRule& rule = triangle_rule(quadrature_degree);
   Errors e;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const fem::TriangleGeometry g = fem::triangle_geometry(mesh, t);

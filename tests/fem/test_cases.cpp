@@ -145,8 +145,8 @@ TEST_CASE("core fe_error agrees with the local error routine on FE solutions (la
     QuadratureOptions q;
     q.subdivisions = 4;
     q.degree = 8;
-    const double l2 = fe_error(mesh, edges, r.u, *c.exact, ErrorNorm::Lp, 2, q).total;
-    const double h1 = fe_error(mesh, edges, r.u, *c.exact, ErrorNorm::W1p, 2, q).total;
+    const double l2 = fe_error(mesh, edges, r.u, *c.exact, Norm::Lp, 2, q).total;
+    const double h1 = fe_error(mesh, edges, r.u, *c.exact, Norm::W1p, 2, q).total;
     CHECK(l2 == doctest::Approx(local.l2).epsilon(1e-3));
     CHECK(h1 == doctest::Approx(local.h1).epsilon(1e-3));
   }

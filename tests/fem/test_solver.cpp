@@ -52,8 +52,8 @@ void check_exact(const TriangleMesh& mesh, const std::shared_ptr<const SmoothFun
   CHECK(r.stats.solver == expected_solver);
   const fem::DofMap dofs = fem::build_dof_map(mesh, edges, degree);
   CHECK(fem_test::max_nodal_error(dofs, r.u, *u) < 1e-10);
-  CHECK(fe_error(mesh, edges, r.u, *u, ErrorNorm::Lp, 2).total < 1e-10);
-  CHECK(fe_error(mesh, edges, r.u, *u, ErrorNorm::W1p, 2).total < 1e-10);
+  CHECK(fe_error(mesh, edges, r.u, *u, Norm::Lp, 2).total < 1e-10);
+  CHECK(fe_error(mesh, edges, r.u, *u, Norm::W1p, 2).total < 1e-10);
 }
 
 }  // namespace
@@ -105,8 +105,8 @@ TEST_CASE("convergence rates on uniform refinement: L2 ~ h^(k+1), H1 ~ h^k") {
         const TriangleMesh mesh = fem::perturb_interior(structured_rectangle(0, 1, 0, 1, n, n), 0.15, n);
         const EdgeTable edges = build_edges(mesh);
         const auto r = fem::solve(mesh, edges, fem::manufactured_problem(u, s.pde, s.neumann), degree);
-        const fem_test::Errors e{fe_error(mesh, edges, r.u, *u, ErrorNorm::Lp, 2).total,
-                                 fe_error(mesh, edges, r.u, *u, ErrorNorm::W1p, 2).total};
+        const fem_test::Errors e{fe_error(mesh, edges, r.u, *u, Norm::Lp, 2).total,
+                                 fe_error(mesh, edges, r.u, *u, Norm::W1p, 2).total};
         if (n > 8) {
           const double rate_l2 = std::log2(prev.l2 / e.l2), rate_h1 = std::log2(prev.h1 / e.h1);
           CAPTURE(rate_l2);

@@ -43,8 +43,8 @@ TEST_CASE("adapt defaults: L2-P1 on a 2 x 1 box") {
   CHECK(s.metric.target_triangles == 2000);
   CHECK(s.metric.hmin == 1e-6);
   CHECK(s.metric.hmax == 2);  // the box's larger side
-  CHECK(s.grading == 1);
-  CHECK(s.lipschitz == 0);
+  CHECK(s.regularisation.grading == 1);
+  CHECK(s.regularisation.lipschitz == 0);
   CHECK(s.remesh.gradation == 0);  // off for every metric (chosen on the gallery)
   CHECK(s.remesh.smoothing == 0);
   // the diameter constraint: 10 edges of the uniform mesh of 2000 triangles on the 2 x 1 box
@@ -76,8 +76,8 @@ TEST_CASE("adapt: lipschitz > 0 turns BAMG's gradation and gmsh's smoothing off 
   RunRequest r = request(Program::Adapt, "H1", 1);
   r.alpha = 100;
   RunSettings s = resolve_settings(r);
-  CHECK(s.lipschitz == 0.5);
-  CHECK(s.grading == 0);
+  CHECK(s.regularisation.lipschitz == 0.5);
+  CHECK(s.regularisation.grading == 0);
   CHECK(s.remesh.gradation == 0);
   CHECK(s.remesh.smoothing == 0);
   CHECK(s.sliverness_weight == 0.01);
@@ -87,7 +87,7 @@ TEST_CASE("adapt: lipschitz > 0 turns BAMG's gradation and gmsh's smoothing off 
   CHECK(s.remesh.gradation == 1.8);
   CHECK(s.remesh.smoothing == 1);
   r.alpha = 10;  // alpha = 10: no Lipschitz bound by default
-  CHECK(resolve_settings(r).lipschitz == 0);
+  CHECK(resolve_settings(r).regularisation.lipschitz == 0);
 }
 
 TEST_CASE("adapt: large targets switch the optimiser, the background split and the quadrature") {
@@ -120,8 +120,8 @@ TEST_CASE("study and plugin defaults") {
   CHECK(s.metric.target_triangles == 1000);
   CHECK(s.metric.hmax == doctest::Approx(std::sqrt(5.0)));  // the box's diameter
   CHECK(s.metric.hmin == doctest::Approx(1e-6 * std::sqrt(5.0)));
-  CHECK(s.grading == 0);
-  CHECK(s.lipschitz == 0);
+  CHECK(s.regularisation.grading == 0);
+  CHECK(s.regularisation.lipschitz == 0);
   CHECK(resolve_settings(request(Program::Plugin, "H1", 2)).metric.spec.alpha == 0);
   RunRequest r = request(Program::Plugin, "Lp", 1);
   r.p = 1e300;

@@ -24,7 +24,7 @@
 #include "anisometric/adapt/io/mesh_picture.hpp"
 #include "anisometric/adapt/io/staged_output.hpp"
 #include "anisometric/adapt/remesh/remesher.hpp"
-#include "anisometric/adapt/io/summary_json.hpp"
+#include "anisometric/adapt/app/summary_json.hpp"
 #include "anisometric/adapt/loop/test_case.hpp"
 #include "anisometric/adapt/io/vtk_output.hpp"
 #include "anisometric/expression.hpp"
@@ -214,23 +214,22 @@ Source read_source(const Settings& s) {
 AdaptOptions adapt_options(const Settings& s, const RunSettings& rs) {
   AdaptOptions options;
   options.metric = rs.metric;
-  options.iterations = rs.loop.iterations;
-  options.target_tolerance = rs.loop.tolerance;
-  options.max_count_retries = rs.loop.retries;
-  options.source = s.recover ? DerivativeSource::Recovered : DerivativeSource::Exact;
-  options.initial_resolution = rs.loop.initial_resolution;
-  options.background_refinement = rs.loop.background_refinement;
-  options.compute_errors = !s.no_errors;
-  options.optimize_edges = rs.optimize && !s.no_swaps;
-  options.relocate_vertices = rs.optimize && !s.no_moves;
+  options.loop.iterations = rs.loop.iterations;
+  options.loop.target_tolerance = rs.loop.tolerance;
+  options.loop.max_count_retries = rs.loop.retries;
+  options.loop.source = s.recover ? DerivativeSource::Recovered : DerivativeSource::Exact;
+  options.loop.initial_resolution = rs.loop.initial_resolution;
+  options.loop.background_refinement = rs.loop.background_refinement;
+  options.loop.compute_errors = !s.no_errors;
+  options.optimiser.swap_edges = rs.optimize && !s.no_swaps;
+  options.optimiser.relocate_vertices = rs.optimize && !s.no_moves;
   // without a usable exact function (PDE cases, --mesh) the objective is the local models of the
   // recovered derivatives: measured on the PDE cases at 2000 triangles (median of 5, true errors
   // of u_h): interior_layer H1-P1 |u - u_h|_H1 -11% (alpha 10) / -9% (alpha 100), L2-P1
   // ||u - u_h||_L2 -23%, H1-P2 -10%, boundary_layer H1-P1 -13% (examples/regularisation_study.md)
-  options.optimize_from_derivatives = rs.optimize;
-  options.sliverness_weight = rs.sliverness_weight;
-  options.grading = rs.grading;
-  options.lipschitz = rs.lipschitz;
+  options.loop.optimize_from_derivatives = rs.optimize;
+  options.optimiser.sliverness_weight = rs.sliverness_weight;
+  options.regularisation = rs.regularisation;
   options.quadrature.subdivisions = rs.loop.quadrature_subdivisions;
   return options;
 }
@@ -238,7 +237,7 @@ AdaptOptions adapt_options(const Settings& s, const RunSettings& rs) {
 // The function must be finite on the first background (catches log(x) on x < 0, ...).
 void check_function_on_domain(const AdaptProblem& problem, const AdaptOptions& options) {
   if (problem.input_mesh || problem.solve || !problem.exact) return;
-  const TriangleMesh bg = initial_background(problem.domain, options.metric.target_triangles, options.initial_resolution);
+  const TriangleMesh bg = initial_background(problem.domain, options.metric.target_triangles, options.loop.initial_resolution);
   try {
     (void)sample_values(bg, *problem.exact);
   } catch (const std::exception& e) {
@@ -276,10 +275,10 @@ RunInfo run_info(const Settings& s, const Source& src, const AdaptOptions& optio
   info.alpha = spec.alpha;
   info.hmin = options.metric.hmin;
   info.hmax = options.metric.hmax;
-  info.grading = options.grading;
-  info.lipschitz = options.lipschitz;
-  info.optimize = options.optimize_edges || options.relocate_vertices ? "on" : "off";
-  info.sliverness_weight = info.optimize == "on" ? options.sliverness_weight : 0;
+  info.grading = options.regularisation.grading;
+  info.lipschitz = options.regularisation.lipschitz;
+  info.optimize = options.optimiser.enabled() ? "on" : "off";
+  info.sliverness_weight = info.optimize == "on" ? options.optimiser.sliverness_weight : 0;
   info.function = src.label;
   info.domain = src.problem.domain.describe();
   info.derivatives = src.problem.input_mesh || src.problem.solve || s.recover ? "recovered" : "exact";
@@ -292,29 +291,17 @@ void print_header(std::ostream& log, const RunInfo& info, const AdaptOptions& op
   log << fmt::format("anisometric adapt: {} | {} | metric {} P{}{} | target {} triangles | {} pass(es)\n", info.function,
                      info.domain, info.norm == "Lp" || info.norm == "W1p" ? fmt::format("{} p={}", info.norm, info.p) : info.norm,
                      info.degree, info.alpha > 0 ? fmt::format(" alpha={}", info.alpha) : "", info.target,
-                     one_pass ? 1 : options.iterations);
+                     one_pass ? 1 : options.loop.iterations);
   log << fmt::format("  derivatives {}, remesher {}, regularisation {}{}\n", info.derivatives, info.remesher,
-                     options.grading > 0 || options.lipschitz > 0
-                         ? fmt::format("grading {} lipschitz {}", options.grading, options.lipschitz)
+                     options.regularisation.enabled()
+                         ? fmt::format("grading {} lipschitz {}", options.regularisation.grading, options.regularisation.lipschitz)
                          : std::string("off"),
                      gmsh_fix::compiled_in() ? (info.gmsh_fix ? " (rotated-metric fix for gmsh < 4.9 active)"
                                                               : " (WARNING: gmsh < 4.9 fix NOT active: link with -rdynamic)")
                                              : "");
   if (info.optimize == "on")
-    log << fmt::format("  error-driven optimiser on the final mesh, sliverness weight {}\n", options.sliverness_weight);
+    log << fmt::format("  error-driven optimiser on the final mesh, sliverness weight {}\n", options.optimiser.sliverness_weight);
   log.flush();
-}
-
-// A pass without its meshes and fields, for the summary.
-PassResult pass_summary(const PassResult& p) {
-  PassResult light;
-  light.index = p.index, light.triangles = p.triangles, light.vertices = p.vertices, light.requested = p.requested;
-  light.remeshings = p.remeshings, light.has_errors = p.has_errors, light.errors = p.errors, light.quality = p.quality;
-  light.has_solution_errors = p.has_solution_errors, light.solution_l2 = p.solution_l2, light.solution_h1 = p.solution_h1;
-  light.remesh_timings = p.remesh_timings;
-  light.edge_swaps = p.edge_swaps, light.swap_seconds = p.swap_seconds, light.vertex_moves = p.vertex_moves;
-  light.seconds = p.seconds;
-  return light;
 }
 
 // The per-triangle values and the legend of final.png (--colour-by).
@@ -362,9 +349,8 @@ class OutputWriter {
     write_vtu(out_ / name, p.mesh, point_arrays(p, order()), cell_arrays(p));
     series_.push_back({static_cast<double>(p.index), name});
     write_pvd(out_ / "adapt.pvd", series_);
-    PassResult light = pass_summary(p);
-    light.seconds.output += since(t0);
-    done_.push_back(light);
+    done_.push_back(p);  // the pass' summary, without its mesh and fields
+    done_.back().seconds.output += since(t0);
     write_summary(out_ / "summary.json", info_, done_);
     p.seconds.output += since(t0);
     done_.back().seconds.output = p.seconds.output;
@@ -415,7 +401,7 @@ class OutputWriter {
   std::ostream& log_;
   StagedOutput& staged_;
   fs::path out_;
-  std::vector<PassResult> done_;  // without meshes, for the summary
+  std::vector<PassSummary> done_;
   std::vector<PvdEntry> series_;
 };
 
@@ -437,7 +423,7 @@ int run(const Settings& s, std::ostream& log) {
   const AdaptResult result =
       run_adaptation(src.problem, options, *remesher, [&](PassResult& p) { writer.on_pass(p); });
   writer.finish(result);
-  return count_miss_status(s.accept_count_miss, src.problem.domain, options.metric, options.target_tolerance,
+  return count_miss_status(s.accept_count_miss, src.problem.domain, options.metric, options.loop.target_tolerance,
                            result.passes.back().triangles);
 }
 

@@ -33,6 +33,64 @@ nlohmann::json shape_json(const Sym2& h) {
   return out;
 }
 
+// The command line as typed.
+struct MetricRequest {
+  std::string norm_text, derivatives_text;
+  double p = 2, alpha = 0, floor = 0;
+  int degree = 0;
+  bool p_given = false, floor_given = false;
+};
+
+void add_metric_options(CLI::App& app, MetricRequest& r, CLI::Option*& p_opt, CLI::Option*& floor_opt) {
+  app.add_option("--norm", r.norm_text, "L2, Lp, H1 or W1p (L2 and H1 fix p = 2)")->required();
+  p_opt = app.add_option("--p", r.p, "exponent p >= 1 of Lp / W1p (inf allowed)")->capture_default_str();
+  app.add_option("--degree", r.degree, "finite element degree: 1 (P1), 2 (P2) or 3 (P3)")->required()->check(CLI::IsMember({1, 2, 3}));
+  app.add_option("--derivatives", r.derivatives_text,
+                 "comma-separated m-th partial derivatives v_i = d^m f / dx^(m-i) dy^i, i = 0..m\n"
+                 "(m = degree + 1: 3 values for P1, 4 for P2, 5 for P3)")
+      ->required();
+  app.add_option("--alpha", r.alpha,
+                 "anisotropy limit, cond(h) <= alpha^2 (0 = none beyond the safety net cond <= 1e12 that\n"
+                 "L2-P2 and P3 need for cubics with a double root and quartics with a triple root):\n"
+                 "W1p uses M^(alpha) (eq. defMAlpha); Lp uses the diameter-constrained matrix with floor\n"
+                 "lambda_max/alpha^2 (P1) or mu_pi/alpha^2 (P2, P3), then the same cap")
+      ->capture_default_str();
+  floor_opt = app.add_option("--floor", r.floor,
+                             "Lp only: the thesis' absolute diameter constraint h >= floor*Id, i.e. eq. family2 (P1)\n"
+                             "or h_{pi,floor} of Proposition family3 (P2, and its numerical analogue for P3);\n"
+                             "excludes --alpha");
+}
+
+// The thesis' absolute diameter constraint (Lp only): eq. family2 (P1), h_{pi,floor} of
+// Proposition family3 (P2), its numerical analogue (P3).
+Sym2 floored_shape(const MetricRequest& r, const std::vector<double>& v) {
+  if (r.alpha != 0) throw std::invalid_argument("--floor and --alpha exclude each other");
+  if (!(r.floor > 0) || !std::isfinite(r.floor))
+    throw std::invalid_argument(fmt::format("--floor must be > 0 and finite, got {}", r.floor));
+  if (r.degree == 1) return shape_lp_p1(Quadratic::from_derivatives(v[0], v[1], v[2]), r.floor);
+  if (r.degree == 2) return shape_lp_p2(Cubic::from_derivatives(v[0], v[1], v[2], v[3]), r.floor);
+  return shape_lp_p3(Quartic::from_derivatives(v[0], v[1], v[2], v[3], v[4]), r.floor);
+}
+
+int print_shape(MetricRequest r) {
+  double fixed_p = -1;
+  const Norm norm = parse_norm(r.norm_text, &fixed_p);
+  if (fixed_p > 0) {
+    if (r.p_given && r.p != fixed_p) throw std::invalid_argument("--p conflicts with --norm " + r.norm_text);
+    r.p = fixed_p;
+  }
+  MetricSpec spec{norm, r.p, r.degree, r.alpha};
+  spec.validate();
+  const std::vector<double> v = parse_number_list(r.derivatives_text, "--derivatives");
+  if (v.size() != static_cast<std::size_t>(r.degree + 2))
+    throw std::invalid_argument("--derivatives: degree " + std::to_string(r.degree) + " needs " +
+                                std::to_string(r.degree + 2) + " values, got " + std::to_string(v.size()));
+  if (r.floor_given && norm != Norm::Lp) throw std::invalid_argument("--floor applies to the Lp norms only");
+  const Sym2 h = r.floor_given ? floored_shape(r, v) : shape_matrix(spec, v);
+  std::cout << shape_json(h).dump() << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int run_metric_command(int argc, char** argv) {
@@ -48,28 +106,9 @@ int run_metric_command(int argc, char** argv) {
       "  |grad pi|^2 <= (z^T M z)^3), numerical optimum with the floor mu/alpha^2.\n"
       "Example: anisometric metric --norm L2 --degree 2 --derivatives 6,0,-6,0   (x^3-3xy^2 -> Id)",
       "anisometric metric"};
-  std::string norm_text;
-  double p = 2;
-  int degree = 0;
-  std::string derivatives_text;
-  double alpha = 0, floor = 0;
-  app.add_option("--norm", norm_text, "L2, Lp, H1 or W1p (L2 and H1 fix p = 2)")->required();
-  auto* p_opt = app.add_option("--p", p, "exponent p >= 1 of Lp / W1p (inf allowed)")->capture_default_str();
-  app.add_option("--degree", degree, "finite element degree: 1 (P1), 2 (P2) or 3 (P3)")->required()->check(CLI::IsMember({1, 2, 3}));
-  app.add_option("--derivatives", derivatives_text,
-                 "comma-separated m-th partial derivatives v_i = d^m f / dx^(m-i) dy^i, i = 0..m\n"
-                 "(m = degree + 1: 3 values for P1, 4 for P2, 5 for P3)")
-      ->required();
-  app.add_option("--alpha", alpha,
-                 "anisotropy limit, cond(h) <= alpha^2 (0 = none beyond the safety net cond <= 1e12 that\n"
-                 "L2-P2 and P3 need for cubics with a double root and quartics with a triple root):\n"
-                 "W1p uses M^(alpha) (eq. defMAlpha); Lp uses the diameter-constrained matrix with floor\n"
-                 "lambda_max/alpha^2 (P1) or mu_pi/alpha^2 (P2, P3), then the same cap")
-      ->capture_default_str();
-  auto* floor_opt = app.add_option("--floor", floor,
-                 "Lp only: the thesis' absolute diameter constraint h >= floor*Id, i.e. eq. family2 (P1)\n"
-                 "or h_{pi,floor} of Proposition family3 (P2, and its numerical analogue for P3);\n"
-                 "excludes --alpha");
+  MetricRequest r;
+  CLI::Option *p_opt = nullptr, *floor_opt = nullptr;
+  add_metric_options(app, r, p_opt, floor_opt);
   try {
     app.parse(argc, argv);
     refuse_empty_values(app);
@@ -80,33 +119,9 @@ int run_metric_command(int argc, char** argv) {
     std::cerr << "anisometric metric: " << err.what() << "\n";
     return 2;
   }
-  return run_reporting("anisometric metric", [&] {
-    double fixed_p = -1;
-    const Norm norm = parse_norm(norm_text, &fixed_p);
-    if (fixed_p > 0) {
-      if (p_opt->count() && p != fixed_p) throw std::invalid_argument("--p conflicts with --norm " + norm_text);
-      p = fixed_p;
-    }
-    MetricSpec spec{norm, p, degree, alpha};
-    spec.validate();
-    const std::vector<double> v = parse_number_list(derivatives_text, "--derivatives");
-    if (v.size() != static_cast<std::size_t>(degree + 2))
-      throw std::invalid_argument("--derivatives: degree " + std::to_string(degree) + " needs " +
-                                  std::to_string(degree + 2) + " values, got " + std::to_string(v.size()));
-    Sym2 h;
-    if (floor_opt->count()) {
-      if (norm != Norm::Lp) throw std::invalid_argument("--floor applies to the Lp norms only");
-      if (alpha != 0) throw std::invalid_argument("--floor and --alpha exclude each other");
-      if (!(floor > 0) || !std::isfinite(floor)) throw std::invalid_argument(fmt::format("--floor must be > 0 and finite, got {}", floor));
-      if (degree == 1) h = shape_lp_p1(Quadratic::from_derivatives(v[0], v[1], v[2]), floor);
-      else if (degree == 2) h = shape_lp_p2(Cubic::from_derivatives(v[0], v[1], v[2], v[3]), floor);
-      else h = shape_lp_p3(Quartic::from_derivatives(v[0], v[1], v[2], v[3], v[4]), floor);
-    } else {
-      h = shape_matrix(spec, v);
-    }
-    std::cout << shape_json(h).dump() << "\n";
-    return 0;
-  });
+  r.p_given = p_opt->count() > 0;
+  r.floor_given = floor_opt->count() > 0;
+  return run_reporting("anisometric metric", [&] { return print_shape(r); });
 }
 
 }  // namespace anisometric::cli

@@ -97,8 +97,7 @@ StudyOptions study_options(const StudyCommandLine& c) {
   o.hmax_factor = rs.hmax_factor;
   o.diameter_factor = rs.diameter_factor;
   o.quadrature.subdivisions = rs.loop.quadrature_subdivisions;
-  o.grading = rs.grading;
-  o.lipschitz = rs.lipschitz;
+  o.regularisation = rs.regularisation;
   o.remesher = c.remesher;
   o.remesh.gradation = rs.remesh.gradation;
   o.remesh.smoothing = rs.remesh.smoothing;
@@ -110,9 +109,9 @@ StudyOptions study_options(const StudyCommandLine& c) {
 std::string describe_study(const StudyOptions& o) {
   return fmt::format("anisometric study: case {} | metric {} P{}{} | {} target(s) | {} pass(es) each\n"
                      "  remesher {}, regularisation {}, optimiser {}\n",
-                     o.case_name, o.norm == Norm::Lp ? "L2" : "H1", o.degree, o.alpha > 0 ? fmt::format(" alpha={}", o.alpha) : "",
+                     o.case_name, norm_name(o.norm, 2), o.degree, o.alpha > 0 ? fmt::format(" alpha={}", o.alpha) : "",
                      o.targets.size(), o.iterations, o.remesher,
-                     o.grading > 0 || o.lipschitz > 0 ? fmt::format("grading {} lipschitz {}", o.grading, o.lipschitz)
+                     o.regularisation.enabled() ? fmt::format("grading {} lipschitz {}", o.regularisation.grading, o.regularisation.lipschitz)
                                                       : std::string("off"),
                      o.optimize ? fmt::format("on (recovered derivatives, sliverness weight {})", o.sliverness_weight)
                                 : std::string("off"));

@@ -1,3 +1,4 @@
+// The error-driven mesh optimiser; see edge_optimizer.hpp.
 #include "anisometric/adapt/loop/edge_optimizer.hpp"
 
 #include <algorithm>
@@ -8,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "anisometric/lagrange_basis.hpp"
 #include "anisometric/quadrature.hpp"
 #include "anisometric/quality.hpp"
 
@@ -21,21 +23,18 @@ struct LocalRule {
   std::vector<std::array<double, 6>> phi, dxi, deta;
 };
 
+// The P2 basis of lagrange_basis.hpp at each point, with d/dxi = d/dl1 - d/dl0 and
+// d/deta = d/dl2 - d/dl0 (l = (1 - xi - eta, xi, eta)).
 LocalRule make_rule(int subdivisions) {
   LocalRule r;
   r.pts = composite_rule(subdivisions, 5);
   for (const QuadraturePoint& q : r.pts) {
-    const double l[3] = {1 - q.xi - q.eta, q.xi, q.eta};
-    const double dl_xi[3] = {-1, 1, 0}, dl_eta[3] = {-1, 0, 1};
+    const LagrangeBasisValues b = lagrange_basis(2, {1 - q.xi - q.eta, q.xi, q.eta});
     std::array<double, 6> p{}, dx{}, de{};
-    for (int k = 0; k < 3; ++k) {
-      p[k] = l[k] * (2 * l[k] - 1);
-      dx[k] = (4 * l[k] - 1) * dl_xi[k];
-      de[k] = (4 * l[k] - 1) * dl_eta[k];
-      const int i = (k + 1) % 3, j = (k + 2) % 3;
-      p[3 + k] = 4 * l[i] * l[j];
-      dx[3 + k] = 4 * (dl_xi[i] * l[j] + l[i] * dl_xi[j]);
-      de[3 + k] = 4 * (dl_eta[i] * l[j] + l[i] * dl_eta[j]);
+    for (std::size_t n = 0; n < 6; ++n) {
+      p[n] = b.value[n];
+      dx[n] = b.d1[n][1] - b.d1[n][0];
+      de[n] = b.d1[n][2] - b.d1[n][0];
     }
     r.phi.push_back(p), r.dxi.push_back(dx), r.deta.push_back(de);
   }
@@ -66,7 +65,7 @@ class LocalError {
       const QuadraturePoint& qp = rule_.pts[q];
       const double x = a.x + j00 * qp.xi + j01 * qp.eta, y = a.y + j10 * qp.xi + j11 * qp.eta;
       double e;
-      if (!o_.gradient) {
+      if (o_.norm == Norm::Lp) {
         double ih;
         if (o_.degree == 1) ih = nodal[0] * (1 - qp.xi - qp.eta) + nodal[1] * qp.xi + nodal[2] * qp.eta;
         else {
@@ -301,23 +300,25 @@ void check_model(const TriangleMesh& mesh, const DerivativeField& d, const EdgeS
 }
 
 MeshOptimizationReport optimize(TriangleMesh& mesh, const SmoothFunction* exact, const DerivativeField* model,
-                                const EdgeSwapOptions& options, bool relocate, double sliverness_weight) {
-  if (!(sliverness_weight >= 0) || !std::isfinite(sliverness_weight))
-    throw std::invalid_argument(fmt::format("mesh optimiser: sliverness weight must be >= 0, got {}", sliverness_weight));
+                                const EdgeSwapOptions& local, const MeshOptimizationOptions& options) {
+  const double weight = options.sliverness_weight;
+  if (!(weight >= 0) || !std::isfinite(weight))
+    throw std::invalid_argument(fmt::format("mesh optimiser: sliverness weight must be >= 0, got {}", weight));
   MeshOptimizationReport r;
   mesh.orient();
-  EdgeSwapOptions o = finite_p(options);
-  if (sliverness_weight > 0) {
+  EdgeSwapOptions o = finite_p(local);
+  if (!options.swap_edges) o.max_sweeps = 0;
+  if (weight > 0) {
     // w = weight * (mean local error per triangle): the penalty in the error's own units
     o.sliverness_penalty = 0;
     const TriangleCost error_only(mesh, exact, model, o);
     double sum = 0;
     for (const auto& t : mesh.triangles) sum += error_only(t);
-    o.sliverness_penalty = sliverness_weight * sum / static_cast<double>(std::max<std::size_t>(1, mesh.num_triangles()));
+    o.sliverness_penalty = weight * sum / static_cast<double>(std::max<std::size_t>(1, mesh.num_triangles()));
   }
   const TriangleCost cost(mesh, exact, model, o);
   r.swaps += swap_edges(mesh, cost, o).swaps;
-  if (relocate) {
+  if (options.relocate_vertices) {
     r.moves += move_vertices(mesh, cost, o, 3, 0.2);
     r.swaps += swap_edges(mesh, cost, o).swaps;
   }
@@ -339,16 +340,16 @@ std::size_t relocate_vertices(TriangleMesh& mesh, const SmoothFunction& f, const
   return move_vertices(mesh, TriangleCost(mesh, &f, nullptr, o), o, rounds, step);
 }
 
-MeshOptimizationReport optimize_mesh(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& options,
-                                     bool relocate, double sliverness_weight) {
-  check_degree(options);
-  return optimize(mesh, &f, nullptr, options, relocate, sliverness_weight);
+MeshOptimizationReport optimize_mesh(TriangleMesh& mesh, const SmoothFunction& f, const EdgeSwapOptions& local,
+                                     const MeshOptimizationOptions& options) {
+  check_degree(local);
+  return optimize(mesh, &f, nullptr, local, options);
 }
 
-MeshOptimizationReport optimize_mesh(TriangleMesh& mesh, const DerivativeField& derivatives, const EdgeSwapOptions& options,
-                                     bool relocate, double sliverness_weight) {
-  check_model(mesh, derivatives, options);
-  return optimize(mesh, nullptr, &derivatives, options, relocate, sliverness_weight);
+MeshOptimizationReport optimize_mesh(TriangleMesh& mesh, const DerivativeField& derivatives, const EdgeSwapOptions& local,
+                                     const MeshOptimizationOptions& options) {
+  check_model(mesh, derivatives, local);
+  return optimize(mesh, nullptr, &derivatives, local, options);
 }
 
 }  // namespace anisometric

@@ -112,7 +112,7 @@ FeFunction PdeCaseSolver::solve(const TriangleMesh& mesh, int degree) {
 SolutionErrors PdeCaseSolver::errors(const TriangleMesh& mesh, const FeFunction& uh, const QuadratureOptions& q) const {
   const EdgeTable edges = build_edges(mesh);
   const FeFunction iu = interpolate(mesh, edges, *case_.exact, uh.degree);
-  const ErrorRequest requests[] = {{&uh, ErrorNorm::Lp}, {&uh, ErrorNorm::W1p}, {&iu, ErrorNorm::Lp}, {&iu, ErrorNorm::W1p}};
+  const ErrorRequest requests[] = {{&uh, Norm::Lp}, {&uh, Norm::W1p}, {&iu, Norm::Lp}, {&iu, Norm::W1p}};
   const std::vector<ErrorResult> r = fe_errors(mesh, edges, requests, *case_.exact, 2, q);
   return {r[0].total, r[1].total, r[2].total, r[3].total};
 }

@@ -1,6 +1,8 @@
 #pragma once
 // The m-th derivatives of a function at every vertex of a mesh, whatever their origin
 // (exact, parsed expression, recovery from discrete data). Metric code only sees this.
+// Inputs: the derivative order and the values per vertex. Throws nothing (the consumers check the
+// sizes).
 #include <span>
 #include <stdexcept>
 #include <vector>

@@ -24,6 +24,9 @@
 // third derivatives reach 2e7 (the residual is the conditioning of tanh's argument,
 // not the method). Speed, one thread: 2.1e6 order-3 evaluations/s of the reference
 // (3.5e6 at order 2, 1.3e7 values), 0.9x the same formula compiled as C++ (jet.hpp).
+// Inputs: the text of an expression in x, y. Throws ExpressionError (a std::invalid_argument with
+// the position) for malformed text; evaluation throws std::domain_error outside the function's
+// domain (log of a negative number, ...).
 #include <cstddef>
 #include <memory>
 #include <stdexcept>

@@ -2,6 +2,7 @@
 // Homogeneous polynomials pi_z = d^m f(z) / m! of degree m = 2 (P1), m = 3 (P2) and m = 4 (P3).
 // Taylor convention (thesis eq. dmfHmW1P):
 //   pi(x, y) = sum_{i=0..m} (d^m f / dx^(m-i) dy^i) x^(m-i) y^i / ((m-i)! i!).
+// Inputs: the coefficients (or the m-th derivatives). Throws nothing.
 #include <array>
 #include <span>
 

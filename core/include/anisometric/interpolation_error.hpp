@@ -2,16 +2,18 @@
 // Errors of P1/P2/P3 Lagrange finite element functions against a known function, in L^p and
 // the W^{1,p} semi-norm: the interpolation errors of the thesis' tables, and the true errors
 // ||u - u_h|| of a discrete solution.
+// Inputs: a mesh and its edge table, Lagrange functions of degree 1..3, the exact function, the
+// norm, p and the quadrature. Throws std::invalid_argument on bad input, std::overflow_error
+// beyond the double range (details below).
 #include <limits>
 #include <span>
 #include <vector>
 
 #include "anisometric/mesh.hpp"
+#include "anisometric/norm.hpp"
 #include "anisometric/smooth_function.hpp"
 
 namespace anisometric {
-
-enum class ErrorNorm { Lp, W1p };  // W1p is the semi-norm |grad(u - u_h)|_{L^p}
 
 struct QuadratureOptions {
   // Composite rule: each triangle is split into subdivisions^2 similar sub-triangles and a
@@ -56,13 +58,13 @@ std::size_t last_error_evaluation_count();
 // a norm beyond the double range throws std::overflow_error (|e|^p itself never overflows:
 // p != 1, 2 is computed scaled by the max).
 ErrorResult fe_error(const TriangleMesh& mesh, const EdgeTable& edges, const FeFunction& uh,
-                     const SmoothFunction& u, ErrorNorm norm, double p,
+                     const SmoothFunction& u, Norm norm, double p,
                      const QuadratureOptions& quadrature = {});
 
 // Several errors against the same u in one pass (u is evaluated once per quadrature point).
 struct ErrorRequest {
   const FeFunction* uh = nullptr;
-  ErrorNorm norm = ErrorNorm::Lp;
+  Norm norm = Norm::Lp;
 };
 std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& edges,
                                    std::span<const ErrorRequest> requests, const SmoothFunction& u, double p,
@@ -70,7 +72,7 @@ std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& ed
 
 // ||f - I_k f|| for the Lagrange interpolant of degree k.
 ErrorResult interpolation_error(const TriangleMesh& mesh, const EdgeTable& edges, const SmoothFunction& f,
-                                int degree, ErrorNorm norm, double p,
+                                int degree, Norm norm, double p,
                                 const QuadratureOptions& quadrature = {});
 
 // The four errors of the thesis' table (p = 2); the P3 pair is filled by degree-3 runs only.

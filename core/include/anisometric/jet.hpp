@@ -8,6 +8,7 @@
 // an elementary function g is applied by composing its univariate Taylor polynomial at the
 // value a0 with the nilpotent part h = a - a0:  g(a) = sum_k g^(k)(a0)/k! h^k  (k <= N).
 // The results are exact up to rounding (no step size, unlike finite differences).
+// Inputs: a template f(T x, T y) and a point. Throws nothing of its own.
 #include <array>
 #include <cmath>
 #include <memory>

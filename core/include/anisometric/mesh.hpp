@@ -1,6 +1,8 @@
 #pragma once
 // A conforming triangle mesh of a planar domain: vertices and counter-clockwise triangles.
 // P2 data lives on the vertices plus one node per edge (see edges()).
+// Inputs: vertices and triangles. validate() throws std::invalid_argument with a reason; the rest
+// throws nothing.
 #include <array>
 #include <cstdint>
 #include <span>

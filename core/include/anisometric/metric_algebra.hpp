@@ -3,6 +3,8 @@
 // by the gmsh intersection fix: simultaneous reduction, intersection, the distances
 // d_x (eq. eqDTimesProd) and d_+ (eq. defDPlus) of the thesis' chapter on graded and
 // quasi-acute metrics.
+// Inputs: SPD 2x2 matrices. Throws nothing (degenerate input gives the closest defined result,
+// never NaN from SPD input).
 #include <cmath>
 
 #include "anisometric/sym2.hpp"

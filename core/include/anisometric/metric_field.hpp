@@ -2,6 +2,8 @@
 // From derivatives to a Riemannian metric: shape matrix -> equidistribution exponent ->
 // global scaling to a requested number of triangles -> h_min/h_max clamps.
 // Thesis section secOptAniso4p2 and eq. optMetric.
+// Inputs: a mesh, the m-th derivatives at its vertices and the metric options. Throws
+// std::invalid_argument on bad options or non-finite derivatives.
 #include <limits>
 #include <span>
 #include <string>
@@ -9,11 +11,10 @@
 
 #include "anisometric/derivative_field.hpp"
 #include "anisometric/mesh.hpp"
+#include "anisometric/norm.hpp"
 #include "anisometric/sym2.hpp"
 
 namespace anisometric {
-
-enum class Norm { Lp, W1p };  // L2 = Lp with p = 2; H1 = W1p with p = 2
 
 struct MetricSpec {
   Norm norm = Norm::Lp;
@@ -25,10 +26,6 @@ struct MetricSpec {
   // Throws std::invalid_argument when p < 1, degree not in {1,2,3}, alpha neither 0 nor in [1, 1e6].
   void validate() const;
 };
-
-// Parse "L2", "Lp", "H1", "W1p" (case-insensitive); L2/H1 force p = 2. Throws on others.
-Norm parse_norm(const std::string& name, double* p_if_fixed = nullptr);
-std::string norm_name(Norm norm, double p);
 
 // Shape matrix of one point from the m-th derivatives v_i = d^m f/dx^(m-i)dy^i.
 // Applies the anisotropy limit alpha (see metric_field.cpp for how, per generator).

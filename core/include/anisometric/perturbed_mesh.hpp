@@ -1,6 +1,8 @@
 #pragma once
-// Unstructured perturbed meshes of a rectangle, for the tests and the benchmarks: a
-// deterministic (seeded) mesh with no structure a recovery could exploit. Throws nothing.
+// Perturbed meshes for the tests and the benchmarks: an unstructured perturbed rectangle (a
+// deterministic, seeded mesh with no structure a recovery could exploit), and the structured
+// [-1,1]^2 with its interior vertices moved deterministically (triangles of varied shapes).
+// Inputs: cells per side, amplitude, seed. Throws nothing.
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -39,6 +41,20 @@ inline TriangleMesh perturbed_rectangle(double x0, double x1, double y0, double 
     }
   mesh.orient();
   return mesh;
+}
+
+// structured_rectangle(-1, 1, -1, 1, n, n) with each interior vertex v moved by
+// (0.25 h sin 7v, 0.25 h cos 3v), h = 2/n: every triangle stays positively oriented.
+inline TriangleMesh perturbed_square(int n) {
+  TriangleMesh m = structured_rectangle(-1, 1, -1, 1, n, n);
+  const double h = 2.0 / n;
+  for (std::size_t v = 0; v < m.vertices.size(); ++v) {
+    Vec2& p = m.vertices[v];
+    if (std::fabs(std::fabs(p.x) - 1) < 1e-12 || std::fabs(std::fabs(p.y) - 1) < 1e-12) continue;
+    p.x += 0.25 * h * std::sin(7.0 * static_cast<double>(v));
+    p.y += 0.25 * h * std::cos(3.0 * static_cast<double>(v));
+  }
+  return m;
 }
 
 }  // namespace anisometric::testing

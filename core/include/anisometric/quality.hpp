@@ -1,6 +1,8 @@
 #pragma once
 // Measuring a mesh against a metric: thesis W^{1,p} chapter, section "Quality of a
 // triangulation generated from a metric", and Proposition propSTan for the sliverness.
+// Inputs: a mesh and a metric at its vertices. Throws std::invalid_argument for a metric of the
+// wrong size or not SPD, or a degenerate mesh.
 #include <span>
 #include <vector>
 

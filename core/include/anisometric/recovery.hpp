@@ -40,6 +40,9 @@
 // in the bench): on these meshes the latter stops converging (rms ~1e-2 of max|d^m f|),
 // the unsmoothed Green formula has an O(1) error (12%), and even on structured meshes its
 // boundary values (copied from the interior) converge like h only.
+// Inputs: a mesh, the nodal values (P1, P2 or P3 layout) or a closed-form function, the derivative
+// order and the recovery options. Throws std::invalid_argument on sizes, orders or non-finite
+// values, std::domain_error where a closed-form function is not finite.
 #include <array>
 #include <cstddef>
 #include <span>

@@ -3,6 +3,7 @@
 // f_delta(x, y) = tanh((2x - sin 5y) / delta) + x^3 + x y^2 on [-1, 1]^2, delta = 0.1, a smoothed
 // jump of height 2 across the curve 2x = sin 5y on a layer of width delta. Exact derivatives
 // up to order 3 (automatic differentiation, jet.hpp).
+// Inputs: none. Throws nothing.
 #include <cmath>
 #include <memory>
 

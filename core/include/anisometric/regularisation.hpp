@@ -6,6 +6,8 @@
 // The discrete operators below enforce these bounds on the edges of a mesh carrying the
 // metric at its vertices, with a strength parameter (remark remHomog: lambda^2 H in H_g iff
 // d_x <= lambda d_H), and only ever refine: the output is >= the input in the Loewner order.
+// Inputs: a mesh, the metric at its vertices, the strengths and an optional count to rescale to.
+// Throws std::invalid_argument on a non-finite or non-SPD metric or a bad strength.
 #include <span>
 #include <vector>
 
@@ -42,9 +44,15 @@ double size_variation_violation(const TriangleMesh& mesh, const EdgeTable& edges
 struct RegularisationOptions {
   double grading = 0;    // 0: off; else the grading strength (lambda of remark remHomog)
   double lipschitz = 0;  // 0: off; else the Lipschitz constant of H^(-1/2)
-  double target_triangles = 0;  // > 0: rescale to this count after regularising
-  double hmin = 1e-6, hmax = 1;
   int rounds = 8;        // at most this many regularise-then-rescale rounds
+  bool enabled() const { return grading > 0 || lipschitz > 0; }
+};
+
+// The count a regularised metric is brought back to (triangles > 0; 0: no rescaling), with
+// its eigenvalues clamped to [1/hmax^2, 1/hmin^2].
+struct RescaleTarget {
+  double triangles = 0;
+  double hmin = 1e-6, hmax = 1;
 };
 
 // Without a target: grade_metric then bound_size_variation (each where enabled). With one:
@@ -53,7 +61,8 @@ struct RegularisationOptions {
 // one, the next ones secant steps on the scale towards count(R(c X)) = target, until the
 // count is within 1e-3 (3 rounds where plain rescaling took 5-8), then rescaled exactly:
 // the result meets the target count and the bounds (up to that last factor).
+// Throws std::invalid_argument on a non-finite or non-SPD input metric.
 RegularisationReport regularise_metric(const TriangleMesh& mesh, std::vector<Sym2>& metric,
-                                       const RegularisationOptions& options);
+                                       const RegularisationOptions& options, const RescaleTarget& target = {});
 
 }  // namespace anisometric

@@ -14,21 +14,14 @@
 
 namespace anisometric {
 
-struct MetricRegularisation {
-  double grading = 0;    // strength of the grading (eq. eqLipMult); 0: off
-  double lipschitz = 0;  // Lipschitz constant of H^(-1/2) (eq. eqLipAdd); 0: off
-  int rounds = 8;        // regularise-then-rescale rounds (RegularisationOptions::rounds)
-  bool enabled() const { return grading > 0 || lipschitz > 0; }
-};
-
 // Regularises `field` (built on `mesh` for `options`) in place and rescales it to
 // options.target_triangles within [1/hmax^2, 1/hmin^2]; field.predicted_triangles is the
 // count of the result. Does nothing when `regularisation` is off.
 RegularisationReport regularise_metric_field(const TriangleMesh& mesh, MetricFieldResult& field,
-                                             const MetricOptions& options, const MetricRegularisation& regularisation);
+                                             const MetricOptions& options, const RegularisationOptions& regularisation);
 
 // build_metric_field, then regularise_metric_field.
 MetricFieldResult build_regularised_metric_field(const TriangleMesh& mesh, const DerivativeField& derivatives,
-                                                 const MetricOptions& options, const MetricRegularisation& regularisation);
+                                                 const MetricOptions& options, const RegularisationOptions& regularisation);
 
 }  // namespace anisometric

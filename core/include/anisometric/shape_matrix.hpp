@@ -4,6 +4,9 @@
 // secOptAniso4 (L^p) and subSecOptMet (W^{1,p}).
 //
 // Every generator is rotation-equivariant: shape(pi o U) = U^T shape(pi) U for U in O(2).
+// Inputs: the homogeneous polynomial pi of the m-th derivatives, an optional constraint. Throws
+// std::invalid_argument / std::domain_error where noted below (non-finite input, the unbounded
+// optimum of a double root).
 #include "anisometric/homogeneous_polynomial.hpp"
 #include "anisometric/sym2.hpp"
 

@@ -2,6 +2,8 @@
 // Symmetric 2x2 matrices [[a, b], [b, c]] with closed-form spectral calculus.
 // Metrics, shape matrices and quadratic forms are all of this type; the closed forms
 // keep per-vertex metric computation branch-light and allocation-free.
+// Inputs: the three coefficients. Throws nothing (functions of a matrix assume SPD where they say
+// so).
 #include <array>
 #include <cmath>
 

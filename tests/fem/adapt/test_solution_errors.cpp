@@ -8,7 +8,7 @@
 
 #include "anisometric/adapt/loop/adaptation_loop.hpp"
 #include "anisometric/adapt/remesh/remesher.hpp"
-#include "anisometric/adapt/io/summary_json.hpp"
+#include "anisometric/adapt/app/summary_json.hpp"
 #include "anisometric/adapt/loop/test_case.hpp"
 
 using namespace anisometric;
@@ -64,12 +64,12 @@ TEST_CASE("PDE case: optimising the final mesh with the recovered derivatives' m
   o.metric.spec.degree = 1;
   o.metric.spec.alpha = 10;
   o.metric.target_triangles = 1500;
-  o.iterations = 3;
-  o.compute_errors = false;
-  o.sliverness_weight = 0.01;
+  o.loop.iterations = 3;
+  o.loop.compute_errors = false;
+  o.optimiser.sliverness_weight = 0.01;
   double h1[2], S[2];
   for (int on = 0; on < 2; ++on) {
-    o.optimize_edges = o.relocate_vertices = o.optimize_from_derivatives = on == 1;
+    o.optimiser.swap_edges = o.optimiser.relocate_vertices = o.loop.optimize_from_derivatives = on == 1;
     const AdaptResult r = run_adaptation(problem, o, *remesher);
     const PassResult& p = r.passes.back();
     const auto e = c->solution_errors(p.mesh, {});

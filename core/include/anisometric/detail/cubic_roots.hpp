@@ -7,6 +7,7 @@
 // pieces, each containing at most one root, found by safeguarded Newton (bisection fallback).
 // A critical point where |P| is at rounding level is reported as a (double) root, so that
 // tangential roots are not lost to rounding.
+// Inputs: polynomial coefficients and an interval. Throws nothing.
 #include <algorithm>
 #include <cmath>
 

@@ -1,5 +1,6 @@
 #pragma once
 // Internals of the L^p P2 shape matrices (shape_lp_p2.cpp), exposed for tests and diagnostics.
+// Inputs: a cubic pi and the constraint alpha. Throws as shape_lp_p2 (shape_matrix.hpp).
 #include "anisometric/homogeneous_polynomial.hpp"
 #include "anisometric/sym2.hpp"
 

@@ -7,6 +7,8 @@
 // (diffusion grad phi_j . grad phi_i has degree 2k-2, convection (b.grad phi_j) phi_i degree
 // 2k-1, the SUPG terms degree <= 2k-2). The source is integrated with a rule of degree
 // SolveOptions::source_quadrature_degree (default 2k + 4).
+// Inputs: a mesh, its dof map and the problem's coefficients. Throws std::invalid_argument for a
+// bad degree, quadrature or coefficient.
 #include <array>
 #include <vector>
 

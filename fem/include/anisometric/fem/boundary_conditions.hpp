@@ -1,6 +1,8 @@
 #pragma once
 // Boundary conditions: which degrees of freedom are fixed by the Dirichlet data, and the
 // Neumann load eps * integral_e (grad g_N . n) phi_i on the marked boundary edges.
+// Inputs: the dof map, the boundary data and the system. Throws std::invalid_argument for sizes or
+// boundary data that do not match.
 #include <cstdint>
 #include <vector>
 

@@ -13,6 +13,7 @@
 //   l_shape         -Laplace u = 0 on (-1,1)^2 minus [0,1)x(-1,0], u = r^(2/3) sin(2 theta/3)
 //                   (theta in [0, 3 pi/2]), the corner singularity of the reentrant corner;
 //                   Dirichlet u on the whole boundary (u = 0 on the two edges at the corner).
+// Inputs: a case name. Throws std::invalid_argument for an unknown name.
 #include <memory>
 #include <string>
 #include <vector>

@@ -13,6 +13,7 @@
 // b . grad lambda_i sum to 0), so the stabilisation follows the element's extent along the
 // flow on anisotropic meshes (Tezduyar's h_UGN); xi -> 1 (full upwind) when convection
 // dominates and xi ~ Pe/3 -> 0 when diffusion does.
+// Inputs: the convection field, the diffusion and an element size. Throws nothing.
 #include "anisometric/fem/lagrange.hpp"
 
 namespace anisometric::fem {

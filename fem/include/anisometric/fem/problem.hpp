@@ -4,6 +4,7 @@
 //   convection-diffusion:   -eps Laplace(u) + b.grad u = f     (constant eps > 0, b)
 // with Dirichlet data u = g_D on the boundary edges not marked Neumann, and the Neumann
 // condition grad u . n = grad(g_N) . n (n the outward normal) on the marked ones.
+// Inputs: the coefficients of the PDE. Throws nothing (the assembly checks them).
 #include <functional>
 #include <memory>
 #include <string>

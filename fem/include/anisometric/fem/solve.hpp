@@ -2,6 +2,8 @@
 // One finite element solve: dofs, boundary conditions, assembly, sparse direct solve,
 // returned as an anisometric::FeFunction (P2: vertex values then edge-midpoint values in
 // build_edges(mesh).edges order).
+// Inputs: a mesh, a problem and the degree. Throws std::invalid_argument for a bad degree or
+// problem, std::runtime_error when the linear solver fails.
 #include <string>
 
 #include "anisometric/fem/problem.hpp"

@@ -1,6 +1,8 @@
 #pragma once
 // Sparse direct solvers from SuiteSparse: CHOLMOD (supernodal Cholesky) for symmetric
 // positive definite systems, UMFPACK (unsymmetric multifrontal LU) otherwise.
+// Inputs: a sparse matrix and a right-hand side. Throws std::invalid_argument for sizes,
+// std::runtime_error when the factorisation or the solve fails.
 #include <Eigen/SparseCore>
 
 namespace anisometric::fem {

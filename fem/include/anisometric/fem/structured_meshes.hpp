@@ -1,5 +1,7 @@
 #pragma once
 // Uniform (structured) meshes of the PDE cases' domains and mesh perturbations for tests.
+// Inputs: the domain's size parameters and a triangle count. Throws std::invalid_argument for bad
+// sizes or amplitudes, std::runtime_error when a perturbation would invert a triangle.
 #include <cstdint>
 #include <functional>
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "anisometric/metric_field.hpp"
+#include "anisometric/regularisation.hpp"
 
 namespace anisometric {
 
@@ -76,11 +77,8 @@ inline constexpr int smoothing = 0;
 inline constexpr double hmax_factor = 10;         // study: hmax = factor * sqrt(|domain| / N)
 }  // namespace defaults
 
-// The per-metric regularisation and sliverness weight (both programs).
-struct RegularisationDefaults {
-  double grading = 0, lipschitz = 0;
-};
-RegularisationDefaults default_regularisation(const MetricSpec& spec);
+// The per-metric regularisation (grading, lipschitz) and sliverness weight (both programs).
+RegularisationOptions default_regularisation(const MetricSpec& spec);
 double default_sliverness_weight(const MetricSpec& spec);
 
 // The bounding box of the domain (or of the plugin's mesh).
@@ -123,7 +121,7 @@ struct LoopSettings {
 
 struct RunSettings {
   MetricOptions metric;                     // spec, target (not for study), hmin, hmax
-  double grading = 0, lipschitz = 0;        // regularisation (0 = off)
+  RegularisationOptions regularisation;     // grading, lipschitz (0 = off)
   RemeshSettings remesh;
   bool optimize = false;
   double sliverness_weight = 0;

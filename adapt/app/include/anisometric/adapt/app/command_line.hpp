@@ -3,6 +3,8 @@
 // empty option values, and the one mapping of a failure to a line on stderr and an exit
 // status: 2 for bad input (std::invalid_argument, including SettingsError), 1 for a run
 // that failed (the mesher, the file system, ...), 0 otherwise; and the --threads option.
+// Inputs: a CLI11 app and argv. Throws nothing: parse errors become the exit status 2 and a one-
+// line message; run_reporting maps exceptions to exit statuses.
 #include <functional>
 #include <optional>
 

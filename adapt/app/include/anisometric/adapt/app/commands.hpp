@@ -1,6 +1,8 @@
 #pragma once
 // Sub-commands of the `anisometric` program. Each takes the arguments after its name
 // (argv[0] is the sub-command name), prints to stdout/stderr and returns the exit status.
+// Inputs: the command's argv. Throws nothing: every error is an exit status with a message on
+// stderr.
 namespace anisometric::cli {
 
 int run_metric_command(int argc, char** argv);   // anisometric metric ...  (command_metric.cpp)

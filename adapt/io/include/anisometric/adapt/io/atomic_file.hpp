@@ -2,6 +2,9 @@
 // Crash-safe output: a file is written under a temporary name in the same folder and renamed
 // over the final name only once complete, so a failure never leaves a half-written file in
 // place of a good one.
+// Inputs: the final path and a writer of a temporary file next to it. Throws std::runtime_error
+// when the file cannot be written or moved (the final path is then untouched), and whatever the
+// writer throws.
 #include <filesystem>
 #include <functional>
 #include <string>

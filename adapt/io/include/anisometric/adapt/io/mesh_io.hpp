@@ -1,6 +1,9 @@
 #pragma once
 // Reading a user's mesh and nodal fields (.msh, .vtu, medit .mesh + .sol: our own parsers,
 // mesh_readers.hpp, never gmsh's or VTK's) and writing meshes in gmsh format.
+// Inputs: a file name (.msh, .vtu, .mesh) and, to write, the mesh and its nodal fields. Throws
+// std::invalid_argument for an unknown extension, std::runtime_error for an unreadable, malformed
+// or unwritable file.
 #include <filesystem>
 #include <map>
 #include <string>

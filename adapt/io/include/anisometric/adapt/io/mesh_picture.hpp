@@ -2,6 +2,9 @@
 // A PNG picture of a triangle mesh drawn with cairo (no display or OpenGL needed, unlike
 // VTK's renderer): triangles filled by a per-triangle value through a colour map, thin
 // edges, a colour bar and a title. Written atomically.
+// Inputs: the mesh, one value per triangle (or none) and the picture options. Throws
+// std::invalid_argument for an empty mesh or a wrong number of values, std::runtime_error when the
+// PNG cannot be written.
 #include <filesystem>
 #include <span>
 #include <string>

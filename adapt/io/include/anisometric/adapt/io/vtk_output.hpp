@@ -1,6 +1,9 @@
 #pragma once
 // VTK XML output written with VTK: one .vtu per pass (point and cell data), and the .pvd
 // collection that lets ParaView open the passes as a series. All writes are atomic.
+// Inputs: the mesh and point/cell arrays (sizes matching it), the pass series. Throws
+// std::invalid_argument for an array of the wrong size, std::runtime_error when a file cannot be
+// written.
 #include <filesystem>
 #include <string>
 #include <vector>

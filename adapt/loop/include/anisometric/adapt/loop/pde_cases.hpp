@@ -4,6 +4,8 @@
 // the study command shares with them: a solver object that remembers its last solution so
 // that the true errors ||u - u_h||_L2, |u - u_h|_H1 are measured on the mesh of each pass
 // without solving twice.
+// Inputs: a PDE case of fem/cases.hpp, meshes to solve on. Throws std::invalid_argument for an
+// unknown case or degree, std::runtime_error when a solve fails.
 #include <memory>
 #include <optional>
 #include <string>

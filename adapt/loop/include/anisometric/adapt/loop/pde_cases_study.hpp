@@ -3,6 +3,9 @@
 // the adaptation loop with the finite element solve inside (derivatives recovered from u_h),
 // and uniform meshes of about the same counts; true errors ||u - u_h||_L2, |u - u_h|_H1,
 // least-squares slopes of log(error) against log(triangles), a CSV and a log-log PNG.
+// Inputs: the study options (case, metric, targets, loop settings). Throws std::invalid_argument
+// for an unknown case or bad options, std::runtime_error when an output cannot be written (and
+// what the loop throws).
 #include <filesystem>
 #include <iosfwd>
 #include <string>
@@ -11,6 +14,7 @@
 #include "anisometric/adapt/remesh/remesher.hpp"
 #include "anisometric/interpolation_error.hpp"
 #include "anisometric/metric_field.hpp"
+#include "anisometric/regularisation.hpp"
 
 namespace anisometric {
 
@@ -32,15 +36,15 @@ struct StudyOptions {
   // The diameter constraint in edges of the uniform mesh of each target (diameter_bound; 0 = off).
   double diameter_factor = 10;
   QuadratureOptions quadrature;   // for the true errors
-  // Metric regularisation before each remeshing (thesis Part III: AdaptOptions::grading
-  // and ::lipschitz, 0 = off). `anisometric study` sets them per metric with
-  // default_regularisation() unless given; here they are exactly what the loop gets.
-  double grading = 0, lipschitz = 0;
+  // Metric regularisation before each remeshing (thesis Part III: AdaptOptions::regularisation,
+  // 0 = off). `anisometric study` sets it per metric with default_regularisation() unless
+  // given; here it is exactly what the loop gets.
+  RegularisationOptions regularisation;
   std::string remesher = "gmsh";  // "gmsh" (BAMG in gmsh) or "ffbamg" (FreeFem's BAMG)
   RemeshOptions remesh;           // BAMG gradation, gmsh smoothing (-1: the mesher's default)
   // Optimisation of each target's final mesh (edge swaps, vertex moves) with the local models
   // of the derivatives recovered from u_h plus the sliverness penalty (never the exact
-  // solution; AdaptOptions::optimize_from_derivatives), at every count so that slopes compare
+  // solution; LoopControl::optimize_from_derivatives), at every count so that slopes compare
   // like with like. `anisometric study` sets the weight per metric (default_sliverness_weight).
   bool optimize = true;
   double sliverness_weight = 0.01;

@@ -5,6 +5,8 @@
 // error against `exact`).
 // The PDE cases (pde_cases.hpp) register themselves through register_pde_test_cases, which
 // the registry calls once.
+// Inputs: a case name. Throws std::invalid_argument when a case has no name or is registered
+// twice.
 #include <functional>
 #include <memory>
 #include <optional>

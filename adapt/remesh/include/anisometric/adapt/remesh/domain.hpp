@@ -1,6 +1,8 @@
 #pragma once
 // The planar domain to mesh: polygons (rectangles, an L-shape, any simple polygon with
 // holes), a gmsh .geo file, or the boundary of an input mesh.
+// Inputs: a rectangle, polygons, a text description or a .geo file. Throws std::invalid_argument
+// for malformed descriptions or degenerate polygons.
 #include <string>
 #include <vector>
 

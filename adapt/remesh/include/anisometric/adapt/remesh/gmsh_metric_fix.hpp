@@ -5,6 +5,7 @@
 // background metric, scrambles any metric whose axes are not at 0, 45 or 90 degrees.
 // gmsh_metric_fix.cpp defines a correct function with the same signature; linked into an
 // executable built with -rdynamic (ENABLE_EXPORTS) it interposes libgmsh's copy.
+// Inputs: none (a link-time fix). Throws nothing.
 #include <array>
 
 namespace anisometric::gmsh_fix {

@@ -3,6 +3,9 @@
 // mesh that covers the domain; the result is a triangulation whose edges have length about
 // 1 in the metric. Primary backend: gmsh's BAMG (Mesh.Algorithm = 7) through a PostView
 // background field; optional cross-check: the standalone ffbamg.
+// Inputs: the domain, a background mesh and the metric at its vertices. Throws
+// std::invalid_argument for a bad metric (size, non-finite, not SPD), GmshError /
+// std::runtime_error when the mesher fails.
 #include <memory>
 #include <span>
 #include <stdexcept>

@@ -1,6 +1,8 @@
 #pragma once
 // summary.json: the run's parameters and, per pass, counts, the four interpolation errors,
 // the quality measures and the per-stage timings. Written atomically.
+// Inputs: the run's parameters and the pass summaries. Throws std::runtime_error when the file
+// cannot be written.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -24,7 +26,7 @@ struct RunInfo {
   double final_output_seconds = 0;  // final.msh + final.png (after the last pass)
 };
 
-std::string summary_json(const RunInfo& info, const std::vector<PassResult>& passes);
-void write_summary(const std::filesystem::path& path, const RunInfo& info, const std::vector<PassResult>& passes);
+std::string summary_json(const RunInfo& info, const std::vector<PassSummary>& passes);
+void write_summary(const std::filesystem::path& path, const RunInfo& info, const std::vector<PassSummary>& passes);
 
 }  // namespace anisometric

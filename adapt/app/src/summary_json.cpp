@@ -1,4 +1,4 @@
-#include "anisometric/adapt/io/summary_json.hpp"
+#include "anisometric/adapt/app/summary_json.hpp"
 
 #include <cmath>
 
@@ -16,7 +16,7 @@ nlohmann::json number(double x) {
 }
 }  // namespace
 
-std::string summary_json(const RunInfo& info, const std::vector<PassResult>& passes) {
+std::string summary_json(const RunInfo& info, const std::vector<PassSummary>& passes) {
   nlohmann::json j;
   j["norm"] = info.norm;
   j["p"] = number(info.p);
@@ -37,7 +37,7 @@ std::string summary_json(const RunInfo& info, const std::vector<PassResult>& pas
   j["converged"] = info.converged;
   j["final_output_seconds"] = info.final_output_seconds;
   nlohmann::json arr = nlohmann::json::array();
-  for (const PassResult& p : passes) {
+  for (const PassSummary& p : passes) {
     nlohmann::json q;
     q["pass"] = p.index;
     q["triangles"] = p.triangles;
@@ -67,7 +67,7 @@ std::string summary_json(const RunInfo& info, const std::vector<PassResult>& pas
   return j.dump(2) + "\n";
 }
 
-void write_summary(const std::filesystem::path& path, const RunInfo& info, const std::vector<PassResult>& passes) {
+void write_summary(const std::filesystem::path& path, const RunInfo& info, const std::vector<PassSummary>& passes) {
   write_text_atomically(path, summary_json(info, passes));
 }
 

@@ -1,4 +1,6 @@
-#include "anisometric/fem/quadrature.hpp"
+// The generated rules of quadrature.hpp: Gauss-Legendre by Newton on P_n, the collapsed
+// (Duffy) product rule on the triangle; cached per size.
+#include "anisometric/quadrature.hpp"
 
 #include <cmath>
 #include <utility>
@@ -9,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace anisometric::fem {
+namespace anisometric {
 namespace {
 
 // Gauss-Legendre nodes on [-1,1] by Newton's method on P_n (three-term recurrence).
@@ -93,4 +95,4 @@ const TriangleRule& triangle_rule(int degree) {
   return *slot;
 }
 
-}  // namespace anisometric::fem
+}  // namespace anisometric
