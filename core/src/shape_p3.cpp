@@ -20,11 +20,19 @@
 //     Newton refinement of every sampled local maximum (Bernstein's inequality bounds the
 //     sampling error, the refinement makes it exact to rounding);
 //  3. minimise s over (p, q): a scan of 12 rays (long axis every 15 degrees) and of rays along
-//     the near-roots of P at geometric t levels, then Nelder-Mead from the competitive points. A relative tie-break 1e-9 t prefers the
-//     roundest of (near-)equal ellipses, as Remark overfitting of the thesis advises (x^2 y^2
-//     has a whole family of optimal ellipses: the disc is returned).
+//     the near-roots of P at geometric t levels gives start points;
+//  4. from the best start points, Newton's method on the contact points of the ellipse
+//     (ellipse_contacts.hpp: three tangent contacts, or two conjugate ones, with the KKT
+//     multipliers of min det H >= 0), re-centred on each improvement, with a line search along
+//     the descent direction of the near-active contacts when no configuration converges. A point
+//     that meets the optimality conditions is final; otherwise (rare) Nelder-Mead finishes from
+//     there. A relative tie-break 1e-9 t prefers the roundest of (near-)equal ellipses, as Remark
+//     overfitting of the thesis advises (x^2 y^2 has a whole family of optimal ellipses: the disc
+//     is returned).
 // Degenerate forms (multiple roots: x^4, x^3 y, x^2 y^2) are handled by the same search: the
-// floor r > 0 bounds t by log(1/r), so the result is always finite, SPD and >= r Id.
+// floor r > 0 bounds t by log(1/r), so the result is always finite, SPD and >= r Id. A quartic
+// with a root of multiplicity >= 3 up to rounding is first written in the frame of that root
+// with its rounding-level coefficients set to zero (snap_multiple_root below).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -35,13 +43,14 @@
 
 #include "anisometric/detail/even_form_ellipse.hpp"
 #include "anisometric/shape_matrix.hpp"
+#include "ellipse_contacts.hpp"
 
 namespace anisometric {
 namespace detail {
 namespace {
 
 constexpr int kSamples = 32;     // samples of [0, pi) for the maximum on the circle
-constexpr int kRays = 12;        // directions of the long axis in the scan (every 15 degrees)
+constexpr int kRays = 12;       // directions of the long axis in the scan (every 15 degrees)
 constexpr double kTieBreak = 1e-9;
 constexpr double kPi = 3.14159265358979323846;
 
@@ -58,18 +67,6 @@ struct SampleTable {
 const SampleTable& samples() {
   static const SampleTable table;
   return table;
-}
-
-// D = x P_y - y P_x, the derivative of P(cos phi, sin phi) with respect to phi (same degree).
-EvenForm angular_derivative(const EvenForm& f) {
-  EvenForm d;
-  d.deg = f.deg;
-  for (int j = 0; j <= f.deg; ++j) {
-    const double up = j + 1 <= f.deg ? (j + 1) * f.q[j + 1] : 0.0;
-    const double down = j >= 1 ? (f.deg - j + 1) * f.q[j - 1] : 0.0;
-    d.q[j] = up - down;
-  }
-  return d;
 }
 
 }  // namespace
@@ -267,6 +264,7 @@ double objective(const Problem& pb, double p, double q) {
 
 struct Point {
   double p = 0, q = 0, f = HUGE_VAL;
+  bool certified = false;  // meets the local optimality conditions (ellipse_contacts.hpp)
 };
 
 Point nelder_mead(const Problem& pb, Point start, double size) {
@@ -299,6 +297,121 @@ Point nelder_mead(const Problem& pb, Point start, double size) {
     }
   }
   return *std::min_element(s, s + 3, [](const Point& a, const Point& b) { return a.f < b.f; });
+}
+
+
+// The problem seen from a start point G = exp(X), X = [[p, q], [q, -p]]: with z = R D w
+// (R = [u v] the axes of G, D = diag(e^(-t/2), e^(t/2))), the form is F = P o R o D (the
+// coefficient q_i of P o R times e^((i - deg/2) t), as in stretched_max) and the floor
+// r |z|^2 = w^T (r D^2) w.
+ContactProblem problem_at(const Problem& pb, double p, double q, double& cs, double& sn) {
+  const double t = norm(p, q);
+  axis_of(p, q, t, cs, sn);
+  ContactProblem cp;
+  cp.n = pb.n;
+  cp.F = pb.P.compose({cs, -sn, sn, cs});
+  const double e = std::exp(t);
+  double w = std::pow(e, -0.5 * cp.F.deg);
+  for (int i = 0; i <= cp.F.deg; ++i, w *= e) cp.F.q[i] *= w;
+  cp.d1 = angular_derivative(cp.F);
+  cp.d2 = angular_derivative(cp.d1);
+  cp.K = {pb.r / e, 0, pb.r * e};
+  return cp;
+}
+
+// Starting contacts in the working frame: the sampled local maxima of |F|^(1/n) and the floor's
+// maximum w = (0, 1), the strongest first.
+int contact_guesses(const ContactProblem& cp, ContactGuess* out) {
+  const SampleTable& tab = samples();
+  double v[kSamples];
+  for (int k = 0; k < kSamples; ++k) v[k] = std::fabs(cp.F(tab.cs[k], tab.sn[k]));
+  int n = 0;
+  for (int k = 0; k < kSamples; ++k) {
+    const double prev = v[(k + kSamples - 1) % kSamples], next = v[(k + 1) % kSamples];
+    if (v[k] > 0 && v[k] >= prev && v[k] > next) out[n++] = {kPi * k / kSamples, false, root_n(v[k], cp.n)};
+  }
+  out[n++] = {0.5 * kPi, true, cp.K.c};
+  for (int i = 1; i < n; ++i)  // insertion sort by decreasing value
+    for (int j = i; j > 0 && out[j].value > out[j - 1].value; --j) std::swap(out[j], out[j - 1]);
+  return n;
+}
+
+// A matrix H~ of the working frame back to the parameters (p, q) of the canonical frame:
+// H = R D^(-1) H~ D^(-1) R^T, det H = det H~ (no cancellation), the axis of D^(-1) H~ D^(-1)
+// rotated by R (angles doubled).
+bool parameters_of(const Sym2& h, double p, double q, Point& out) {
+  const double t = norm(p, q), e = std::exp(0.5 * t);
+  const Sym2 m{h.a * e * e, h.b, h.c / (e * e)};
+  const double det = h.det(), half = 0.5 * (m.a - m.c), rad = norm(half, m.b);
+  if (!(det > 0) || !std::isfinite(rad)) return false;
+  const double l1 = 0.5 * (m.a + m.c) + rad, l2 = det / l1;
+  const double tn = 0.5 * std::log(l1 / l2);
+  if (!(tn >= 0) || !std::isfinite(tn)) return false;
+  const double c2 = rad > 0 ? half / rad : 1, s2 = rad > 0 ? m.b / rad : 0;
+  const double k2 = t > 0 ? p / t : 1, n2 = t > 0 ? q / t : 0;
+  out.p = tn * (c2 * k2 - s2 * n2), out.q = tn * (c2 * n2 + s2 * k2);
+  return true;
+}
+
+// When Newton finds no better configuration (the start is far from the optimum: contacts that
+// are not yet local maxima), a line search along the descent direction of the near-active
+// contacts: in the working frame, log(W_j / q_j) for G~ = exp(X~) decreases at the rate
+// (cos 2phi_j, sin 2phi_j) . X~; the directions are weighted by (W_j / W_max)^30.
+Point descend(const Problem& pb, const Point& start, const ContactGuess* g, int ng) {
+  double dx = 0, dy = 0, top = 0;
+  for (int k = 0; k < ng; ++k) top = std::fmax(top, g[k].value);
+  for (int k = 0; k < ng; ++k) {
+    const double w = std::pow(g[k].value / top, 30);
+    dx += w * std::cos(2 * g[k].phi), dy += w * std::sin(2 * g[k].phi);
+  }
+  const double len = norm(dx, dy);
+  if (!(len > 0.05)) return start;
+  dx /= len, dy /= len;
+  Point best = start;
+  for (double step = 0.05; step <= 4; step *= 2) {
+    const double ch = std::cosh(step), sh = std::sinh(step);
+    Point pt;
+    if (!parameters_of({ch + sh * dx, sh * dy, ch - sh * dx}, start.p, start.q, pt)) break;
+    pt.f = objective(pb, pt.p, pt.q);
+    if (!(pt.f < best.f)) break;
+    best = pt;
+  }
+  return best;
+}
+
+// Phase 4: Newton on the contacts (ellipse_contacts.hpp) from a start point; every candidate
+// is rescaled to its least admissible multiple by the objective, the best is kept.
+Point refine_once(const Problem& pb, const Point& start) {
+  double cs, sn;
+  const ContactProblem cp = problem_at(pb, start.p, start.q, cs, sn);
+  ContactGuess guesses[kSamples + 1];
+  const int ng = contact_guesses(cp, guesses);
+  Sym2 cand[kMaxCandidates];
+  int certified = -1;
+  const int nc = contact_candidates(cp, guesses, ng, cand, certified);
+  Point best{0, 0, HUGE_VAL};
+  for (int k = 0; k < nc; ++k) {
+    Point pt;
+    if (!parameters_of(cand[k], start.p, start.q, pt)) continue;
+    pt.f = objective(pb, pt.p, pt.q);
+    pt.certified = k == certified;
+    if (pt.f < best.f || (pt.certified && pt.f <= best.f * (1 + 1e-12))) best = pt;
+  }
+  if (best.certified && best.f <= start.f * (1 + 1e-12)) return best;
+  return best.f < start.f ? best : descend(pb, start, guesses, ng);
+}
+
+Point refine(const Problem& pb, Point start) {
+  for (int round = 0; round < 6 && !start.certified; ++round) {
+    const Point next = refine_once(pb, start);
+    const bool done = !(next.f < start.f * (1 - 1e-13));
+    start = next;
+    if (done) break;
+  }
+  if (!start.certified) {  // fallback: Nelder-Mead from there
+    start = nelder_mead(pb, start, std::fmax(0.1, 0.25 * norm(start.p, start.q)));
+  }
+  return start;
 }
 
 // Directions d where |P| has a sampled local minimum on the circle (the (near-)roots of P): an
@@ -354,26 +467,25 @@ Point minimise(const Problem& pb) {
   std::sort(best_on_ray, best_on_ray + nrays, [](const Point& a, const Point& b) { return a.f < b.f; });
   // Nelder-Mead from the best ray point, then from the centre and the next two ray points when
   // they are competitive (within 25% of the best found so far) and not next to a start already used.
-  auto refine = [&](const Point& s) { return nelder_mead(pb, s, std::fmax(0.1, 0.25 * norm(s.p, s.q))); };
-  Point best = refine(best_on_ray[0]);
-  const Point starts[3] = {center, best_on_ray[1], best_on_ray[2]};
-  Point used[4] = {best_on_ray[0]};
+  Point best = refine(pb, best_on_ray[0]);
+  Point used[kRays + 7] = {best_on_ray[0]};
   int nused = 1;
-  for (const Point& s : starts) {
-    if (!(s.f < 1.25 * best.f)) continue;
-    bool near = false;
-    for (int k = 0; k < nused; ++k) near = near || norm(s.p - used[k].p, s.q - used[k].q) < 0.2;
-    if (near) continue;
+  auto try_start = [&](const Point& s) {
+    if (!(s.f < 1.25 * best.f)) return;
+    for (int k = 0; k < nused; ++k)
+      if (norm(s.p - used[k].p, s.q - used[k].q) < 0.2) return;
     used[nused++] = s;
-    const Point r = refine(s);
+    const Point r = refine(pb, s);
     if (r.f < best.f) best = r;
-  }
+  };
+  try_start(center);
+  for (int j = 1; j < std::min(nrays, 3); ++j) try_start(best_on_ray[j]);
   return center.f <= best.f ? center : best;
 }
 
 }  // namespace
 
-EllipseResult max_ellipse_in_sublevel(const EvenForm& P_in, int n, double ratio) {
+EllipseResult max_ellipse_in_sublevel(const EvenForm& P_in, int n, double ratio, bool rotate_to_max) {
   if (n != 2 && n != 3) throw std::invalid_argument("max_ellipse_in_sublevel: n must be 2 or 3");
   if (!(ratio > 0) || !(ratio <= 1))
     throw std::invalid_argument(fmt::format("max_ellipse_in_sublevel: ratio must be in (0, 1], got {}", ratio));
@@ -387,9 +499,10 @@ EllipseResult max_ellipse_in_sublevel(const EvenForm& P_in, int n, double ratio)
   EvenForm P = P_in;
   for (int i = 0; i <= P.deg; ++i) P.q[i] /= big;
   const CircleMax m0 = max_abs_on_circle(P);
-  const Mat2 R{m0.x, -m0.y, m0.y, m0.x};  // R e_x = argmax
+  // R e_x = argmax (or R = Id: a snapped form keeps its exact zero coefficients)
+  const Mat2 R = rotate_to_max ? Mat2{m0.x, -m0.y, m0.y, m0.x} : Mat2{};
   Problem pb;
-  pb.P = P.compose(R);
+  pb.P = rotate_to_max ? P.compose(R) : P;
   for (int i = 0; i <= pb.P.deg; ++i) pb.P.q[i] /= m0.value;
   pb.n = n;
   // Below 1e-30 the floor is raised to 1e-30 (cond(H) <= 1e60): the result stays >= ratio mu Id
@@ -436,20 +549,59 @@ void check_finite(const Quartic& pi, const char* who) {
   if (!(std::isfinite(pi.a) && std::isfinite(pi.b) && std::isfinite(pi.c) && std::isfinite(pi.d) && std::isfinite(pi.e)))
     throw std::invalid_argument(std::string(who) + ": non-finite coefficient in the quartic pi");
 }
+
+// pi in a frame where its multiple roots are exact. A quartic with a root of multiplicity >= 3
+// (I = J = 0, the forms where K_4 ~ (|I|^3 + J^2)^(1/6) vanishes, section secOptAniso5) has an
+// unbounded optimum that only the floor bounds, and a rounding-level perturbation (a rotated
+// x^4 or x^3 y) moves its roots by eps^(1/3) and the optimum far: such a pi, |I| <= 1e-12 |pi|^2
+// and |J| <= 1e-12 |pi|^3, is written in the frame R = [u, u_perp] of its multiple linear factor
+// u.z, pi o R = x^3 (a x + 4 b y), and its other coefficients are set to zero. u is read from a
+// rank-one form l (u.z)^4, exactly to rounding: [[A + C, B + D], [B + D, C + E]] = l u u^T for
+// (A, .., E) its coefficients; the form is the Hessian covariant (pi_xx pi_yy - pi_xy^2 ~ (u.z)^4
+// for a triple root) or, for a quadruple root (covariant = 0), pi itself.
+struct Framed {
+  Quartic pi;
+  Mat2 R;  // identity when pi is kept as it is
+  bool snapped = false;
+};
+Framed snap_multiple_root(const Quartic& pi) {
+  const double m = std::fmax(std::fmax(std::fabs(pi.a), std::fabs(pi.b)), std::fmax(std::fmax(std::fabs(pi.c), std::fabs(pi.d)), std::fabs(pi.e)));
+  if (m == 0 || std::fabs(pi.invariant_i()) > 1e-12 * m * m || std::fabs(pi.invariant_j()) > 1e-12 * m * m * m) return {pi, {}, false};
+  const Quartic p{pi.a / m, pi.b / m, pi.c / m, pi.d / m, pi.e / m};
+  Quartic h{p.a * p.c - p.b * p.b, 0.5 * (p.a * p.d - p.b * p.c), (p.a * p.e + 2 * p.b * p.d - 3 * p.c * p.c) / 6,
+            0.5 * (p.b * p.e - p.c * p.d), p.c * p.e - p.d * p.d};
+  const bool quadruple = std::fmax(std::fabs(h.a), std::fabs(h.e)) + std::fabs(h.c) < 1e-8;
+  if (quadruple) h = p;
+  const Eigen2 ev = eigen(Sym2{h.a + h.c, h.b + h.d, h.c + h.e});
+  // the eigenvalue of largest modulus carries u (l may be negative)
+  const bool first = std::fabs(ev.l1) >= std::fabs(ev.l2);
+  const double ux = first ? ev.cs : -ev.sn, uy = first ? ev.sn : ev.cs;
+  const Mat2 R{ux, -uy, uy, ux};
+  Quartic q = pi.compose(R);
+  q.c = q.d = q.e = 0;
+  if (quadruple) q.b = 0;
+  return {q, R, true};
+}
+
+// H for pi from H' for pi o R: z^T H' z >= W(R z) for all z gives H = R H' R^T.
+Sym2 unframe(const Sym2& h, const Framed& f) { return f.snapped ? congruence(h, f.R.transpose()) : h; }
+
 }  // namespace
 
 Sym2 shape_lp_p3_relative(const Quartic& pi, double ratio) {
   check_finite(pi, "shape_lp_p3_relative");
-  return detail::max_ellipse_in_sublevel(detail::as_form(pi), 2, ratio).h;
+  const Framed f = snap_multiple_root(pi);
+  return unframe(detail::max_ellipse_in_sublevel(detail::as_form(f.pi), 2, ratio, !f.snapped).h, f);
 }
 
 Sym2 shape_lp_p3(const Quartic& pi, double alpha) {
   check_finite(pi, "shape_lp_p3");
   if (!(alpha > 0) || !std::isfinite(alpha))
     throw std::invalid_argument(fmt::format("shape_lp_p3: alpha must be a positive finite number, got {}", alpha));
-  const double mu = largest_inscribed_disc(pi);
+  const Framed f = snap_multiple_root(pi);
+  const double mu = largest_inscribed_disc(f.pi);
   if (alpha >= mu) return Sym2::identity(alpha);  // also pi = 0
-  return detail::max_ellipse_in_sublevel(detail::as_form(pi), 2, alpha / mu).h;
+  return unframe(detail::max_ellipse_in_sublevel(detail::as_form(f.pi), 2, alpha / mu, !f.snapped).h, f);
 }
 
 double largest_inscribed_disc(const Quartic& pi) {
@@ -459,7 +611,8 @@ double largest_inscribed_disc(const Quartic& pi) {
 
 Sym2 shape_w1p_p3(const Quartic& pi, double ratio) {
   check_finite(pi, "shape_w1p_p3");
-  return detail::max_ellipse_in_sublevel(detail::gradient_square(pi), 3, ratio).h;
+  const Framed f = snap_multiple_root(pi);
+  return unframe(detail::max_ellipse_in_sublevel(detail::gradient_square(f.pi), 3, ratio, !f.snapped).h, f);
 }
 
 }  // namespace anisometric

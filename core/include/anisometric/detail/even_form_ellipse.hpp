@@ -30,7 +30,9 @@ struct EllipseResult {
   double mu = 0;  // (max_{|z|=1} |P|)^(1/n)
   double t = 0;   // log of the aspect ratio: cond(H) = e^(2t)
 };
-EllipseResult max_ellipse_in_sublevel(const EvenForm& P, int n, double ratio);
+// rotate_to_max = false skips the rotation of the canonical frame (the maximum of |P| on the
+// circle at e_x): for forms whose zero coefficients must stay exact.
+EllipseResult max_ellipse_in_sublevel(const EvenForm& P, int n, double ratio, bool rotate_to_max = true);
 
 EvenForm as_form(const Quartic& pi);          // pi in plain coefficients (degree 4)
 EvenForm gradient_square(const Quartic& pi);  // |grad pi|^2 (degree 6)
