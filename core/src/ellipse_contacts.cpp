@@ -125,16 +125,17 @@ bool newton_three(const ContactProblem& cp, const ContactGuess* g, Sym2& out, do
     TripleState next;
     double trial[3];
     int halvings = 0;
-    for (;; ++halvings) {
+    for (; halvings <= 8; ++halvings) {
       for (int i = 0; i < 3; ++i) trial[i] = phi[i] - step[i];
       if (triple_state(cp, g, trial, next) && next.norm() < st.norm()) break;
-      if (halvings == 8) return false;
       for (double& v : step) v *= 0.5;
     }
+    if (halvings > 8) break;  // no decrease: converged to rounding, or failed (tested below)
     for (int i = 0; i < 3; ++i) phi[i] = trial[i];
     st = next;
+    if (big < 1e-14) break;
   }
-  if (!(st.norm() <= 1e-9)) return false;
+  if (!(st.norm() <= 1e-10)) return false;
   out = st.h.matrix();
   for (int i = 0; i < 3; ++i) phi_out[i] = phi[i];
   return true;

@@ -185,3 +185,22 @@ TEST_CASE("shape_w1p_p3: |grad pi|^2 <= (z^T M z)^3, optimal against the brute f
   CHECK(rel_diff(shape_w1p_p3({1, 0, 0, 0, 0}, 1e-4), std::cbrt(16.0) * Sym2{1, 0, 1e-4}) < 1e-6);
   CHECK(norm1(shape_w1p_p3({0, 0, 0, 0, 0}, 0.1)) == 0);
 }
+
+TEST_CASE("P3 shapes of rotated x^4 and x^3 y at anisotropy 1e-12: M(pi o U) = U^T M(pi) U") {
+  // The unrotated answers are closed forms (x^4: diag(1, r); x^3 y: det = mu^2 r^(2/3), checked
+  // above); the rotated coefficients carry rounding errors that split the multiple root by
+  // eps^(1/3), which must not move the optimum (metric invariance under rotations).
+  const Quartic x4{1, 0, 0, 0, 0}, x3y{0, 0.25, 0, 0, 0};
+  CHECK(rel_diff(shape_lp_p3_relative(x4, 1e-12), Sym2{1, 0, 1e-12}) < 1e-9);
+  CHECK(rel_diff(shape_w1p_p3(x4, 1e-12), std::cbrt(16.0) * Sym2{1, 0, 1e-12}) < 1e-9);
+  for (const Quartic& pi : {x4, x3y})
+    for (double r : {1e-12, 1e-8})
+      for (int k = 0; k < 24; ++k) {
+        const Mat2 U = Mat2::rotation(0.1 + 0.27 * k);
+        const Quartic pu = pi.compose(U);
+        CHECK(rel_diff(shape_lp_p3_relative(pu, r), congruence(shape_lp_p3_relative(pi, r), U)) < 1e-9);
+        CHECK(rel_diff(shape_w1p_p3(pu, r), congruence(shape_w1p_p3(pi, r), U)) < 1e-9);
+        const double alpha = 1e-6 * largest_inscribed_disc(pi);
+        CHECK(rel_diff(shape_lp_p3(pu, alpha), congruence(shape_lp_p3(pi, alpha), U)) < 1e-9);
+      }
+}
