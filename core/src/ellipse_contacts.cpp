@@ -22,9 +22,9 @@ namespace {
 constexpr int kIterations = 30;
 constexpr double kMaxStep = 0.25;  // radians: Newton steps are clamped far from the solution
 
-// W and its first two derivatives in phi at one contact.
+// W and its first two derivatives in phi at one contact, and (cos 2phi, sin 2phi).
 struct Weight {
-  double w = 0, d1 = 0, d2 = 0;
+  double w = 0, d1 = 0, d2 = 0, c2 = 1, s2 = 0;
 };
 
 // A quadratic form z^T H z = m + d cos 2phi + b sin 2phi (H = [[m + d, b], [b, m - d]]).
@@ -39,18 +39,17 @@ struct Harmonic {
 Harmonic harmonic_of(const Sym2& k) { return {0.5 * (k.a + k.c), 0.5 * (k.a - k.c), k.b}; }
 
 Weight weight(const ContactProblem& cp, bool floor, double phi) {
+  const double c = std::cos(phi), s = std::sin(phi), c2 = c * c - s * s, s2 = 2 * c * s;
   if (floor) {
     const Harmonic k = harmonic_of(cp.K);
-    const double c2 = std::cos(2 * phi), s2 = std::sin(2 * phi);
-    return {k.value(c2, s2), k.d1(c2, s2), k.d2(c2, s2)};
+    return {k.value(c2, s2), k.d1(c2, s2), k.d2(c2, s2), c2, s2};
   }
-  const double c = std::cos(phi), s = std::sin(phi);
   const double t0 = cp.F(c, s);
-  if (t0 == 0) return {};
+  if (t0 == 0) return {0, 0, 0, c2, s2};
   const double u = cp.d1(c, s) / t0, v = cp.d2(c, s) / t0, in = 1.0 / cp.n;
   const double w = cp.n == 2 ? std::sqrt(std::fabs(t0)) : std::cbrt(std::fabs(t0));
   // w = |T|^(1/n): w' = w u / n, w'' = w (v / n + (1/n)(1/n - 1) u^2), u = T'/T, v = T''/T
-  return {w, w * u * in, w * (v * in + in * (in - 1) * u * u)};
+  return {w, w * u * in, w * (v * in + in * (in - 1) * u * u), c2, s2};
 }
 
 // The quadratic form through three contacts: m + d cos 2phi_i + b sin 2phi_i = w_i (Cramer).
@@ -78,11 +77,11 @@ bool triple_state(const ContactProblem& cp, const ContactGuess* g, const double*
   Weight wt[3];
   for (int i = 0; i < 3; ++i) {
     wt[i] = weight(cp, g[i].floor, phi[i]);
-    c2[i] = std::cos(2 * phi[i]), s2[i] = std::sin(2 * phi[i]), w[i] = wt[i].w;
+    c2[i] = wt[i].c2, s2[i] = wt[i].s2, w[i] = wt[i].w;
     if (!(w[i] > 0)) return false;
     // coincident contacts: the triple degenerates to a pair
-    for (int j = 0; j < i; ++j)
-      if (std::fabs(std::sin(phi[i] - phi[j])) < 1e-4) return false;
+    for (int j = 0; j < i; ++j)  // 1 - cos 2(phi_i - phi_j) = 2 sin^2(phi_i - phi_j)
+      if (1 - (c2[i] * c2[j] + s2[i] * s2[j]) < 2e-8) return false;
   }
   if (!through_three(c2, s2, w, st.h) || !(st.h.m > std::hypot(st.h.d, st.h.b))) return false;
   for (int i = 0; i < 3; ++i) st.res[i] = wt[i].d1 - st.h.d1(c2[i], s2[i]);

@@ -50,7 +50,7 @@ namespace detail {
 namespace {
 
 constexpr int kSamples = 32;     // samples of [0, pi) for the maximum on the circle
-constexpr int kRays = 12;       // directions of the long axis in the scan (every 15 degrees)
+constexpr int kRays = 6;        // directions of the long axis in the scan (every 30 degrees)
 constexpr double kTieBreak = 1e-9;
 constexpr double kPi = 3.14159265358979323846;
 
@@ -450,7 +450,7 @@ Point minimise(const Problem& pb) {
   Point center{0, 0, objective(pb, 0, 0)};
   double betas[kRays + 6];
   for (int j = 0; j < kRays; ++j) betas[j] = 2 * kPi * j / kRays;
-  const int nrays = kRays + root_rays(pb.P, betas + kRays);
+  const int nrays = std::min(kRays + root_rays(pb.P, betas + kRays), kRays + 6);
   Point best_on_ray[kRays + 6];
   for (int j = 0; j < nrays; ++j) {
     const double beta = betas[j], cb = std::cos(beta), sb = std::sin(beta);
@@ -464,7 +464,8 @@ Point minimise(const Problem& pb) {
       if (rises >= 2 || t >= tmax) break;
     }
   }
-  std::sort(best_on_ray, best_on_ray + nrays, [](const Point& a, const Point& b) { return a.f < b.f; });
+  for (int i = 1; i < nrays; ++i)  // insertion sort by increasing objective
+    for (int j = i; j > 0 && best_on_ray[j].f < best_on_ray[j - 1].f; --j) std::swap(best_on_ray[j], best_on_ray[j - 1]);
   // Nelder-Mead from the best ray point, then from the centre and the next two ray points when
   // they are competitive (within 25% of the best found so far) and not next to a start already used.
   Point best = refine(pb, best_on_ray[0]);
