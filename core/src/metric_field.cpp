@@ -37,6 +37,15 @@ Sym2 shape_matrix_p3(const MetricSpec& spec, std::span<const double> v) {
   return cap_anisotropy(h, a);
 }
 
+// The floor on the eigenvalues of a P3 optimum and the cap (the optimum itself does not depend
+// on the floor, so the diameter rounds reuse it).
+Sym2 floored_p3(const MetricSpec& spec, const Sym2& optimum, double floor) {
+  if (floor == 0) return optimum;
+  const Eigen2 e = eigen(optimum);
+  const Sym2 m = from_eigen(std::fmax(e.l1, floor), std::fmax(e.l2, floor), e.cs, e.sn);
+  return spec.alpha == 0 ? m : cap_anisotropy(m, spec.alpha);
+}
+
 }  // namespace
 
 void MetricSpec::validate() const {
@@ -77,10 +86,8 @@ Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> v, double floo
     const Sym2 m = floored(shape_w1p_p1(pi));
     return alpha == 0 ? m : cap_anisotropy(m, alpha);
   }
-  if (spec.degree == 3) {  // no constrained family for quartics: the floor on the eigenvalues
-    const Sym2 m = floored(shape_matrix_p3(spec, v));
-    return alpha == 0 || floor == 0 ? m : cap_anisotropy(m, alpha);
-  }
+  if (spec.degree == 3)  // no constrained family for quartics: the floor on the eigenvalues
+    return floored_p3(spec, shape_matrix_p3(spec, v), floor);
   const Cubic pi = Cubic::from_derivatives(v[0], v[1], v[2], v[3]);
   if (spec.norm == Norm::Lp) {
     // h_{pi, floor} of Proposition family3 with floor = mu_pi / alpha^2 (the largest inscribed
@@ -236,10 +243,15 @@ std::vector<Sym2> apply_scale(const std::vector<Eigen2>& g, double scale, double
 // final metric is C (det h_v)^e h_v; with h_v >= delta_v Id its eigenvalues are >= 1/D^2 when
 // delta_v = 1 / (C (det h_v)^e D^2). delta_v depends on h_v (through det, with e < 0: a
 // contraction of rate |e| <= 1/4) and C on all of them: rounds of both until C settles (1e-4).
+// p3: the P3 optima without floor (empty for P1/P2).
 ScaleSolution constrain_diameter(const TriangleMesh& mesh, const DerivativeField& derivatives,
-                                 const MetricOptions& options, double e, std::vector<Eigen2>& g, ScaleSolution sol) {
+                                 const MetricOptions& options, double e, std::vector<Eigen2>& g, ScaleSolution sol,
+                                 const std::vector<Sym2>& p3) {
   const double d2 = options.max_diameter * options.max_diameter;
   std::vector<double> delta(g.size(), 0.0);
+  auto shape_at = [&](std::size_t v, double floor) {
+    return p3.empty() ? shape_matrix(options.spec, derivatives.at(v), floor) : floored_p3(options.spec, p3[v], floor);
+  };
   for (int round = 0; round < 30; ++round) {
     const double previous = sol.scale;
     // saturated at the clamps (e.g. no derivative anywhere: the count does not depend on C)
@@ -250,13 +262,13 @@ ScaleSolution constrain_diameter(const TriangleMesh& mesh, const DerivativeField
         // delta = 1 / (C delta^(2e) D^2) directly
         double factor;
         if (g[v].l1 > 0) {
-          const Eigen2 h = eigen(shape_matrix(options.spec, derivatives.at(v), delta[v]));
+          const Eigen2 h = eigen(shape_at(v, delta[v]));
           factor = g[v].l1 / h.l1;
         } else {
           factor = std::pow(1 / (sol.scale * d2), 2 * e / (1 + 2 * e));
         }
         delta[v] = 1 / (sol.scale * factor * d2);
-        g[v] = unscaled_metric(shape_matrix(options.spec, derivatives.at(v), delta[v]), e);
+        g[v] = unscaled_metric(shape_at(v, delta[v]), e);
       }
     }
     sol = solve_scale(mesh, g, options.target_triangles, options.hmin, options.hmax);
@@ -281,9 +293,11 @@ MetricFieldResult build_metric_field(const TriangleMesh& mesh, const DerivativeF
   const double e = equidistribution_exponent(spec);
 
   // per vertex, in parallel; the first failing vertex (in vertex order) is reported
+  std::vector<Sym2> p3(spec.degree == 3 ? n : 0);  // kept for the diameter rounds
   auto unscaled_at = [&](std::size_t v) {
     const Sym2 shape = shape_matrix(spec, derivatives.at(v));
     if (!shape.finite()) throw std::invalid_argument("derivatives too large: the shape matrix overflows");
+    if (!p3.empty()) p3[v] = shape;
     return unscaled_metric(shape, e);
   };
   std::vector<Eigen2> g(n);
@@ -305,7 +319,7 @@ MetricFieldResult build_metric_field(const TriangleMesh& mesh, const DerivativeF
       }
     }
   ScaleSolution sol = solve_scale(mesh, g, options.target_triangles, options.hmin, options.hmax);
-  if (options.max_diameter > 0) sol = constrain_diameter(mesh, derivatives, options, e, g, sol);
+  if (options.max_diameter > 0) sol = constrain_diameter(mesh, derivatives, options, e, g, sol, p3);
   MetricFieldResult result;
   result.metric = apply_scale(g, sol.scale, options.hmin, options.hmax);
   result.scale = sol.scale;
