@@ -472,7 +472,7 @@ Point minimise(const Problem& pb) {
   Point used[kRays + 7] = {best_on_ray[0]};
   int nused = 1;
   auto try_start = [&](const Point& s) {
-    if (!(s.f < 1.25 * best.f)) return;
+    if (!(s.f < best.f)) return;
     for (int k = 0; k < nused; ++k)
       if (norm(s.p - used[k].p, s.q - used[k].q) < 0.2) return;
     used[nused++] = s;

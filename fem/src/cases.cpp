@@ -158,7 +158,7 @@ PdeCase interior_layer_case(double delta) {
   PdeCase c;
   c.name = "interior_layer";
   c.description = "-Laplace u = f on [-1,1]^2, u = tanh((2x - sin 5y)/delta), delta = " + short_number(delta) +
-                  ", Dirichlet boundary (P1/P2, CHOLMOD)";
+                  ", Dirichlet boundary (P1/P2/P3, CHOLMOD)";
   c.domain = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
   c.exact = interior_layer_solution(delta);
   c.problem.pde.kind = PdeKind::Poisson;
@@ -177,7 +177,7 @@ PdeCase boundary_layer_case(double eps) {
   PdeCase c;
   c.name = "boundary_layer";
   c.description = "-eps Laplace u + (1,1).grad u = f on [0,1]^2, eps = " + short_number(eps) +
-                  ", u = X(x)X(y) with exponential layers at x = 1, y = 1, u = 0 on the boundary (SUPG, UMFPACK)";
+                  ", u = X(x)X(y) with exponential layers at x = 1, y = 1, u = 0 on the boundary (P1/P2/P3, SUPG, UMFPACK)";
   c.domain = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   c.exact = boundary_layer_solution(eps);
   c.problem.pde.kind = PdeKind::ConvectionDiffusion;
