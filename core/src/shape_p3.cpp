@@ -443,8 +443,8 @@ int root_rays(const EvenForm& f, double* beta) {
   return n;
 }
 
-// Phase 3 of the method: ray scan (fixed rays and rays along the near-roots of P), then
-// Nelder-Mead from the best three points.
+// Phases 3 and 4 of the method: ray scan (fixed rays and rays along the near-roots of P), then
+// Newton on the contacts.
 Point minimise(const Problem& pb) {
   const double tmax = std::log(1 / pb.r);
   Point center{0, 0, objective(pb, 0, 0)};
@@ -466,21 +466,14 @@ Point minimise(const Problem& pb) {
   }
   for (int i = 1; i < nrays; ++i)  // insertion sort by increasing objective
     for (int j = i; j > 0 && best_on_ray[j].f < best_on_ray[j - 1].f; --j) std::swap(best_on_ray[j], best_on_ray[j - 1]);
-  // Nelder-Mead from the best ray point, then from the centre and the next two ray points when
-  // they are competitive (within 25% of the best found so far) and not next to a start already used.
+  // Newton on the contacts from the best ray point; the centre and the next two ray points are
+  // refined too when they lie below that local optimum (another basin).
   Point best = refine(pb, best_on_ray[0]);
-  Point used[kRays + 7] = {best_on_ray[0]};
-  int nused = 1;
-  auto try_start = [&](const Point& s) {
-    if (!(s.f < best.f)) return;
-    for (int k = 0; k < nused; ++k)
-      if (norm(s.p - used[k].p, s.q - used[k].q) < 0.2) return;
-    used[nused++] = s;
-    const Point r = refine(pb, s);
-    if (r.f < best.f) best = r;
-  };
-  try_start(center);
-  for (int j = 1; j < std::min(nrays, 3); ++j) try_start(best_on_ray[j]);
+  for (const Point& s : {center, best_on_ray[1], best_on_ray[2]})
+    if (s.f < best.f) {
+      const Point r = refine(pb, s);
+      if (r.f < best.f) best = r;
+    }
   return center.f <= best.f ? center : best;
 }
 
