@@ -239,7 +239,9 @@ double stretched_max_quartic(const EvenForm& P, double p, double q, double t) {
 // N(G) = max_{|w|=1} |P(G^(-1/2) w)| = max_{|w|=1} |(P o R o D)(w)| with R = [u v] and
 // D = diag(e^(-t/2), e^(t/2)): the rotation back is absorbed by the circle, and D multiplies
 // the coefficient q_i of P o R by e^((i - deg/2) t) exactly (no cancellation at large t).
-double stretched_max(const Problem& pb, double p, double q) {
+// rough: for the sextic, the largest of 16 samples without refinement (a lower bound within a
+// few percent, for ranking the scan's points only).
+double stretched_max(const Problem& pb, double p, double q, bool rough = false) {
   const double t = norm(p, q);
   // The harmonic form loses ~1e-16 e^(2t) to cancellation in the coefficients that the stretch
   // amplifies: used up to t = 4 (3e-13), the direct composition beyond.
@@ -250,16 +252,21 @@ double stretched_max(const Problem& pb, double p, double q) {
   const double e = std::exp(t);
   double w = std::pow(e, -0.5 * f.deg);
   for (int i = 0; i <= f.deg; ++i, w *= e) f.q[i] *= w;
-  return f.deg == 4 ? max_abs_quartic_on_circle(f) : max_abs_on_circle(f).value;
+  if (f.deg == 4) return max_abs_quartic_on_circle(f);
+  if (!rough) return max_abs_on_circle(f).value;
+  const SampleTable& tab = samples();
+  double m = 0;
+  for (int k = 0; k < kSamples; k += 2) m = std::fmax(m, std::fabs(f(tab.cs[k], tab.sn[k])));
+  return m;
 }
 
-double scale_of(const Problem& pb, double p, double q) {
+double scale_of(const Problem& pb, double p, double q, bool rough = false) {
   const double t = norm(p, q);
-  return std::fmax(root_n(stretched_max(pb, p, q), pb.n), pb.r * std::exp(t));
+  return std::fmax(root_n(stretched_max(pb, p, q, rough), pb.n), pb.r * std::exp(t));
 }
 
-double objective(const Problem& pb, double p, double q) {
-  return scale_of(pb, p, q) * (1 + kTieBreak * norm(p, q));
+double objective(const Problem& pb, double p, double q, bool rough = false) {
+  return scale_of(pb, p, q, rough) * (1 + kTieBreak * norm(p, q));
 }
 
 struct Point {
@@ -457,7 +464,7 @@ Point minimise(const Problem& pb) {
     double prev = center.f;
     int rises = 0;
     for (double t = 0.25;; t = std::fmin(2 * t, tmax)) {
-      const Point pt{t * cb, t * sb, objective(pb, t * cb, t * sb)};
+      const Point pt{t * cb, t * sb, objective(pb, t * cb, t * sb, true)};
       if (pt.f < best_on_ray[j].f) best_on_ray[j] = pt;
       rises = pt.f > prev ? rises + 1 : 0;
       prev = pt.f;
@@ -466,8 +473,9 @@ Point minimise(const Problem& pb) {
   }
   for (int i = 1; i < nrays; ++i)  // insertion sort by increasing objective
     for (int j = i; j > 0 && best_on_ray[j].f < best_on_ray[j - 1].f; --j) std::swap(best_on_ray[j], best_on_ray[j - 1]);
-  // Newton on the contacts from the best ray point; the centre and the next two ray points are
-  // refined too when they lie below that local optimum (another basin).
+  // Newton on the contacts from the best ray point (its objective now exact); the centre and the
+  // next two ray points are refined too when they lie below that local optimum (another basin).
+  for (int j = 0; j < 3; ++j) best_on_ray[j].f = objective(pb, best_on_ray[j].p, best_on_ray[j].q);
   Point best = refine(pb, best_on_ray[0]);
   for (const Point& s : {center, best_on_ray[1], best_on_ray[2]})
     if (s.f < best.f) {
