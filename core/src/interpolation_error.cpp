@@ -29,11 +29,13 @@
 #include "anisometric/interpolation_error.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "anisometric/lagrange_basis.hpp"
+#include "anisometric/parallel.hpp"
 #include "anisometric/quadrature.hpp"
 
 namespace anisometric {
@@ -305,9 +307,11 @@ namespace {
 // Evaluates the errors of all requests on one triangle with a given composite rule.
 class TriangleEvaluator {
  public:
+  std::vector<double> current, coarse;  // scratch of the callers: e_T per request at two levels
   TriangleEvaluator(const TriangleMesh& mesh, const EdgeTable& edges, std::span<const ErrorRequest> requests,
                     const SmoothFunction& u, double p, int mode)
-      : mesh_(mesh), edges_(edges), req_(requests), u_(u), p_(p), mode_(mode), coef_(requests.size()) {
+      : current(requests.size()), coarse(requests.size()), mesh_(mesh), edges_(edges), req_(requests), u_(u), p_(p),
+        mode_(mode), coef_(requests.size()) {
     for (const auto& r : requests) {
       const bool grad = r.norm == Norm::W1p;
       kernel_.push_back(pick(mode, r.uh->degree, grad));
@@ -395,6 +399,25 @@ class TriangleEvaluator {
   std::size_t evaluations_ = 0;  // number of evaluations of u
 };
 
+// visit(evaluator, t) for every triangle t, in parallel by fixed chunks of triangles when u
+// may be evaluated concurrently (each chunk with its own evaluator; e_T depends on T alone,
+// so the results do not depend on the number of threads). Returns the evaluations of u.
+constexpr std::size_t kTriangleChunk = 256;
+template <class Visit>
+std::size_t for_each_triangle(const TriangleMesh& mesh, const EdgeTable& edges, std::span<const ErrorRequest> requests,
+                              const SmoothFunction& u, double p, int mode, Visit&& visit) {
+  std::atomic<std::size_t> evaluations{0};
+  for_each_chunk(
+      mesh.num_triangles(),
+      [&](std::size_t b, std::size_t end) {
+        TriangleEvaluator ev(mesh, edges, requests, u, p, mode);
+        for (std::size_t t = b; t < end; ++t) visit(ev, t);
+        evaluations += ev.evaluations_;
+      },
+      u.thread_safe(), kTriangleChunk);
+  return evaluations;
+}
+
 }  // namespace
 
 std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& edges,
@@ -417,16 +440,17 @@ std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& ed
 
   const bool inf = std::isinf(p);
   const int mode = inf ? 3 : p == 2 ? 2 : p == 1 ? 1 : 0;
-  TriangleEvaluator ev(mesh, edges, requests, u, p, mode);
-  std::vector<double> e(nr);
-
+  auto store = [&](std::size_t t, const std::vector<double>& e) {
+    for (std::size_t r = 0; r < nr; ++r) out[r].per_triangle[t] = e[r];
+  };
+  std::size_t evaluations = 0;
   if (quadrature.adaptive_tolerance == 0 || inf) {  // fixed composite rule
     const RefTables ref = make_tables(quadrature, inf, max_degree);
-    for (std::size_t t = 0; t < nt; ++t) {
+    evaluations = for_each_triangle(mesh, edges, requests, u, p, mode, [&](TriangleEvaluator& ev, std::size_t t) {
       ev.load(t);
-      ev.evaluate(ref, e.data());
-      for (std::size_t r = 0; r < nr; ++r) out[r].per_triangle[t] = e[r];
-    }
+      ev.evaluate(ref, ev.current.data());
+      store(t, ev.current);
+    });
   } else {
     // Adaptive: levels s = 1, 2, 4, ... <= max_subdivisions. Pass 1: s = 1 and s = 2 on every
     // triangle, giving a typical triangle error e_typ = ||e|| / nt^(1/p) per request. Pass 2:
@@ -435,22 +459,18 @@ std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& ed
     std::vector<RefTables> levels;  // levels[k]: s = 2^k
     for (int s = 1; s <= quadrature.max_subdivisions; s *= 2) levels.push_back(make_tables({s, quadrature.degree}, false, max_degree));
     std::vector<double> coarse(nt * nr);
-    std::vector<double> e1(nr);
-    for (std::size_t t = 0; t < nt; ++t) {
+    evaluations = for_each_triangle(mesh, edges, requests, u, p, mode, [&](TriangleEvaluator& ev, std::size_t t) {
       ev.load(t);
-      ev.evaluate(levels[0], e1.data());
-      for (std::size_t r = 0; r < nr; ++r) coarse[t * nr + r] = e1[r];
-      if (levels.size() > 1) {
-        ev.evaluate(levels[1], e.data());
-        for (std::size_t r = 0; r < nr; ++r) out[r].per_triangle[t] = e[r];
-      } else {
-        for (std::size_t r = 0; r < nr; ++r) out[r].per_triangle[t] = e1[r];
-      }
-    }
+      ev.evaluate(levels[0], ev.coarse.data());
+      std::copy(ev.coarse.begin(), ev.coarse.end(), coarse.begin() + t * nr);
+      if (levels.size() > 1) ev.evaluate(levels[1], ev.current.data());
+      store(t, levels.size() > 1 ? ev.current : ev.coarse);
+    });
     std::vector<double> typical(nr);
     for (std::size_t r = 0; r < nr; ++r)
       typical[r] = combine(out[r].per_triangle, mode, p) / std::pow(static_cast<double>(nt), 1 / p);
-    for (std::size_t t = 0; t < nt; ++t) {
+    evaluations += for_each_triangle(mesh, edges, requests, u, p, mode, [&](TriangleEvaluator& ev, std::size_t t) {
+      std::vector<double>&e = ev.current, &e1 = ev.coarse;
       for (std::size_t r = 0; r < nr; ++r) e[r] = out[r].per_triangle[t];
       std::copy_n(coarse.begin() + t * nr, nr, e1.begin());
       bool loaded = false;
@@ -464,10 +484,10 @@ std::vector<ErrorResult> fe_errors(const TriangleMesh& mesh, const EdgeTable& ed
         e1 = e;
         ev.evaluate(levels[k], e.data());
       }
-      for (std::size_t r = 0; r < nr; ++r) out[r].per_triangle[t] = e[r];
-    }
+      store(t, e);
+    });
   }
-  last_evaluation_count_ = ev.evaluations_;
+  last_evaluation_count_ = evaluations;
   for (std::size_t r = 0; r < nr; ++r) {
     out[r].total = combine(out[r].per_triangle, mode, p);
     if (!std::isfinite(out[r].total))

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "anisometric/homogeneous_polynomial.hpp"
+#include "anisometric/parallel.hpp"
 #include "anisometric/shape_matrix.hpp"
 
 namespace anisometric {
@@ -137,25 +138,6 @@ namespace {
 
 // Below this many vertices the loops run on one thread: a parallel region costs more.
 constexpr std::size_t kParallelMinimum = 4096;
-
-// sum_v term(v) over 0..n-1 by fixed chunks whose partial sums are added in chunk order:
-// the same bits for any number of threads.
-template <class F>
-double chunked_sum(std::size_t n, F&& term) {
-  constexpr std::size_t kChunk = 4096;
-  const std::size_t chunks = (n + kChunk - 1) / kChunk;
-  std::vector<double> partial(chunks, 0.0);
-#pragma omp parallel for schedule(static) if (chunks > 1)
-  for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(chunks); ++c) {
-    double s = 0;
-    const std::size_t b = static_cast<std::size_t>(c) * kChunk, e = std::min(n, b + kChunk);
-    for (std::size_t v = b; v < e; ++v) s += term(v);
-    partial[c] = s;
-  }
-  double sum = 0;
-  for (double p : partial) sum += p;
-  return sum;
-}
 
 // The unscaled metric g = (det H)^e H, computed on H normalised by its largest eigenvalue s:
 // g = s^(1 + 2e) (det Hn)^e Hn, so that no power of a tiny determinant under/overflows.
@@ -318,7 +300,9 @@ double rescale_to_target(const TriangleMesh& mesh, std::vector<Sym2>& metric, do
   if (metric.size() != mesh.num_vertices()) throw std::invalid_argument("metric size differs from vertex count");
   if (!(target > 0) || !(hmin > 0) || !(hmax > hmin)) throw std::invalid_argument("rescale_to_target: bad target or bounds");
   std::vector<Eigen2> g(metric.size());
-  for (std::size_t v = 0; v < metric.size(); ++v) g[v] = eigen(metric[v]);
+  for_each_chunk(metric.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t v = b; v < e; ++v) g[v] = eigen(metric[v]);
+  });
   const ScaleSolution sol = solve_scale(mesh, g, target, hmin, hmax);
   metric = apply_scale(g, sol.scale, hmin, hmax);
   return sol.scale;

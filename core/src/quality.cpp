@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "anisometric/parallel.hpp"
+
 namespace anisometric {
 namespace {
 
@@ -96,15 +98,17 @@ TriangleQuality triangle_quality(const TriangleMesh& mesh, std::span<const Sym2>
   out.sliverness.resize(n);
   out.rho.resize(n);
   out.log_size.resize(n);
-  for (std::size_t t = 0; t < n; ++t) {
-    const auto& tri = mesh.triangles[t];
-    const Vec2 p = mesh.vertices[tri[0]], q = mesh.vertices[tri[1]], r = mesh.vertices[tri[2]];
-    const Sym2 h = barycentre_metric(mesh, vertex_metric, t);  // SPD: mean of SPD matrices
-    out.sliverness[t] = sliverness(p, q, r);
-    out.rho[t] = rho_in_metric(p, q, r, h);
-    // ln(|T| sqrt(det h)) as a sum of logs: no overflow for extreme metrics
-    out.log_size[t] = std::log(mesh.area(t)) + 0.5 * std::log(h.det());
-  }
+  for_each_chunk(n, [&](std::size_t b, std::size_t e) {  // per triangle: any thread count, same bits
+    for (std::size_t t = b; t < e; ++t) {
+      const auto& tri = mesh.triangles[t];
+      const Vec2 p = mesh.vertices[tri[0]], q = mesh.vertices[tri[1]], r = mesh.vertices[tri[2]];
+      const Sym2 h = barycentre_metric(mesh, vertex_metric, t);  // SPD: mean of SPD matrices
+      out.sliverness[t] = sliverness(p, q, r);
+      out.rho[t] = rho_in_metric(p, q, r, h);
+      // ln(|T| sqrt(det h)) as a sum of logs: no overflow for extreme metrics
+      out.log_size[t] = std::log(mesh.area(t)) + 0.5 * std::log(h.det());
+    }
+  });
   return out;
 }
 
@@ -136,13 +140,15 @@ std::vector<double> metric_edge_lengths(const TriangleMesh& mesh, const EdgeTabl
   check_vertex_metrics(mesh, vertex_metric, "metric_edge_lengths");
   std::vector<double> out(edges.edges.size());
   const int nv = static_cast<int>(mesh.num_vertices());
-  for (std::size_t e = 0; e < edges.edges.size(); ++e) {
-    const auto [i, j] = edges.edges[e];
-    if (i < 0 || j < 0 || i >= nv || j >= nv)
-      throw std::invalid_argument("metric_edge_lengths: edge " + std::to_string(e) + " refers to a missing vertex");
-    const Vec2 p = mesh.vertices[i], q = mesh.vertices[j];
-    out[e] = 0.5 * (metric_length(p, q, vertex_metric[i]) + metric_length(p, q, vertex_metric[j]));
-  }
+  for_each_chunk(edges.edges.size(), [&](std::size_t b, std::size_t end) {
+    for (std::size_t e = b; e < end; ++e) {
+      const auto [i, j] = edges.edges[e];
+      if (i < 0 || j < 0 || i >= nv || j >= nv)
+        throw std::invalid_argument("metric_edge_lengths: edge " + std::to_string(e) + " refers to a missing vertex");
+      const Vec2 p = mesh.vertices[i], q = mesh.vertices[j];
+      out[e] = 0.5 * (metric_length(p, q, vertex_metric[i]) + metric_length(p, q, vertex_metric[j]));
+    }
+  });
   return out;
 }
 

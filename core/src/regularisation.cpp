@@ -8,6 +8,7 @@
 
 #include "anisometric/metric_algebra.hpp"
 #include "anisometric/metric_field.hpp"
+#include "anisometric/parallel.hpp"
 
 namespace anisometric {
 
@@ -264,10 +265,12 @@ RegularisationReport regularise_metric(const TriangleMesh& mesh, std::vector<Sym
       if (!std::isnan(above_x) && !std::isnan(below_x) && !(next > below_x && next < above_x))
         next = below_x + std::clamp(-below_y / (above_y - below_y), 0.05, 0.95) * (above_x - below_x);
       const double k = std::exp(next - x);
-      for (Sym2& m : h) {
-        const Eigen2 e = eigen_fast(m);
-        m = from_eigen(std::clamp(k * e.l1, lmin, lmax), std::clamp(k * e.l2, lmin, lmax), e.cs, e.sn);
-      }
+      for_each_chunk(h.size(), [&](std::size_t b, std::size_t end) {  // per vertex: same bits on any thread count
+        for (std::size_t v = b; v < end; ++v) {
+          const Eigen2 e = eigen_fast(h[v]);
+          h[v] = from_eigen(std::clamp(k * e.l1, lmin, lmax), std::clamp(k * e.l2, lmin, lmax), e.cs, e.sn);
+        }
+      });
     }
     if (!std::isfinite(next)) break;  // the clamps saturate
     prev_x = x, prev_y = y;

@@ -88,6 +88,7 @@ class PythonFunction : public SmoothFunction {
     t.d1 = {d(1, 0), d(0, 1)};
     return t;
   }
+  bool thread_safe() const override { return false; }  // one thread: no GIL traffic between threads
 
  private:
   double call(double x, double y) const { return f_(x, y).cast<double>(); }

@@ -1,7 +1,8 @@
 #pragma once
 // A function known in closed form, with its derivatives up to order 3 at any point.
 // Analytic test functions, parsed expressions and PDE exact solutions implement it; the
-// error measures and the derivative sampling only see this interface.
+// error measures and the derivative sampling only see this interface. taylor() is called
+// concurrently unless thread_safe() says otherwise.
 #include <array>
 
 namespace anisometric {
@@ -21,6 +22,9 @@ class SmoothFunction {
   // Derivatives up to `order` (0..3) are filled; higher ones may be left zero.
   virtual Taylor3 taylor(double x, double y, int order) const = 0;
   double value(double x, double y) const { return taylor(x, y, 0).f; }
+  // Whether taylor() may run on several threads at once (the error measures then evaluate
+  // triangles in parallel); a function calling back into an interpreter says false.
+  virtual bool thread_safe() const { return true; }
 };
 
 }  // namespace anisometric
