@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "anisometric/adapt/remesh/remesher.hpp"
+#include "anisometric/metric_field.hpp"
 #include "anisometric/stopwatch.hpp"
 
 namespace anisometric {
@@ -34,6 +35,15 @@ double mesh_area(const TriangleMesh& m) {
   double a = 0;
   for (std::size_t t = 0; t < m.num_triangles(); ++t) a += m.area(t);
   return a;
+}
+
+// ffbamg's vertex capacity (-nbv): it allocates its arrays for that many vertices up front
+// (~90 bytes each: 10^7 made a 200k-triangle pass peak at 919 MB). The metric's predicted
+// count N (thesis section secOptAniso4p2, N = (4/sqrt3) int sqrt(det h)) gives ~N/2 vertices
+// and BAMG's meshes land within a few percent of it: 2 N + 10^5 leaves room for 4x that.
+long vertex_capacity(const TriangleMesh& background, std::span<const Sym2> metric) {
+  const double n = predicted_triangle_count(background, metric);
+  return static_cast<long>(std::clamp(2 * n + 1e5, 1e5, 1e9));
 }
 
 // Linear interpolation of the metric entries at the vertices of `to` (brute force over a
@@ -140,8 +150,8 @@ class FfbamgRemesher final : public Remesher {
     }
     timings_.background = since(t0);
     t0 = Clock::now();
-    std::string cmd = fmt::format("'{}' -b '{}' -M '{}' -o '{}' -v 0 -nbv 10000000", kFfbamg, (dir / "bg.mesh").string(),
-                                  (dir / "m.mtr").string(), (dir / "out.mesh").string());
+    std::string cmd = fmt::format("'{}' -b '{}' -M '{}' -o '{}' -v 0 -nbv {}", kFfbamg, (dir / "bg.mesh").string(),
+                                  (dir / "m.mtr").string(), (dir / "out.mesh").string(), vertex_capacity(*bg, met));
     cmd += fmt::format(" -ratio {}", options_.gradation >= 1.1 ? options_.gradation : 0.0);
     if (options_.hmax > 0) cmd += fmt::format(" -hmax {}", options_.hmax);
     cmd += fmt::format(" > '{}' 2>&1", (dir / "log.txt").string());
