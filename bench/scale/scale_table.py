@@ -6,9 +6,9 @@ For each size N (triangles) it runs, one at a time and at `nice -n 19`:
     (gmsh's BAMG, FreeFem's ffbamg): seconds per stage (summed over the passes, from
     summary.json; wall clock, so the machine's load average at the end of the run is
     printed next to them), the process tree's CPU seconds and peak resident memory
-    (os.wait4: the largest RSS of the program and of the children it waited for, gmsh's
+    (GNU time: the largest RSS of the program and of the children it waited for, gmsh's
     forked BAMG child or the ffbamg process), triangles per second (triangles produced by all
-    passes / their seconds), bytes of peak memory per final triangle, the L2-P1 error;
+    passes / their wall seconds), bytes of peak memory per final triangle, the L2-P1 error;
   * with --freefem: FreeFem's own pass, MetricPk + adaptmesh (bench/scale/freefem_pass.edp,
     the same first background), with MetricPk's `mass` scaled once from a first run so that
     the count is near N; its errors measured by `anisometric measure`;
@@ -39,26 +39,28 @@ STAGES = ["derivatives", "metric", "regularise", "remesh", "errors", "output", "
 
 
 def run_tree(cmd, timeout, cwd=None, env=None):
-    """Runs cmd at nice 19; returns (returncode, stdout, wall s, cpu s, peak RSS bytes)."""
+    """Runs cmd at nice 19 under GNU time; returns (returncode, stdout, wall s, CPU s, peak RSS bytes).
+
+    GNU time's wait4 gives the peak RSS of the program and of the children it waited for; a
+    small process of its own forks it, so the peak is not the fork of this (large) script."""
     t0 = time.monotonic()
-    with tempfile.TemporaryFile("w+") as out:
-        p = subprocess.Popen(["nice", "-n", "19"] + cmd, stdout=out, stderr=subprocess.STDOUT, cwd=cwd, env=env,
-                             start_new_session=True)
-        deadline = t0 + timeout
-        while True:
-            pid, status, ru = os.wait4(p.pid, os.WNOHANG)
-            if pid == p.pid:
-                break
-            if time.monotonic() > deadline:
-                os.killpg(p.pid, signal.SIGKILL)
-                pid, status, ru = os.wait4(p.pid, 0)
-                status = -1
-                break
-            time.sleep(0.2)
+    with tempfile.TemporaryFile("w+") as out, tempfile.NamedTemporaryFile("r", suffix=".time") as usage:
+        p = subprocess.Popen(["nice", "-n", "19", "/usr/bin/time", "-o", usage.name, "-f", "%M %U %S"] + cmd,
+                             stdout=out, stderr=subprocess.STDOUT, cwd=cwd, env=env, start_new_session=True)
+        try:
+            rc = p.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+            rc = None
         out.seek(0)
         text = out.read()
-    rc = os.waitstatus_to_exitcode(status) if status != -1 else None
-    return rc, text, time.monotonic() - t0, ru.ru_utime + ru.ru_stime, ru.ru_maxrss * 1024
+        fields = (usage.read().strip().splitlines() or ["0 0 0"])[-1].split()
+    try:
+        rss_kb, user, system = int(fields[0]), float(fields[1]), float(fields[2])
+    except (ValueError, IndexError):  # killed: GNU time wrote no figures
+        rss_kb, user, system = 0, 0.0, 0.0
+    return rc, text, time.monotonic() - t0, user + system, rss_kb * 1024
 
 
 def ours(a, n, remesher):
