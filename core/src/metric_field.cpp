@@ -226,21 +226,28 @@ ScaleSolution constrain_diameter(const TriangleMesh& mesh, const DerivativeField
     const double previous = sol.scale;
     // saturated at the clamps (e.g. no derivative anywhere: the count does not depend on C)
     if (!(sol.scale > 0) || !(sol.scale < 1e300)) break;
-    for (std::size_t v = 0; v < g.size(); ++v) {
-      for (int inner = 0; inner < 3; ++inner) {
-        // (det h)^e = g.l1 / h.l1; a zero shape (no derivative) gives the fixed point of
-        // delta = 1 / (C delta^(2e) D^2) directly
-        double factor;
-        if (g[v].l1 > 0) {
-          const Eigen2 h = eigen(shape_matrix(options.spec, derivatives.at(v), delta[v]));
-          factor = g[v].l1 / h.l1;
-        } else {
-          factor = std::pow(1 / (sol.scale * d2), 2 * e / (1 + 2 * e));
+    // per vertex, in parallel; the shape at the new delta serves the next inner step as well
+    for_each_chunk(g.size(), [&](std::size_t b, std::size_t end) {
+      for (std::size_t v = b; v < end; ++v) {
+        Sym2 h;
+        bool have_h = false;  // h = shape_matrix(spec, d_v, delta[v]) once computed
+        for (int inner = 0; inner < 3; ++inner) {
+          // (det h)^e = g.l1 / h.l1; a zero shape (no derivative) gives the fixed point of
+          // delta = 1 / (C delta^(2e) D^2) directly
+          double factor;
+          if (g[v].l1 > 0) {
+            if (!have_h) h = shape_matrix(options.spec, derivatives.at(v), delta[v]);
+            factor = g[v].l1 / eigen(h).l1;
+          } else {
+            factor = std::pow(1 / (sol.scale * d2), 2 * e / (1 + 2 * e));
+          }
+          delta[v] = 1 / (sol.scale * factor * d2);
+          h = shape_matrix(options.spec, derivatives.at(v), delta[v]);
+          have_h = true;
+          g[v] = unscaled_metric(h, e);
         }
-        delta[v] = 1 / (sol.scale * factor * d2);
-        g[v] = unscaled_metric(shape_matrix(options.spec, derivatives.at(v), delta[v]), e);
       }
-    }
+    });
     sol = solve_scale(mesh, g, options.target_triangles, options.hmin, options.hmax);
     if (std::fabs(sol.scale / previous - 1) < 1e-4) break;
   }
