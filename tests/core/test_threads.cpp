@@ -26,7 +26,7 @@ double reference(Vec2 p) { return std::tanh((2 * p.x - std::sin(5 * p.y)) / 0.1)
 
 struct Run {
   std::vector<double> p1, p2, p3;
-  std::vector<Sym2> metric, regularised;
+  std::vector<Sym2> metric, constrained, regularised;
   double scale = 0;
   std::vector<double> errors;  // totals then per-triangle values, fixed then adaptive rule
   std::vector<double> quality;  // S(T), rho(T), e_T, then the metric edge lengths
@@ -77,6 +77,8 @@ Run run_all(const TriangleMesh& mesh, const EdgeTable& edges) {
   const MetricFieldResult field = build_metric_field(mesh, d3, opt);
   r.metric = field.metric;
   r.scale = field.scale;
+  opt.max_diameter = 10;  // the diameter constraint's rounds (eq. family2), per vertex
+  r.constrained = build_metric_field(mesh, d3, opt).metric;
   r.errors = error_bits(mesh, edges);
   const TriangleQuality q = triangle_quality(mesh, r.metric);
   for (const auto* v : {&q.sliverness, &q.rho, &q.log_size}) r.quality.insert(r.quality.end(), v->begin(), v->end());
@@ -138,6 +140,7 @@ TEST_CASE("threads: recovery, metric field, errors, quality and regularisation a
     CHECK(same_bits(one.p3, many.p3));
     CHECK(std::memcmp(&one.scale, &many.scale, sizeof(double)) == 0);
     CHECK(same_bits(one.metric, many.metric));
+    CHECK(same_bits(one.constrained, many.constrained));
     CHECK(same_bits(one.errors, many.errors));
     CHECK(same_bits(one.quality, many.quality));
     CHECK(same_bits(one.regularised, many.regularised));
