@@ -1,5 +1,7 @@
 #include "anisometric/adapt/remesh/isolated_call.hpp"
 
+#include "anisometric/adapt/remesh/child_heap.hpp"
+
 #include <fcntl.h>
 #include <malloc.h>
 #include <poll.h>
@@ -30,9 +32,9 @@ void write_all(int fd, const std::string& bytes) {
   }
 }
 
-// The child's garbage made the same on every run: gmsh 4.8's BAMG gave 1972 or 1978 triangles
-// for one metric (run to run, ASLR off too), so it reads memory it never wrote. Stack below
-// this frame zeroed, new heap blocks filled with a fixed byte (glibc M_PERTURB).
+// The child's garbage made the same on every run (stack below this frame zeroed, malloc'ed
+// blocks filled with a fixed byte, glibc M_PERTURB), and its operator new served from a fresh
+// heap at a fixed address (child_heap.hpp): gmsh orders BAMG's vertices by address.
 __attribute__((noinline)) void scrub_stack() {
   char buffer[1 << 20];
   ::explicit_bzero(buffer, sizeof buffer);
@@ -42,6 +44,7 @@ __attribute__((noinline)) void scrub_stack() {
   ::dup2(log_fd, 1);
   ::dup2(log_fd, 2);
   ::mallopt(M_PERTURB, 0x5a);
+  activate_child_heap();
   scrub_stack();
   char tag = 'O';
   std::string message;
