@@ -137,3 +137,30 @@ TEST_CASE("all-or-nothing outputs: a failed run leaves the output folder exactly
   CHECK(fs::exists(tmp / "m.vtu"));
   CHECK(staging_folders(tmp) == 0);
 }
+
+TEST_CASE("a function singular on the domain is refused with the point; steep ones still run") {
+  const fs::path tmp = process_tmp("hostile-singular");
+  fs::remove_all(tmp);
+  // before: 1/(x-0.3) and tan(5x) exited 0 (L2 error 1.1e4); log and sqrt named a point outside the domain
+  const std::map<std::string, std::string> where{{"1/(x-0.3)", "unbounded near (x, y) = (0.3, "},
+                                                 {"tan(5*x)", "unbounded near (x, y) = (-0.314159"},
+                                                 {"log(x)", "not finite at (x, y) = (-1, -1)"},
+                                                 {"sqrt(x-0.5)", "not finite at (x, y) = (-1, -1)"},
+                                                 {"1/(x^2+y^2)", "not finite at (x, y) = (0, 0)"}};
+  for (const auto& [f, said] : where) {
+    const Run r = run_anisometric("adapt --function '" + f + "' --target 300 --out " + (tmp / "out").string(), tmp);
+    CHECK_MESSAGE(r.status == 2, f);
+    CHECK_MESSAGE(r.err.find("--function is singular on the domain") != std::string::npos, f << ": " << r.err);
+    CHECK_MESSAGE(r.err.find(said) != std::string::npos, f << ": " << r.err);
+    CHECK(r.err.find('\n') == r.err.size() - 1);  // one line
+    CHECK_FALSE(fs::exists(tmp / "out"));
+  }
+  // the pole outside the domain: runs
+  const Run outside = run_anisometric("adapt --function '1/(x-0.3)' --domain rect:0.5,1,0,1 --target 200 --iterations 1 "
+                                      "--optimize off --accept-count-miss --out " + (tmp / "out").string(), tmp);
+  CHECK(outside.status == 0);
+  const Run steep = run_anisometric("adapt --function 'tanh(1e4*x)' --target 300 --iterations 1 --optimize off "
+                                    "--accept-count-miss --out " + (tmp / "steep").string(), tmp);
+  CHECK(steep.status == 0);
+  CHECK(fs::exists(tmp / "steep" / "final.msh"));
+}

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "anisometric/adapt/remesh/domain.hpp"
 #include "anisometric/adapt/remesh/gmsh_metric_fix.hpp"
@@ -134,4 +136,31 @@ TEST_CASE("ffbamg backend (cross-check): rotated constant metric, L-shape") {
   double area = 0;
   for (std::size_t t = 0; t < l.num_triangles(); ++t) area += l.area(t);
   CHECK(area == doctest::Approx(3).epsilon(1e-9));
+}
+
+TEST_CASE("gmsh BAMG gives the same mesh twice for the same input, whatever the parent's heap holds") {
+  // a curved layer x = 0.3 sin(3y): strong anisotropy across it, isotropic away from it
+  const TriangleMesh bg = structured_rectangle(-1, 1, -1, 1, 40, 40);
+  std::vector<Sym2> metric;
+  for (const Vec2 p : bg.vertices) {
+    const double d = p.x - 0.3 * std::sin(3 * p.y), nx = 1, ny = -0.9 * std::cos(3 * p.y), n = std::hypot(nx, ny);
+    metric.push_back(from_eigen(25 + 4e4 / (1 + d * d / 0.0025), 25, nx / n, ny / n));
+  }
+  const Domain domain = Domain::rectangle(-1, 1, -1, 1);
+  auto remesher = make_gmsh_bamg_remesher();
+  const TriangleMesh first = remesher->remesh(domain, bg, metric);
+  // the parent's heap changed between the calls: live blocks of many sizes, freed ones between
+  std::vector<std::string> clutter;
+  for (int i = 0; i < 4000; ++i) clutter.emplace_back(static_cast<std::size_t>(17 + (i * 37) % 1500), 'x');
+  for (std::size_t i = 0; i < clutter.size(); i += 2) std::string().swap(clutter[i]);
+  const TriangleMesh second = remesher->remesh(domain, bg, metric);
+  MESSAGE("triangles: " << first.num_triangles() << " and " << second.num_triangles());
+  CHECK(first.num_triangles() > 500);
+  REQUIRE(first.num_vertices() == second.num_vertices());
+  REQUIRE(first.num_triangles() == second.num_triangles());
+  bool same_vertices = true;
+  for (std::size_t i = 0; i < first.num_vertices(); ++i)
+    same_vertices = same_vertices && first.vertices[i].x == second.vertices[i].x && first.vertices[i].y == second.vertices[i].y;
+  CHECK(same_vertices);
+  CHECK(first.triangles == second.triangles);
 }

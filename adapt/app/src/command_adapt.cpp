@@ -28,6 +28,7 @@
 #include "anisometric/adapt/loop/test_case.hpp"
 #include "anisometric/adapt/io/vtk_output.hpp"
 #include "anisometric/expression.hpp"
+#include "anisometric/function_check.hpp"
 #include "anisometric/metric_field.hpp"
 #include "anisometric/parallel.hpp"
 #include "anisometric/settings/run_settings.hpp"
@@ -234,9 +235,19 @@ AdaptOptions adapt_options(const Settings& s, const RunSettings& rs) {
   return options;
 }
 
-// The function must be finite on the first background (catches log(x) on x < 0, ...).
+// The function must be finite (with the derivatives the metric takes from it) and bounded on the
+// domain (function_check.hpp: log(x) at x <= 0, poles of 1/(x - 0.3) or tan that no sample
+// hits), and finite on the first background, which covers the domain's bounding box.
 void check_function_on_domain(const AdaptProblem& problem, const AdaptOptions& options) {
   if (problem.input_mesh || problem.solve || !problem.exact) return;
+  const Domain& domain = problem.domain;
+  const BoundingBox& b = domain.bounds();
+  const int order = options.loop.source == DerivativeSource::Exact ? std::min(options.metric.spec.order(), 3) : 0;
+  try {
+    check_function_on_region(*problem.exact, order, {b.x0, b.x1, b.y0, b.y1, [&domain](Vec2 p) { return domain.contains(p); }});
+  } catch (const SingularFunction& e) {
+    throw BadInput(fmt::format("--function is singular on the domain: {}", e.what()));
+  }
   const TriangleMesh bg = initial_background(problem.domain, options.metric.target_triangles, options.loop.initial_resolution);
   try {
     (void)sample_values(bg, *problem.exact);

@@ -35,6 +35,38 @@ bool point_in_loop(const Loop& loop, Vec2 p) {
 
 namespace {
 
+double distance_to_loop(const Loop& loop, Vec2 p) {
+  double d = INFINITY;
+  for (std::size_t i = 0, n = loop.size(); i < n; ++i) {
+    const Vec2 a = loop[i], b = loop[(i + 1) % n];
+    const double ex = b.x - a.x, ey = b.y - a.y, len2 = ex * ex + ey * ey;
+    const double t = len2 > 0 ? std::clamp(((p.x - a.x) * ex + (p.y - a.y) * ey) / len2, 0.0, 1.0) : 0.0;
+    d = std::min(d, std::hypot(p.x - a.x - t * ex, p.y - a.y - t * ey));
+  }
+  return d;
+}
+
+}  // namespace
+
+bool Domain::contains(Vec2 p) const {
+  const BoundingBox& b = bounds_;
+  const double tol = 1e-12 * std::max(b.width(), b.height());
+  if (p.x < b.x0 - tol || p.x > b.x1 + tol || p.y < b.y0 - tol || p.y > b.y1 + tol) return false;
+  if (kind_ == Kind::GeoFile) return true;
+  for (std::size_t l = 0; l < loops_.size(); ++l)
+    if (distance_to_loop(loops_[l], p) <= tol) return true;
+  for (std::size_t l = 0; l < loops_.size(); ++l) {
+    if (parent_[l] != -1 || !point_in_loop(loops_[l], p)) continue;
+    bool in_hole = false;
+    for (std::size_t h = 0; h < loops_.size(); ++h)
+      if (parent_[h] == static_cast<int>(l) && point_in_loop(loops_[h], p)) in_hole = true;
+    if (!in_hole) return true;
+  }
+  return false;
+}
+
+namespace {
+
 double cross(Vec2 o, Vec2 a, Vec2 b) { return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x); }
 
 bool segments_cross(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {

@@ -49,6 +49,9 @@ class Domain {
   const std::string& geo_path() const { return geo_path_; }
   const BoundingBox& bounds() const { return bounds_; }
   double area() const { return area_; }  // polygons only (0 for files)
+  // p in the closed domain: inside an outer loop and not strictly inside one of its holes,
+  // boundary points (within 1e-12 of the bounding box's size) included. Files: the bounding box.
+  bool contains(Vec2 p) const;
   std::string describe() const;
 
  private:
