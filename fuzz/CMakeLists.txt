@@ -26,7 +26,9 @@ foreach(name IN LISTS ANISOMETRIC_FUZZ_TARGETS)
 nice -n 10 $<TARGET_FILE:fuzz_${name}> -max_total_time=5 -rss_limit_mb=2048 -malloc_limit_mb=1024 -timeout=10 \
 -max_len=65536 smoke_${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}"
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    set_tests_properties(fuzz_smoke_${name} PROPERTIES LABELS fuzz)
+    # GiNaC/CLN leak a few bytes when an exception leaves them (lsan.supp)
+    set_tests_properties(fuzz_smoke_${name} PROPERTIES LABELS fuzz
+                         ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   else()
     add_executable(fuzz_${name} fuzz_${name}.cpp replay_main.cpp)
     if(ANISOMETRIC_BUILD_TESTS)

@@ -4,7 +4,7 @@ include(doctest)
 file(GLOB ANISOMETRIC_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp)
 add_executable(test_core ${ANISOMETRIC_CORE_TESTS})
 target_link_libraries(test_core PRIVATE anisometric::core doctest::doctest anisometric_warnings)
-doctest_discover_tests(test_core)
+doctest_discover_tests(test_core PROPERTIES LABELS core)
 
 add_subdirectory(settings)
 add_subdirectory(fem)

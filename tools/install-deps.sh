@@ -14,6 +14,7 @@ packages=(
   python3-dev pybind11-dev python3-numpy         # python/: the anisometric module
   python3-pytest python3-meshio                  # python/tests
   python3-dolfinx                                # examples/python/dolfinx_poisson.py (DOLFINx 0.5)
+  clang-14 libclang-rt-14-dev                    # fuzz/: libFuzzer targets (tools/fuzz-smoke.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

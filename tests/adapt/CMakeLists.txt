@@ -12,4 +12,4 @@ if(TARGET anisometric)
 endif()
 target_compile_definitions(test_adapt PRIVATE ANISOMETRIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                               ANISOMETRIC_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-doctest_discover_tests(test_adapt)
+doctest_discover_tests(test_adapt PROPERTIES LABELS adapt)
