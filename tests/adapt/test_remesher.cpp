@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "anisometric/adapt/remesh/child_heap.hpp"
 #include "anisometric/adapt/remesh/domain.hpp"
 #include "anisometric/adapt/remesh/gmsh_metric_fix.hpp"
 #include "anisometric/adapt/remesh/gmsh_session.hpp"
@@ -138,7 +139,9 @@ TEST_CASE("ffbamg backend (cross-check): rotated constant metric, L-shape") {
   CHECK(area == doctest::Approx(3).epsilon(1e-9));
 }
 
-TEST_CASE("gmsh BAMG gives the same mesh twice for the same input, whatever the parent's heap holds") {
+// skipped where the child's heap is off (AddressSanitizer keeps its own operator new)
+TEST_CASE("gmsh BAMG gives the same mesh twice for the same input, whatever the parent's heap holds" *
+          doctest::skip(!child_heap_available())) {
   // a curved layer x = 0.3 sin(3y): strong anisotropy across it, isotropic away from it
   const TriangleMesh bg = structured_rectangle(-1, 1, -1, 1, 40, 40);
   std::vector<Sym2> metric;

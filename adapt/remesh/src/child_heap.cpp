@@ -1,5 +1,6 @@
 #include "anisometric/adapt/remesh/child_heap.hpp"
 
+#include <dlfcn.h>
 #include <sys/mman.h>
 
 #include <atomic>
@@ -122,8 +123,18 @@ void release(void* p) noexcept {
 
 }  // namespace
 
+bool child_heap_available() {
+  if (!ANISOMETRIC_CHILD_HEAP) return false;
+  // Every library must reach these definitions (the executable exports them), or a block of
+  // this heap could reach the C library's free(): not so in a module loaded with RTLD_LOCAL.
+  void* (*ours_new)(std::size_t) = &::operator new;
+  void (*ours_delete)(void*) noexcept = &::operator delete;
+  return ::dlsym(RTLD_DEFAULT, "_Znwm") == reinterpret_cast<void*>(ours_new) &&
+         ::dlsym(RTLD_DEFAULT, "_ZdlPv") == reinterpret_cast<void*>(ours_delete);
+}
+
 void activate_child_heap() {
-  if (!ANISOMETRIC_CHILD_HEAP) return;
+  if (!child_heap_available()) return;
   Heap& h = heap();
   if (h.active.load()) return;
   const int flags = MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE;
