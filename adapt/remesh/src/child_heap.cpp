@@ -22,6 +22,7 @@
 
 namespace anisometric {
 
+#if ANISOMETRIC_CHILD_HEAP
 namespace {
 
 // Size classes: multiples of 16 bytes up to 4 KiB, then powers of two up to 2^40.
@@ -124,7 +125,6 @@ void release(void* p) noexcept {
 }  // namespace
 
 bool child_heap_available() {
-  if (!ANISOMETRIC_CHILD_HEAP) return false;
   // Every library must reach these definitions (the executable exports them), or a block of
   // this heap could reach the C library's free(): not so in a module loaded with RTLD_LOCAL.
   void* (*ours_new)(std::size_t) = &::operator new;
@@ -146,6 +146,14 @@ void activate_child_heap() {
 }
 
 bool child_heap_active() { return heap().active.load(); }
+
+#else  // AddressSanitizer: its operator new stays
+
+bool child_heap_available() { return false; }
+void activate_child_heap() {}
+bool child_heap_active() { return false; }
+
+#endif
 
 }  // namespace anisometric
 
