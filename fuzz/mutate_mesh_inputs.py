@@ -18,7 +18,7 @@ Each case is classified:
              unchanged outputs) or lost the user's file, or a staging folder was left behind
 Prints the counts per outcome and per exit status; writes every bad case to --keep.
 
-Usage: fuzz/mutate_mesh_inputs.py --exe build/adapt/anisometric --cases 2500 --seed 1
+Usage: fuzz/mutate_mesh_inputs.py --exe build/adapt/anisometric --cases 2500 --seed 12 [--jobs 2]
 """
 import argparse
 import hashlib
@@ -29,8 +29,10 @@ import shutil
 import signal
 import subprocess
 import sys
+import threading
 import time
 from collections import Counter
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 HOSTILE = ["-1", "0", "2147483648", "-2147483649", "99999999999", "4294967296", "1e308", "-1e308",
@@ -104,7 +106,7 @@ def resident_mb(pid):
 def run_case(exe, case, out, timeout, max_rss_mb):
     cmd = [exe, "adapt", "--mesh", str(case), "--field", "field", "--target", "300", "--optimize", "off",
            "--out", str(out)]
-    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, preexec_fn=os.setpgrp)
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
     start, peak = time.monotonic(), 0.0
     while True:
         pid, status, usage = os.wait4(p.pid, os.WNOHANG)
@@ -144,6 +146,7 @@ def main():
     ap.add_argument("--exe", required=True)
     ap.add_argument("--cases", type=int, default=2500)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--jobs", type=int, default=1, help="cases run at the same time")
     ap.add_argument("--timeout", type=float, default=120)
     ap.add_argument("--max-rss-mb", type=float, default=2048)
     ap.add_argument("--work", default="/tmp/anisometric_mesh_fuzz")
@@ -160,24 +163,26 @@ def main():
                     "--accept-count-miss", "--out", str(earlier)], check=True, stdout=subprocess.DEVNULL)
     (earlier / USER_FILE).write_text("not an output of anisometric\n")
     seeds = {"msh": (earlier / "final.msh").read_bytes(), "vtu": (earlier / "iter_001.vtu").read_bytes()}
-    rng = random.Random(args.seed)
     outcomes, statuses, kinds = Counter(), Counter(), Counter()
     peak = 0.0
     t0 = time.monotonic()
-    for n in range(args.cases):
+    lock = threading.Lock()
+
+    def one(n):
+        nonlocal peak
+        rng = random.Random(f"{args.seed}-{n}")  # each case on its own: the same whatever --jobs
         fmt = "msh" if n % 2 == 0 else "vtu"
         kind, data = mutate(rng, seeds[fmt])
-        case = work / f"case.{fmt}"
+        slot = work / f"worker-{threading.get_ident()}"
+        slot.mkdir(exist_ok=True)
+        case, out = slot / f"case.{fmt}", slot / "out"
         case.write_bytes(data)
-        out = work / "out"
         shutil.rmtree(out, ignore_errors=True)
         shutil.copytree(earlier, out)
         before = folder_state(out)
         what, code, rss_mb, err = run_case(exe, case, out, args.timeout, args.max_rss_mb)
-        peak = max(peak, rss_mb)
         verdict = what
         if what == "ran":
-            statuses[code] += 1
             if code not in (0, 1, 2, 3):
                 verdict = "crash"
             elif rss_mb > args.max_rss_mb:
@@ -187,13 +192,21 @@ def main():
                 verdict = "mixed" if problem else "ok"
                 if problem:
                     err += b"\n" + problem.encode()
-        outcomes[verdict] += 1
-        kinds[(fmt, kind)] += 1
-        if verdict != "ok":
-            (keep / f"{n:05d}-{verdict}.{fmt}").write_bytes(data)
-            (keep / f"{n:05d}-{verdict}.txt").write_bytes(f"exit {code}, {rss_mb:.0f} MiB\n".encode() + err[-2000:])
-        if (n + 1) % 100 == 0:
-            print(f"{n + 1} cases, {time.monotonic() - t0:.0f} s: {dict(outcomes)}", flush=True)
+        with lock:
+            peak = max(peak, rss_mb)
+            if what == "ran":
+                statuses[code] += 1
+            outcomes[verdict] += 1
+            kinds[(fmt, kind)] += 1
+            if verdict != "ok":
+                (keep / f"{n:05d}-{verdict}.{fmt}").write_bytes(data)
+                (keep / f"{n:05d}-{verdict}.txt").write_bytes(f"exit {code}, {rss_mb:.0f} MiB\n".encode() + err[-2000:])
+            done = sum(outcomes.values())
+            if done % 100 == 0:
+                print(f"{done} cases, {time.monotonic() - t0:.0f} s: {dict(outcomes)}", flush=True)
+
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        list(pool.map(one, range(args.cases)))
     print(f"cases {args.cases} (seed {args.seed}), outcomes {dict(outcomes)}")
     print(f"exit statuses {dict(sorted(statuses.items()))}, peak resident memory {peak:.0f} MiB")
     print("mutations " + ", ".join(f"{f}/{k} {c}" for (f, k), c in sorted(kinds.items())))
