@@ -125,12 +125,17 @@ void release(void* p) noexcept {
 }  // namespace
 
 bool child_heap_available() {
-  // Every library must reach these definitions (the executable exports them), or a block of
-  // this heap could reach the C library's free(): not so in a module loaded with RTLD_LOCAL.
+  // Every library must reach these definitions, or a block of this heap could reach the C
+  // library's free(): so they must be the first in the global scope (the executable exports
+  // them), not only in the local scope of a module loaded with RTLD_LOCAL (Python).
+  void* program = ::dlopen(nullptr, RTLD_LAZY);
+  if (!program) return false;
   void* (*ours_new)(std::size_t) = &::operator new;
   void (*ours_delete)(void*) noexcept = &::operator delete;
-  return ::dlsym(RTLD_DEFAULT, "_Znwm") == reinterpret_cast<void*>(ours_new) &&
-         ::dlsym(RTLD_DEFAULT, "_ZdlPv") == reinterpret_cast<void*>(ours_delete);
+  const bool ours = ::dlsym(program, "_Znwm") == reinterpret_cast<void*>(ours_new) &&
+                    ::dlsym(program, "_ZdlPv") == reinterpret_cast<void*>(ours_delete);
+  ::dlclose(program);
+  return ours;
 }
 
 void activate_child_heap() {
