@@ -15,6 +15,7 @@ packages=(
   python3-pytest python3-meshio                  # python/tests
   python3-dolfinx                                # examples/python/dolfinx_poisson.py (DOLFINx 0.5)
   time                                           # bench/scale: GNU time, the peak memory of each run
+  clang-14 libclang-rt-14-dev                    # fuzz/: libFuzzer targets (tools/fuzz-smoke.sh)
 )
 missing=()
 for p in "${packages[@]}"; do
