@@ -13,7 +13,7 @@
 // (4/sqrt 3) int sqrt(det m) = target (the predicted number of triangles), then clamped to
 // [1/hmax^2, 1/hmin^2].
 //
-// threads= (0 = all cores) and diameter= as the program's --threads / --diameter.
+// threads= (0 = all cores), diameter= and patch= as the program's --threads, --diameter, --patch.
 //
 // MetricPk's named parameters are accepted too, with MetricPk's meaning (kDeg, rDeg, pExp,
 // mass, Derivatives, ...; metricpk_names.hpp): a MetricPk script runs with only the name
@@ -92,10 +92,10 @@ class AnisoMetric : public E_F0mps {
  public:
   static basicAC_F0::name_and_type name_param[];
   typedef KN_<double> Result;
-  static const int n_name_param = 22;
+  static const int n_name_param = 23;
   // Our names, then MetricPk's (metricpk_names.hpp gives their meaning).
   enum Param {
-    kDegree, kNorm, kP, kAlpha, kTarget, kHmin, kHmax, kDerivatives, kGrading, kLipschitz, kThreads, kDiameter,
+    kDegree, kNorm, kP, kAlpha, kTarget, kHmin, kHmax, kDerivatives, kGrading, kLipschitz, kThreads, kDiameter, kPatch,
     kKDeg, kRDeg, kPExp, kMass, kDerivativesPk, kMetricType, kTriangulationType,
     kIterJacobiDeriv, kIterJacobiMetric, kRmax
   };
@@ -148,7 +148,7 @@ basicAC_F0::name_and_type AnisoMetric::name_param[AnisoMetric::n_name_param] = {
     {"alpha", &typeid(double)},  {"target", &typeid(double)}, {"hmin", &typeid(double)},
     {"hmax", &typeid(double)},   {"derivatives", &typeid(KN<double>*)},
     {"grading", &typeid(double)}, {"lipschitz", &typeid(double)}, {"threads", &typeid(long)},
-    {"diameter", &typeid(double)},
+    {"diameter", &typeid(double)}, {"patch", &typeid(long)},
     // MetricPk's names
     {"kDeg", &typeid(long)},     {"rDeg", &typeid(long)},     {"pExp", &typeid(double)},
     {"mass", &typeid(double)},   {"Derivatives", &typeid(KN<double>*)},
@@ -195,6 +195,7 @@ AnisoMetric::Call AnisoMetric::read_options(Stack stack, const am::TriangleMesh&
     request.grading = given<double>(kGrading, stack);
     request.lipschitz = given<double>(kLipschitz, stack);
     request.diameter = given<double>(kDiameter, stack);
+    if (const auto patch = given<long>(kPatch, stack)) request.patch = *patch != 0;
     settings = am::resolve_settings(request);
   } catch (const std::exception& e) {
     ExecError(std::string("anisoMetric: ") + e.what());

@@ -6,12 +6,14 @@
 #include <cctype>
 #include <cstdint>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include <fmt/format.h>
 
 #include "anisometric/homogeneous_polynomial.hpp"
+#include "anisometric/metric_algebra.hpp"
 #include "anisometric/shape_matrix.hpp"
 
 namespace anisometric {
@@ -232,32 +234,107 @@ std::vector<Sym2> apply_scale(const std::vector<Eigen2>& g, double scale, double
   return metric;
 }
 
+// The smallest shape above both (metric intersection). Shapes may be semi-definite (a rank-one
+// Hessian, no derivative at all): the dominant one when one dominates, else the intersection
+// of both lifted by 1e-12 of the larger trace (below the safety net cond <= 1e12).
+Sym2 dominant_shape(const Sym2& a, const Sym2& b) {
+  if (dominates(a, b, 0)) return a;
+  if (dominates(b, a, 0)) return b;
+  const double eps = 1e-12 * std::fmax(a.a + a.c, b.a + b.c);
+  return intersect(Sym2{a.a + eps, a.b, a.c + eps}, Sym2{b.a + eps, b.b, b.c + eps});
+}
+
+// The vertex patches (the vertex and its edge neighbours) of MetricOptions::patch_supremum.
+struct Patches {
+  EdgeTable edges;
+  VertexEdges rows;
+};
+
+Patches build_patches(const TriangleMesh& mesh) {
+  Patches p{build_edges(mesh), {}};
+  p.rows = vertex_edges(p.edges, mesh.num_vertices());
+  return p;
+}
+
+// shape_v <- the intersection of the shapes of the patch of v (thesis section secOptAniso3:
+// pi over the element, up to its modulus of continuity, rather than at the vertex).
+void patch_supremum(const Patches& p, std::vector<Sym2>& shapes) {
+  const std::vector<Sym2> point = shapes;
+#pragma omp parallel for schedule(static) if (point.size() > kParallelMinimum)
+  for (std::size_t v = 0; v < point.size(); ++v) {
+    Sym2 s = point[v];
+    for (int e : p.rows.row(static_cast<int>(v))) {
+      const auto& ed = p.edges.edges[static_cast<std::size_t>(e)];
+      s = dominant_shape(s, point[static_cast<std::size_t>(ed[0]) == v ? ed[1] : ed[0]]);
+    }
+    shapes[v] = s;
+  }
+}
+
+// The shape matrices of every vertex with the floors delta (empty: none), then the patch
+// supremum when asked for. Throws std::invalid_argument naming the first vertex (in vertex
+// order) whose derivatives give no finite shape.
+std::vector<Sym2> shapes_of(const DerivativeField& derivatives, const MetricOptions& options,
+                            const std::vector<double>& delta, const Patches* patches) {
+  const std::size_t n = derivatives.size();
+  std::vector<Sym2> shapes(n);
+  std::vector<std::uint8_t> failed(n, 0);
+#pragma omp parallel for schedule(static) if (n > kParallelMinimum)
+  for (std::size_t v = 0; v < n; ++v) {
+    try {
+      shapes[v] = shape_matrix(options.spec, derivatives.at(v), delta.empty() ? 0.0 : delta[v]);
+      if (!shapes[v].finite()) failed[v] = 1;
+    } catch (const std::invalid_argument&) {
+      failed[v] = 2;
+    }
+  }
+  for (std::size_t v = 0; v < n; ++v) {
+    if (failed[v] == 1)
+      throw std::invalid_argument(fmt::format("vertex {}: derivatives too large: the shape matrix overflows", v));
+    if (failed[v] == 2) {
+      try {
+        shape_matrix(options.spec, derivatives.at(v), delta.empty() ? 0.0 : delta[v]);
+      } catch (const std::invalid_argument& err) {
+        throw std::invalid_argument(fmt::format("vertex {}: {}", v, err.what()));
+      }
+    }
+  }
+  if (patches) patch_supremum(*patches, shapes);
+  return shapes;
+}
+
+// The unscaled metrics of the shapes, and their largest eigenvalues (for the floors below).
+void unscaled_metrics(const std::vector<Sym2>& shapes, double e, std::vector<Eigen2>& g, std::vector<double>& l1) {
+  g.resize(shapes.size());
+  l1.resize(shapes.size());
+#pragma omp parallel for schedule(static) if (shapes.size() > kParallelMinimum)
+  for (std::size_t v = 0; v < shapes.size(); ++v) {
+    g[v] = unscaled_metric(shapes[v], e);
+    l1[v] = eigen(shapes[v]).l1;
+  }
+}
+
 // The diameter constraint (eq. family2, Proposition family3) tied to the final scale: the
 // final metric is C (det h_v)^e h_v; with h_v >= delta_v Id its eigenvalues are >= 1/D^2 when
 // delta_v = 1 / (C (det h_v)^e D^2). delta_v depends on h_v (through det, with e < 0: a
 // contraction of rate |e| <= 1/4) and C on all of them: rounds of both until C settles (1e-4).
 ScaleSolution constrain_diameter(const TriangleMesh& mesh, const DerivativeField& derivatives,
-                                 const MetricOptions& options, double e, std::vector<Eigen2>& g, ScaleSolution sol) {
+                                 const MetricOptions& options, double e, const Patches* patches,
+                                 std::vector<Eigen2>& g, std::vector<double>& l1, ScaleSolution sol) {
   const double d2 = options.max_diameter * options.max_diameter;
   std::vector<double> delta(g.size(), 0.0);
   for (int round = 0; round < 30; ++round) {
     const double previous = sol.scale;
     // saturated at the clamps (e.g. no derivative anywhere: the count does not depend on C)
     if (!(sol.scale > 0) || !(sol.scale < 1e300)) break;
-    for (std::size_t v = 0; v < g.size(); ++v) {
-      for (int inner = 0; inner < 3; ++inner) {
+    for (int inner = 0; inner < 3; ++inner) {
+      for (std::size_t v = 0; v < g.size(); ++v) {
         // (det h)^e = g.l1 / h.l1; a zero shape (no derivative) gives the fixed point of
         // delta = 1 / (C delta^(2e) D^2) directly
-        double factor;
-        if (g[v].l1 > 0) {
-          const Eigen2 h = eigen(shape_matrix(options.spec, derivatives.at(v), delta[v]));
-          factor = g[v].l1 / h.l1;
-        } else {
-          factor = std::pow(1 / (sol.scale * d2), 2 * e / (1 + 2 * e));
-        }
+        const double factor = g[v].l1 > 0 ? g[v].l1 / l1[v] : std::pow(1 / (sol.scale * d2), 2 * e / (1 + 2 * e));
         delta[v] = 1 / (sol.scale * factor * d2);
-        g[v] = unscaled_metric(shape_matrix(options.spec, derivatives.at(v), delta[v]), e);
       }
+      unscaled_metrics(shapes_of(derivatives, options, delta, patches), e, g, l1);
     }
     sol = solve_scale(mesh, g, options.target_triangles, options.hmin, options.hmax);
     if (std::fabs(sol.scale / previous - 1) < 1e-4) break;
@@ -279,33 +356,14 @@ MetricFieldResult build_metric_field(const TriangleMesh& mesh, const DerivativeF
     throw std::invalid_argument(
         fmt::format("derivative field has {} vertices, mesh has {}", derivatives.size(), n));
   const double e = equidistribution_exponent(spec);
-
-  // per vertex, in parallel; the first failing vertex (in vertex order) is reported
-  auto unscaled_at = [&](std::size_t v) {
-    const Sym2 shape = shape_matrix(spec, derivatives.at(v));
-    if (!shape.finite()) throw std::invalid_argument("derivatives too large: the shape matrix overflows");
-    return unscaled_metric(shape, e);
-  };
-  std::vector<Eigen2> g(n);
-  std::vector<std::uint8_t> failed(n, 0);
-#pragma omp parallel for schedule(static) if (n > kParallelMinimum)
-  for (std::size_t v = 0; v < n; ++v) {
-    try {
-      g[v] = unscaled_at(v);
-    } catch (const std::invalid_argument&) {
-      failed[v] = 1;
-    }
-  }
-  for (std::size_t v = 0; v < n; ++v)
-    if (failed[v]) {
-      try {
-        unscaled_at(v);
-      } catch (const std::invalid_argument& err) {
-        throw std::invalid_argument(fmt::format("vertex {}: {}", v, err.what()));
-      }
-    }
+  const std::optional<Patches> patches =
+      options.patch_supremum ? std::optional<Patches>(build_patches(mesh)) : std::nullopt;
+  const Patches* pp = patches ? &*patches : nullptr;
+  std::vector<Eigen2> g;
+  std::vector<double> l1;
+  unscaled_metrics(shapes_of(derivatives, options, {}, pp), e, g, l1);
   ScaleSolution sol = solve_scale(mesh, g, options.target_triangles, options.hmin, options.hmax);
-  if (options.max_diameter > 0) sol = constrain_diameter(mesh, derivatives, options, e, g, sol);
+  if (options.max_diameter > 0) sol = constrain_diameter(mesh, derivatives, options, e, pp, g, l1, sol);
   MetricFieldResult result;
   result.metric = apply_scale(g, sol.scale, options.hmin, options.hmax);
   result.scale = sol.scale;

@@ -71,6 +71,10 @@ std::string option_help(Program p, std::string_view name) {
     return fmt::format("diameter constraint: triangles at most this many edges of the uniform mesh of the target count,\n"
                        "through the constrained optimum h_{{pi,delta}} (thesis eq. family2, Proposition family3); 0 = off "
                        "(default {:g}, chosen on the gallery, bench/gallery.py)", d::diameter);
+  if (name == "patch")
+    return fmt::format("on: each vertex's shape matrix is the intersection of those of its vertex patch, the m-th "
+                       "derivative at the mesh's scale (thesis section secOptAniso3); off: its point value (default {})",
+                       d::patch_supremum ? "on" : "off");
   if (name == "initial-resolution")
     return fmt::format("squares per side of the first background grid (0: auto; at most {})", d::max_initial_resolution);
   if (name == "background-refinement")

@@ -77,6 +77,7 @@ MetricOptions resolve_metric(const RunRequest& r) {
   if (!(m.hmin < m.hmax))
     throw SettingsError(fmt::format("need 0 < {} < {} (got {} and {})", option_name(pr, "hmin"), option_name(pr, "hmax"),
                                     m.hmin, m.hmax));
+  m.patch_supremum = r.patch.value_or(defaults::patch_supremum);
   const double factor = checked(pr, "diameter", r.diameter, defaults::diameter, 0, kHuge, ">= 0 (0 = off)");
   if (pr != Program::Study && factor > 0 && r.extent.area > 0)
     m.max_diameter = diameter_bound(factor, r.extent.area, m.target_triangles);

@@ -215,3 +215,44 @@ TEST_CASE("diameter constraint tied to the final scale: rank-one and zero deriva
   opt.max_diameter = -1;
   CHECK_THROWS_AS(build_metric_field(mesh, constant_field(mesh, {2, 0, 2}), opt), std::invalid_argument);
 }
+
+TEST_CASE("patch supremum: the inflection line of a straight layer is refined like its flanks (secOptAniso3)") {
+  // f = tanh(x / 0.1): pi_z = f''(x)/2 dx^2 vanishes on the line x = 0, where |f'| is largest.
+  // The point value gives the coarsest metric the diameter constraint allows there (a hole in
+  // the layer); the supremum over the vertex patch sees |f''(h)| of the neighbours and sizes
+  // the line like the vertices beside it.
+  const TriangleMesh mesh = structured_rectangle(-1, 1, -1, 1, 40, 40);
+  DerivativeField d;
+  d.order = 2;
+  for (Vec2 p : mesh.vertices) {
+    const double t = std::tanh(p.x / 0.1), f2 = -2 / 0.01 * t * (1 - t * t);
+    d.values.insert(d.values.end(), {f2, 0.0, 0.0});
+  }
+  MetricOptions opt;
+  opt.spec = {Norm::Lp, 2, 1, 0};
+  opt.target_triangles = 2000;
+  opt.hmin = 1e-6;
+  opt.hmax = 2;
+  opt.max_diameter = diameter_bound(10, 4, 2000);
+  const auto across = [&](const MetricFieldResult& r, double x) {  // the smallest size at y = 0
+    for (std::size_t v = 0; v < mesh.num_vertices(); ++v)
+      if (std::fabs(mesh.vertices[v].x - x) < 1e-9 && std::fabs(mesh.vertices[v].y) < 1e-9)
+        return 1 / std::sqrt(eigen(r.metric[v]).l1);
+    FAIL("no vertex at (x, 0)");
+    return 0.0;
+  };
+  const auto point = build_metric_field(mesh, d, opt);
+  CHECK(across(point, 0) >= opt.max_diameter * (1 - 1e-3));  // isotropic at the floor: a hole
+  CHECK(across(point, 0.05) < opt.max_diameter / 20);
+  opt.patch_supremum = true;
+  const auto patch = build_metric_field(mesh, d, opt);
+  CHECK(patch.predicted_triangles == doctest::Approx(2000).epsilon(1e-6));
+  CHECK(across(patch, 0) == doctest::Approx(across(patch, 0.05)).epsilon(0.02));
+  CHECK(across(patch, 0) < opt.max_diameter / 20);
+  // a constant field is its own patch supremum: the same metric
+  const DerivativeField c = constant_field(mesh, {3, 1, 2});
+  const auto a = build_metric_field(mesh, c, opt);
+  opt.patch_supremum = false;
+  const auto b = build_metric_field(mesh, c, opt);
+  for (std::size_t v = 0; v < mesh.num_vertices(); ++v) CHECK(a.metric[v].b == doctest::Approx(b.metric[v].b).epsilon(1e-9));
+}

@@ -52,6 +52,13 @@ struct MetricOptions {
   // equidistribution): delta_v = 1 / (C (det h_v)^e max_diameter^2) per vertex, a fixed point
   // with the global scale C. 0 = off (then only the hmax clamp bounds the diameter).
   double max_diameter = 0;
+  // true: the shape matrix of a vertex is the smallest one above those of its vertex patch
+  // (the vertex and its edge neighbours, metric intersection), so that the metric sees the
+  // m-th derivative at the scale of the mesh rather than at a point: the thesis' local
+  // estimates hold with pi up to its modulus of continuity omega(diam T) (section
+  // secOptAniso3), and where pi_z degenerates at a point (the inflection line of a layer,
+  // f'' = 0 where |f'| is largest) the point value alone would leave a hole in the mesh.
+  bool patch_supremum = false;
   void validate() const;
 };
 

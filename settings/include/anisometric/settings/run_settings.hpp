@@ -68,13 +68,23 @@ inline constexpr int gmsh_smoothing = 1;
 // study and the plugin. Chosen on the gallery (bench/gallery.py, bench/results/gallery/): without
 // it the degenerate m-th derivatives of straight layers, inflection curves and backgrounds such
 // as x y^2 give slivers as long as hmax (radial-xy2 L2-P2: 71x MetricPk's error -> 0.57x).
-inline constexpr double diameter = 10;
+// 4 rather than 10: BAMG (gmsh's and FreeFem's alike) leaves holes of near-isotropic triangles
+// (edges 0.05-0.17, rho 300-1500 in the metric) inside straight layers when the metric allows
+// triangles longer than ~0.4 along them: line-thick L2-P1 at 2000, 2 or 3 passes, --optimize
+// off: D = 10 1.1e-2..1.3e-2 (MetricPk 6.0e-5), D = 6 4.6e-5 then 9.5e-4 (a hole in pass 2),
+// D = 4 9.2e-5 (no hole); line-thin: D = 10 5.6e-2, D = 4 4.5e-5 (MetricPk 6.3e-5).
+inline constexpr double diameter = 4;
 // BAMG gradation and gmsh smoothing: off for every metric by default (the diameter constraint
 // and the regularisation grade the metric; on the reference L2-P1 0.77 -> 0.71); the mesher's
 // own values (1.8, 1) only when asked for.
 inline constexpr double gradation = 0;
 inline constexpr int smoothing = 0;
 inline constexpr double hmax_factor = 10;         // study: hmax = factor * sqrt(|domain| / N)
+// The patch supremum of the shape matrices (MetricOptions::patch_supremum, `--patch on`): the
+// m-th derivative at the scale of the mesh (thesis section secOptAniso3, pi up to its modulus
+// of continuity over the element). Off by default: on line-thick L2-P1 (D = 4) it changed the
+// error within the run-to-run scatter (8.7e-5 off, 9.2e-5 on); adapt and the plugin only.
+inline constexpr bool patch_supremum = false;
 }  // namespace defaults
 
 // The per-metric regularisation (grading, lipschitz) and sliverness weight (both programs).
@@ -103,6 +113,7 @@ struct RunRequest {
   std::optional<int> iterations, retries, quadrature, initial_resolution, background_refinement;
   std::optional<double> tolerance, hmax_factor;
   std::optional<double> diameter;            // in edges of the uniform mesh; 0 = off
+  std::optional<bool> patch;                 // the patch supremum of the shape matrices
 };
 
 struct RemeshSettings {
