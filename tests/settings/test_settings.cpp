@@ -47,8 +47,9 @@ TEST_CASE("adapt defaults: L2-P1 on a 2 x 1 box") {
   CHECK(s.regularisation.lipschitz == 0);
   CHECK(s.remesh.gradation == 0);  // off for every metric (chosen on the gallery)
   CHECK(s.remesh.smoothing == 0);
-  // the diameter constraint: 10 edges of the uniform mesh of 2000 triangles on the 2 x 1 box
-  CHECK(s.metric.max_diameter == doctest::Approx(10 * std::sqrt(4 * 2.0 / (std::sqrt(3.0) * 2000))));
+  // the diameter constraint: 4 edges of the uniform mesh of 2000 triangles on the 2 x 1 box
+  CHECK(s.metric.max_diameter == doctest::Approx(4 * std::sqrt(4 * 2.0 / (std::sqrt(3.0) * 2000))));
+  CHECK(!s.metric.patch_supremum);  // the point value of the derivatives
   CHECK(s.optimize);
   CHECK(s.sliverness_weight == 0.003);
   CHECK(s.loop.iterations == 3);
@@ -68,8 +69,17 @@ TEST_CASE("diameter: 0 turns the constraint off, negative or NaN is refused; stu
   CHECK_THROWS_AS(resolve_settings(r), SettingsError);
   RunRequest st = request(Program::Study, "H1", 1);
   const RunSettings s = resolve_settings(st);
-  CHECK(s.diameter_factor == 10);
+  CHECK(s.diameter_factor == 4);
   CHECK(s.metric.max_diameter == 0);  // decided per target by the study
+}
+
+TEST_CASE("patch: the patch supremum of the shape matrices on request, for adapt and the plugin") {
+  for (Program pr : {Program::Adapt, Program::Plugin}) {
+    RunRequest r = request(pr, "L2", 1);
+    CHECK(!resolve_settings(r).metric.patch_supremum);
+    r.patch = true;
+    CHECK(resolve_settings(r).metric.patch_supremum);
+  }
 }
 
 TEST_CASE("adapt: lipschitz > 0 turns BAMG's gradation and gmsh's smoothing off unless given") {
