@@ -8,6 +8,8 @@
 #include <set>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "anisometric/adapt/loop/adaptation_loop.hpp"
 #include "anisometric/adapt/io/mesh_io.hpp"
 #include "anisometric/adapt/loop/test_case.hpp"
@@ -104,5 +106,23 @@ TEST_CASE("gallery: adapt --case list shows the gallery; measure refuses a mesh 
   const Run bad = run_anisometric("measure --mesh " + mesh + " --case corner-lshape", tmp);
   CHECK(bad.status == 2);
   CHECK(bad.err.find("area") != std::string::npos);
+}
+
+TEST_CASE("gallery: the straight layer line-thick with the defaults, L2-P1 at 2000, within 3x MetricPk's error") {
+  // tanh((x - 0.4 y - 0.1)/0.1): a rank-one Hessian vanishing on the layer's centre line. With
+  // triangles allowed 10 uniform edges (0.68) along it, BAMG left holes of near-isotropic
+  // triangles in the layer (L2-P1 1.1e-2 to 1.3e-2); FreeFem's MetricPk in its plain loop
+  // reaches 6.0e-5 at 2000 (bench/gallery.py). The defaults (diameter 4) give 9.2e-5 after 2-3
+  // passes without the optimiser; the bound 3 x 6.0e-5 fails by 60x on a hole.
+  const auto tmp = test::process_tmp("gallery-line-thick");
+  const test::Run r = test::run_anisometric("adapt --case line-thick --norm L2 --degree 1 --target 2000 --iterations 2 --optimize off "
+                                "--accept-count-miss --quiet --out " + (tmp / "out").string(), tmp);
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  const nlohmann::json s = nlohmann::json::parse(test::slurp(tmp / "out" / "summary.json"));
+  const auto& last = s["passes"].back();
+  const double n = last["triangles"].get<double>(), e = last["errors"]["L2_P1"].get<double>();
+  const double at_2000 = e * (n / 2000);  // the optimal rate N^(-m/2), m = 2
+  MESSAGE("line-thick L2-P1: " << e << " at " << n << " triangles");
+  CHECK(at_2000 < 3 * 6.0e-5);
 }
 #endif
