@@ -15,6 +15,7 @@
 #include "anisometric/interpolation_error.hpp"
 #include "anisometric/metric_field.hpp"
 #include "anisometric/regularisation.hpp"
+#include "anisometric/settings/run_settings.hpp"
 
 namespace anisometric {
 
@@ -34,7 +35,7 @@ struct StudyOptions {
   // domain's size at every N, capping the L2 slope at the H1 one.
   double hmax_factor = 10;
   // The diameter constraint in edges of the uniform mesh of each target (diameter_bound; 0 = off).
-  double diameter_factor = 10;
+  double diameter_factor = defaults::diameter;
   QuadratureOptions quadrature;   // for the true errors
   // Metric regularisation before each remeshing (thesis Part III: AdaptOptions::regularisation,
   // 0 = off). `anisometric study` sets it per metric with default_regularisation() unless
