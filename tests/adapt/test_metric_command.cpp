@@ -70,9 +70,11 @@ TEST_CASE("metric command, degree 3: reference quartics against closed forms and
   CHECK(eig(j, 1) == doctest::Approx(0.5).epsilon(1e-6));
   j = parse_ok(metric("--norm L2 --degree 3 --derivatives 24,0,-8,0,24"));
   CHECK(j["det"].get<double>() == doctest::Approx(1.0).epsilon(1e-9));
-  // x^3 y (f_xxxy = 6): elongated along the triple root, det = mu^2 (1e-12)^(2/3), mu^2 = 3 sqrt3 / 16
+  // x^3 y (f_xxxy = 6): elongated along the triple root; with the floor 1e-12 mu the optimum is
+  // diag(mu (1e-12)^(-1/3), 1e-12 mu) (det mu^2 (1e-12)^(2/3), mu^2 = 3 sqrt3 / 16), cond 1e16, and
+  // the safety net's cap cond <= 1e12 raises the small eigenvalue: det = mu^2 1e8 1e-12
   j = parse_ok(metric("--norm L2 --degree 3 --derivatives 0,6,0,0,0"));
-  CHECK(j["det"].get<double>() == doctest::Approx(3 * std::sqrt(3.0) / 16 * 1e-8).epsilon(1e-5));
+  CHECK(j["det"].get<double>() == doctest::Approx(3 * std::sqrt(3.0) / 16 * 1e-4).epsilon(1e-5));
   // H1 of x^4: |grad pi|^2 = 16 x^6 -> 16^(1/3) diag(1, 1e-12)
   j = parse_ok(metric("--norm H1 --degree 3 --derivatives 24,0,0,0,0"));
   CHECK(eig(j, 0) == doctest::Approx(std::cbrt(16.0)).epsilon(1e-9));
