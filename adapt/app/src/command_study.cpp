@@ -101,8 +101,7 @@ StudyOptions study_options(const StudyCommandLine& c) {
   o.remesher = c.remesher;
   o.remesh.gradation = rs.remesh.gradation;
   o.remesh.smoothing = rs.remesh.smoothing;
-  o.optimize = rs.optimize;
-  o.sliverness_weight = rs.sliverness_weight;
+  o.optimiser = {.swap_edges = rs.optimize, .relocate_vertices = rs.optimize, .sliverness_weight = rs.sliverness_weight};
   return o;
 }
 
@@ -113,7 +112,7 @@ std::string describe_study(const StudyOptions& o) {
                      o.targets.size(), o.iterations, o.remesher,
                      o.regularisation.enabled() ? fmt::format("grading {} lipschitz {}", o.regularisation.grading, o.regularisation.lipschitz)
                                                       : std::string("off"),
-                     o.optimize ? fmt::format("on (recovered derivatives, sliverness weight {})", o.sliverness_weight)
+                     o.optimiser.enabled() ? fmt::format("on (recovered derivatives, sliverness weight {})", o.optimiser.sliverness_weight)
                                 : std::string("off"));
 }
 

@@ -70,8 +70,8 @@ AdaptOptions adapt_options_for(const StudyOptions& options, const Domain& domain
   ao.loop.target_tolerance = options.tolerance;
   ao.loop.compute_errors = false;
   // the mesh follows from u_h alone: the optimiser (if on) uses the recovered derivatives
-  ao.optimiser = {options.optimize, options.optimize, options.sliverness_weight};
-  ao.loop.optimize_from_derivatives = options.optimize;
+  ao.optimiser = options.optimiser;
+  ao.loop.optimize_from_derivatives = options.optimiser.enabled();
   ao.regularisation = options.regularisation;
   return ao;
 }
@@ -211,7 +211,8 @@ void write_study_rows(const std::filesystem::path& path, const StudyResult& r) {
                        w.triangles, w.vertices, w.dofs, w.l2, w.h1, w.interp_l2, w.interp_h1, w.passes, w.solve, w.assembly, w.factorise, w.recover,
                        w.metric, w.remesh, w.errors, w.total, opt(w.S), opt(w.rho), opt(w.sigma), w.regularise, r.options.regularisation.grading,
                        r.options.regularisation.lipschitz, r.options.remesher, r.options.remesh.gradation, r.options.remesh.smoothing,
-                       r.options.optimize ? "on" : "off", r.options.optimize ? r.options.sliverness_weight : 0.0);
+                       r.options.optimiser.enabled() ? "on" : "off",
+                       r.options.optimiser.enabled() ? r.options.optimiser.sliverness_weight : 0.0);
   if (!out) throw std::runtime_error("study: error writing " + path.string());
 }
 }  // namespace

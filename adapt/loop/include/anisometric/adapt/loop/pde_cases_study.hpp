@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "anisometric/adapt/loop/edge_optimizer.hpp"
 #include "anisometric/adapt/remesh/remesher.hpp"
 #include "anisometric/interpolation_error.hpp"
 #include "anisometric/metric_field.hpp"
@@ -47,8 +48,7 @@ struct StudyOptions {
   // of the derivatives recovered from u_h plus the sliverness penalty (never the exact
   // solution; LoopControl::optimize_from_derivatives), at every count so that slopes compare
   // like with like. `anisometric study` sets the weight per metric (default_sliverness_weight).
-  bool optimize = true;
-  double sliverness_weight = 0.01;
+  MeshOptimizationOptions optimiser{.swap_edges = true, .relocate_vertices = true, .sliverness_weight = 0.01};
 };
 
 struct StudyRow {
