@@ -112,6 +112,24 @@ TriangleQuality triangle_quality(const TriangleMesh& mesh, std::span<const Sym2>
   return out;
 }
 
+Realisation realisation(std::span<const double> rho, std::span<const double> weight, double rho_bad) {
+  if (rho.size() != weight.size())
+    throw std::invalid_argument("realisation: " + std::to_string(weight.size()) + " weights for " +
+                                std::to_string(rho.size()) + " triangles");
+  if (!(rho_bad > 0) || !std::isfinite(rho_bad)) throw std::invalid_argument("realisation: rho_bad must be positive");
+  Realisation r;
+  double total = 0, bad = 0;
+  for (std::size_t t = 0; t < rho.size(); ++t) {
+    if (!(weight[t] >= 0) || !std::isfinite(weight[t]))
+      throw std::invalid_argument("realisation: weight of triangle " + std::to_string(t) + " is negative or not finite");
+    total += weight[t];
+    r.worst_rho = std::max(r.worst_rho, rho[t]);
+    if (rho[t] > rho_bad) ++r.unrealised, bad += weight[t];
+  }
+  r.share = total > 0 ? bad / total : 0;
+  return r;
+}
+
 MeshQuality summarize(const TriangleQuality& q) {
   const std::size_t n = q.sliverness.size();
   if (n == 0 || q.rho.size() != n || q.log_size.size() != n)

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "anisometric/expression.hpp"
+#include "anisometric/interpolation_error.hpp"
 #include "anisometric/quality.hpp"
 
 using namespace anisometric;
@@ -162,6 +164,70 @@ TEST_CASE("summarize: S = sqrt(mean S^2), sigma = exp(mean |e - mean e|)") {
   CHECK(mq.rho == doctest::Approx(4.0).epsilon(1e-14));
   CHECK(mq.S == doctest::Approx(1.0).epsilon(1e-14));
   CHECK_THROWS_AS(summarize(TriangleQuality{}), std::invalid_argument);
+}
+
+namespace {
+
+// A layer of thickness 0.01 across x = 0.5 and a metric that asks for edges s(x) across it
+// (0.002 at the layer, growing by 0.3 |x - 0.5| away from it, at most 0.05) and 0.05 along it.
+double layer_spacing(double x) { return std::min(0.05, 0.002 + 0.3 * std::max(0.0, std::fabs(x - 0.5) - 0.02)); }
+
+// The tensor grid of [0,1]^2 with y-spacing 0.05 and x-spacing s(x) (graded) or 0.05
+// (uniform: the layer's metric is missed, a "hole"), rectangles cut into two right triangles.
+TriangleMesh layer_grid(bool graded) {
+  std::vector<double> xs = {0};
+  while (xs.back() < 1 - 1e-9) {
+    const double dx = graded ? layer_spacing(xs.back() + 0.5 * layer_spacing(xs.back())) : 0.05;
+    xs.push_back(std::min(1.0, xs.back() + dx));
+  }
+  if (1 - xs[xs.size() - 2] < 0.5 * layer_spacing(1)) xs.erase(xs.end() - 2);  // no sliver column at x = 1
+  const int nx = static_cast<int>(xs.size()) - 1, ny = 20;
+  TriangleMesh mesh;
+  for (int j = 0; j <= ny; ++j)
+    for (double x : xs) mesh.vertices.push_back({x, j / 20.0});
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int v = j * (nx + 1) + i;
+      mesh.triangles.push_back({v, v + 1, v + nx + 2});
+      mesh.triangles.push_back({v, v + nx + 2, v + nx + 1});
+    }
+  mesh.orient();
+  return mesh;
+}
+
+}  // namespace
+
+TEST_CASE("realisation: a mesh that misses a layer's metric is found by its error share") {
+  const auto f = parse_expression("tanh((x - 0.5)/0.01)");
+  for (const bool graded : {true, false}) {
+    const TriangleMesh mesh = layer_grid(graded);
+    std::vector<Sym2> h;
+    for (const Vec2& v : mesh.vertices) h.push_back({1 / std::pow(layer_spacing(v.x), 2), 0, 1 / 0.0025});
+    const TriangleQuality q = triangle_quality(mesh, h);
+    const EdgeTable edges = build_edges(mesh);
+    std::vector<double> w = interpolation_error(mesh, edges, *f, 1, Norm::Lp, 2).per_triangle;
+    for (double& e : w) e *= e;  // error^p, p = 2
+    const Realisation r = realisation(q.rho, w, 20);
+    CAPTURE(graded);
+    if (graded) {  // right triangles of legs about 1 x 1 in the metric: rho about 4
+      CHECK(r.worst_rho < 6);
+      CHECK(r.unrealised == 0);
+      CHECK(r.share == 0);
+    } else {  // the two columns at the layer (80 of 400 triangles) are up to 25 times too wide
+      CHECK(r.worst_rho > 30);
+      CHECK(r.unrealised == 80);
+      CHECK(r.share > 0.99);
+    }
+  }
+  // weights, and bad input
+  const std::vector<double> rho = {3, 30, 4};
+  CHECK(realisation(rho, std::vector<double>(3, 0.0), 20).share == 0);
+  CHECK(realisation(rho, std::vector<double>{1, 2, 1}, 20).share == doctest::Approx(0.5));
+  CHECK(realisation(rho, std::vector<double>{1, 2, 1}, 20).unrealised == 1);
+  CHECK_THROWS_AS(realisation(rho, std::vector<double>{1, 2}, 20), std::invalid_argument);
+  CHECK_THROWS_AS(realisation(rho, std::vector<double>{1, -2, 1}, 20), std::invalid_argument);
+  CHECK_THROWS_AS(realisation(rho, std::vector<double>{1, NAN, 1}, 20), std::invalid_argument);
+  CHECK_THROWS_AS(realisation(rho, std::vector<double>{1, 2, 1}, 0), std::invalid_argument);
 }
 
 TEST_CASE("quality: bad input throws") {

@@ -37,6 +37,21 @@ struct MeshQuality {
 MeshQuality mesh_quality(const TriangleMesh& mesh, std::span<const Sym2> vertex_metric);
 MeshQuality summarize(const TriangleQuality& q);
 
+// How well a remeshed mesh realises its metric where it matters: the share of a per-triangle
+// weight (e.g. the local interpolation error^p in the metric's own norm) carried by the
+// triangles with rho(sqrt(h_T) T) > rho_bad. A mesh that realises its metric has rho about 3
+// everywhere (4/sqrt 3 = 2.31 for unit equilateral triangles); a remesher that leaves a "hole" of
+// near-isotropic triangles inside a thin anisotropic layer gives rho 300-1500 there, and those
+// few triangles carry most of the error (line layer of thickness 0.02, L2-P1, 2000 triangles:
+// 10 triangles, 89% of the squared error). Throws std::invalid_argument for sizes that differ,
+// a negative or non-finite weight, or rho_bad <= 0.
+struct Realisation {
+  std::size_t unrealised = 0;   // triangles with rho > rho_bad
+  double share = 0;             // their part of the total weight (0 if the total is 0)
+  double worst_rho = 0;
+};
+Realisation realisation(std::span<const double> rho, std::span<const double> weight, double rho_bad);
+
 // Edge lengths in the metric (the average of the two end-point metrics' lengths), one per
 // edge of build_edges(mesh).
 std::vector<double> metric_edge_lengths(const TriangleMesh& mesh, const EdgeTable& edges,
