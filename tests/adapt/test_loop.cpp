@@ -9,6 +9,7 @@
 
 #include "anisometric/adapt/loop/adaptation_loop.hpp"
 #include "anisometric/adapt/loop/test_case.hpp"
+#include "anisometric/interpolation_error.hpp"
 
 using namespace anisometric;
 
@@ -94,4 +95,48 @@ TEST_CASE("a .geo file domain (a disk through OpenCASCADE)") {
   CHECK(area <= std::numbers::pi * 0.5);
   CHECK(area > 0.9 * std::numbers::pi * 0.5);
   CHECK(std::fabs(static_cast<double>(last.triangles) / 500 - 1) <= 0.03);
+}
+
+namespace {
+// Gives, on its first call, the uniform grid of `n` x `n` squares (about 2 n^2 triangles),
+// which misses a thin layer's metric (a planted "hole"), then BAMG's meshes.
+class HoledFirstRemesher : public Remesher {
+ public:
+  explicit HoledFirstRemesher(int n) : n_(n) {}
+  std::string name() const override { return "holed-first"; }
+  TriangleMesh remesh(const Domain& domain, const TriangleMesh& background, std::span<const Sym2> metric) override {
+    if (calls_++ == 0) return structured_rectangle(-1, 1, -1, 1, n_, n_);
+    return bamg_->remesh(domain, background, metric);
+  }
+  int calls() const { return calls_; }
+
+ private:
+  int n_, calls_ = 0;
+  std::unique_ptr<Remesher> bamg_ = make_gmsh_bamg_remesher();
+};
+}  // namespace
+
+TEST_CASE("a remeshing that misses a thin layer (a hole) is remeshed with a shorter diameter constraint") {
+  // tanh((x - 0.4 y - 0.1)/0.02): the metric asks for edges ~0.002 across the layer; the 20 x
+  // 20 grid (800 triangles, edges 0.1) leaves the layer's triangles with rho in the hundreds and
+  // nearly all of the error, so the pass remeshes and keeps BAMG's mesh (lower error).
+  HoledFirstRemesher remesher(20);
+  AdaptProblem problem{Domain::rectangle(-1, 1, -1, 1), test_cases().find("line-thin")->exact, {}, {}, {}};
+  AdaptOptions o = small_options(800, Norm::Lp, 1);
+  o.loop.iterations = 1;
+  o.metric.max_diameter = 0.4;
+  o.optimiser = {.swap_edges = false, .relocate_vertices = false};
+  const AdaptResult r = run_adaptation(problem, o, remesher);
+  const PassResult& pass = r.passes.front();
+  MESSAGE(pass.remesh_note);
+  CHECK(remesher.calls() >= 2);
+  CHECK(pass.remeshings >= 2);
+  CHECK(pass.remesh_note.find("not realised") != std::string::npos);
+  CHECK(pass.remesh_note.find("x0.9") != std::string::npos);
+  // the kept mesh is BAMG's, not the grid: its L2-P1 error is far below the grid's
+  const EdgeTable grid_edges = build_edges(structured_rectangle(-1, 1, -1, 1, 20, 20));
+  const double grid_error = interpolation_error(structured_rectangle(-1, 1, -1, 1, 20, 20), grid_edges, *problem.exact, 1,
+                                                Norm::Lp, 2).total;
+  MESSAGE("grid " << grid_error << ", kept " << pass.errors.L2_P1);
+  CHECK(pass.errors.L2_P1 < 0.2 * grid_error);
 }

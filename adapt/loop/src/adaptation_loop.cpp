@@ -96,6 +96,21 @@ Sampled derivatives_on(const TriangleMesh& mesh, const AdaptProblem& problem, co
 // cond <= 1e6; measured: that case then meets its count), and the pass says so.
 constexpr double kFallbackAlpha = 1000;
 
+// Holes: BAMG (gmsh's and FreeFem's alike) sometimes leaves a few near-isotropic triangles
+// inside a thin straight layer, with rho(sqrt(h_T) T) 300-1500 against the metric, and they
+// carry most of the error (line layer of thickness 0.02, L2-P1, 2000 triangles: 1.0e-3 with a
+// hole, 4.6e-5 without). A mesh is "holed" when the triangles with rho > kHoleRho carry more
+// than kHoleShare of the pass' own error^p (measured on line-thin and line-thick, L2-P1 and
+// L2-P2, 1900-2100 triangles, 27 remeshings: 0.00 when realised, 0.80-1.00 with a hole).
+// Holes come and go with BAMG's input (the same settings at 1900, 2000 and 2100 triangles:
+// none, three passes of three, two of three), so the remedy is another remeshing, with the
+// diameter constraint shortened by kHoleDiameterFactor each time (fewer holes: D = 3 left one
+// in 9 remeshings against 5 in 9 at D = 4), at most kHoleRetries times, and the pass keeps the
+// remeshing of least own error. 0.9 rather than 0.75: a shorter constraint costs triangles
+// along the layer (line-thin L2-P2 at 2000: 5.4e-7 with 0.9, 9.7e-7 with 0.75).
+constexpr double kHoleRho = 20, kHoleShare = 0.5, kHoleDiameterFactor = 0.9;
+constexpr int kHoleRetries = 3;
+
 }  // namespace
 
 void AdaptOptions::validate() const {
@@ -168,6 +183,7 @@ class AdaptationRun {
       const bool last = k == iterations_ || force_last_;
       PassResult pass = begin_pass(k);
       TriangleMesh mesh = remesh_to_count(pass, last);
+      repair_holes(pass, mesh, last);
       if (last) optimise(pass, mesh);
       measure(pass, mesh);
       const bool settled = settle(pass, k);
@@ -209,6 +225,7 @@ class AdaptationRun {
     pass.seconds = carried_;
     carried_ = {};
     metric_ = options_.metric;
+    if (retried_diameter_) cached_.reset(), retried_diameter_ = false;  // built with a shorter diameter
     if (capped_) metric_.spec.alpha = kFallbackAlpha, cached_.reset();
     return pass;
   }
@@ -284,6 +301,65 @@ class AdaptationRun {
       request = next_request(tries, target_, correction_);
     }
     return best_mesh;
+  }
+
+  // How a fresh remeshing realises the metric where the error is: its triangles' rho against
+  // the metric on it, weighted by their own-norm error^p, and the own error rescaled to the
+  // target by the optimal rate N^(-m/2) (L^p) or N^(-(m-1)/2) (W^{1,p}), to compare remeshings.
+  struct Realised {
+    Realisation r;
+    double error = 0;
+  };
+  Realised realised(const TriangleMesh& mesh) {
+    const Sampled on = derivatives_on(mesh, problem_, options_);
+    const TriangleQuality q = triangle_quality(mesh, build_metric_field(mesh, on.derivatives, metric_).metric);
+    const EdgeTable edges = build_edges(mesh);
+    const FeFunction ih = interpolate(mesh, edges, *problem_.exact, spec_.degree);
+    const ErrorRequest one[1] = {{&ih, spec_.norm}};
+    ErrorResult e = fe_errors(mesh, edges, one, *problem_.exact, spec_.p, options_.quadrature)[0];
+    std::vector<double>& w = e.per_triangle;
+    const double top = *std::max_element(w.begin(), w.end());
+    const double p = std::isfinite(spec_.p) ? spec_.p : 1;
+    for (double& x : w) x = top > 0 ? std::pow(x / top, p) : 0;  // in [0, 1]: no overflow
+    const int m = spec_.order();
+    const double rate = spec_.norm == Norm::Lp ? 0.5 * m : 0.5 * (m - 1);
+    return {realisation(q.rho, w, kHoleRho), e.total * std::pow(mesh.num_triangles() / target_, rate)};
+  }
+
+  // A holed remeshing (kHoleShare) is done again with a shorter diameter constraint; the pass
+  // keeps the remeshing of least own error and says so in its note. Only with the exact
+  // function and no solver (a check of a PDE case would cost a solve per remeshing).
+  void repair_holes(PassResult& pass, TriangleMesh& mesh, bool last) {
+    if (from_field_ || problem_.solve || !problem_.exact || !(metric_.max_diameter > 0)) return;
+    auto t0 = Clock::now();
+    Realised kept = realised(mesh);
+    Realised now = kept;
+    for (int retry = 0; retry < kHoleRetries && now.r.share > kHoleShare; ++retry) {
+      const double d = metric_.max_diameter;
+      metric_.max_diameter = d * kHoleDiameterFactor;
+      cached_.reset();
+      retried_diameter_ = true;
+      if (!pass.remesh_note.empty()) pass.remesh_note += "; ";
+      pass.remesh_note += fmt::format("{} triangles not realised (rho > {:g}, up to {:.0f}) carry {:.0f}% of the error, "
+                                      "remeshing with the diameter constraint x{:g} ({:.3g} -> {:.3g})",
+                                      now.r.unrealised, kHoleRho, now.r.worst_rho, 100 * now.r.share,
+                                      metric_.max_diameter / d, d, metric_.max_diameter);
+      pass.seconds.errors += since(t0);
+      const PassSummary before = pass;
+      TriangleMesh again = remesh_to_count(pass, last);
+      pass.remeshings += before.remeshings;
+      t0 = Clock::now();
+      now = realised(again);
+      if (now.error < kept.error) {
+        kept = now;
+        mesh = std::move(again);
+      } else {
+        pass.requested = before.requested, pass.predicted_on_background = before.predicted_on_background;
+      }
+    }
+    if (retried_diameter_ && kept.r.share > kHoleShare)
+      pass.remesh_note += fmt::format("; still {:.0f}% of the error in unrealised triangles", 100 * kept.r.share);
+    pass.seconds.errors += since(t0);
   }
 
   // Only the final mesh is optimised: earlier ones merely carry the metric to the next pass.
@@ -394,6 +470,7 @@ class AdaptationRun {
   bool force_last_ = false;
   std::optional<MetricFieldResult> cached_;  // the metric on current_ built by measure()
   bool capped_ = false;    // the remesher failed once: the anisotropy is capped from then on
+  bool retried_diameter_ = false;  // this pass remeshed a hole with a shorter diameter constraint
 };
 
 }  // namespace
