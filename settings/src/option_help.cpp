@@ -86,8 +86,9 @@ std::string option_help(Program p, std::string_view name) {
                                d::max_quadrature, d::quadrature, d::quadrature_large, d::quadrature_large_from);
   if (name == "sliverness-weight")
     return fmt::format("optimiser objective per triangle: error + W * (mean error per triangle) * S(T)^2, S the sliverness "
-                       "(0: the error alone; default {}{:g} for --norm H1/W1p --degree 1, else {:g})",
-                       study ? "as `anisometric adapt`, " : "", d::sliverness_w1p_p1, d::sliverness_other);
+                       "(0: the error alone; default {:g} for --norm H1/W1p --degree 1, {:g} for --norm H1/W1p --degree 2{})",
+                       d::sliverness_w1p_p1, d::sliverness_other,
+                       study ? std::string(" and for L2/Lp") : fmt::format(", {:g} for L2/Lp", d::sliverness_lp_adapt));
   if (name == "hmax-factor")
     return fmt::format("largest edge = factor * sqrt(area / N), the uniform edge scale (0: domain size; default {:g})",
                        d::hmax_factor);

@@ -105,7 +105,7 @@ void resolve_optimiser(const RunRequest& r, RunSettings& s) {
                                     auto_ok ? "auto, on or off" : "on or off", mode));
   s.optimize = mode == "on" || (mode == "auto" && s.metric.target_triangles <= defaults::optimize_auto_max);
   s.sliverness_weight = checked(r.program, "sliverness-weight", r.sliverness_weight,
-                                default_sliverness_weight(s.metric.spec), 0, kHuge, ">= 0 (0 = the error alone)");
+                                default_sliverness_weight(s.metric.spec, r.program), 0, kHuge, ">= 0 (0 = the error alone)");
 }
 
 void resolve_loop(const RunRequest& r, RunSettings& s) {
@@ -139,7 +139,8 @@ RegularisationOptions default_regularisation(const MetricSpec& s) {
                           : RegularisationOptions{defaults::grading, 0};
 }
 
-double default_sliverness_weight(const MetricSpec& s) {
+double default_sliverness_weight(const MetricSpec& s, Program program) {
+  if (s.norm == Norm::Lp && program == Program::Adapt) return defaults::sliverness_lp_adapt;
   return s.norm == Norm::W1p && s.degree == 1 ? defaults::sliverness_w1p_p1 : defaults::sliverness_other;
 }
 

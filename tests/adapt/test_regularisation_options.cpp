@@ -104,7 +104,8 @@ TEST_CASE("adapt --sliverness-weight: per-metric default recorded in summary.jso
     return nlohmann::json::parse(in)["sliverness_weight"].get<double>();
   };
   CHECK(weight_of("--norm H1 --degree 1 --alpha 100") == 0.01);
-  CHECK(weight_of("--norm L2 --degree 2") == 0.003);
+  CHECK(weight_of("--norm L2 --degree 2") == 0.0);  // L^p: the error alone
+  CHECK(weight_of("--norm H1 --degree 2") == 0.003);
   CHECK(weight_of("--norm L2 --degree 1 --sliverness-weight 0.5") == 0.5);
   CHECK(weight_of("--norm L2 --degree 1 --optimize off") == 0.0);  // no optimiser, no penalty
   for (const std::string bad : {"--sliverness-weight -1", "--sliverness-weight nan"}) {

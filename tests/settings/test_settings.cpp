@@ -51,7 +51,7 @@ TEST_CASE("adapt defaults: L2-P1 on a 2 x 1 box") {
   CHECK(s.metric.max_diameter == doctest::Approx(4 * std::sqrt(4 * 2.0 / (std::sqrt(3.0) * 2000))));
   CHECK(!s.metric.patch_supremum);  // the point value of the derivatives
   CHECK(s.optimize);
-  CHECK(s.sliverness_weight == 0.003);
+  CHECK(s.sliverness_weight == 0);  // adapt, L^p: the error alone (S matters for W^{1,p} only)
   CHECK(s.loop.iterations == 3);
   CHECK(s.loop.tolerance == 0.03);
   CHECK(s.loop.retries == 6);
@@ -120,6 +120,7 @@ TEST_CASE("study and plugin defaults") {
   CHECK(s.loop.iterations == 4);
   CHECK(s.loop.tolerance == 0.05);
   CHECK(s.optimize);
+  CHECK(s.sliverness_weight == 0.003);  // the study's local models keep the penalty for L^p
   CHECK(s.hmax_factor == 10);
   CHECK(resolve_settings(request(Program::Study, "L2", 2)).metric.spec.alpha == 0);
   CHECK(study_hmax({2, 1, 2}, 800, 10) == doctest::Approx(0.5));  // 10 sqrt(2 / 800)
@@ -197,6 +198,9 @@ TEST_CASE("target lists: numbers, in range, distinct") {
 
 TEST_CASE("help texts carry the defaults they describe") {
   CHECK(option_help(Program::Adapt, "sliverness-weight").find("default 0.01") != std::string::npos);
+  CHECK(option_help(Program::Adapt, "sliverness-weight").find("0 for L2/Lp") != std::string::npos);
+  CHECK(option_help(Program::Study, "sliverness-weight").find("0.003 for --norm H1/W1p --degree 2 and for L2/Lp") !=
+        std::string::npos);
   CHECK(option_help(Program::Study, "alpha").find("default 10 for P1") != std::string::npos);
   CHECK(option_help(Program::Adapt, "optimize").find("on up to 10000 triangles") != std::string::npos);
   CHECK(option_help(Program::Adapt, "lipschitz").find("0.5") != std::string::npos);

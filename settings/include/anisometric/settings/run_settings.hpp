@@ -49,7 +49,14 @@ inline constexpr double lipschitz_stretched = 0.5, stretched_alpha_from = 30, gr
 // The optimiser's sliverness weight: the error alone makes slivers (S 9.7 for H1-P1
 // alpha=100); 0.01 keeps the H1-P1 error (1.06 -> 1.10) with S 2.5 (W^{1,p} needs bounded S,
 // Proposition propSTan); 0.003 leaves the other three errors within the scatter, S <= 3.3.
-inline constexpr double sliverness_w1p_p1 = 0.01, sliverness_other = 0.003;
+// `anisometric adapt` with an L^p metric: 0, the error alone (the L^p interpolation error needs
+// no bound on S; W^{1,p} does). Measured at 2000 triangles (0.003 -> 0, final L2 error of the own
+// metric): within +-0.7% on the reference (L2-P1 0.716 -> 0.710, L2-P2 2.377 -> 2.356), arc-thick,
+// ridge, radial-xy2, layer-quadratic, bump, but 6-13x lower on the straight layers, where the
+// penalty on S kept the optimiser from aligning edges with the level lines (line-thin L2-P1
+// 7.5e-5 -> 7.2e-6, L2-P2 5.4e-7 -> 4.2e-8; line-thick 8.7e-5 -> 1.3e-5, 5.7e-7 -> 6.5e-8). The
+// study (recovered derivatives' local models, not the exact function) keeps 0.003.
+inline constexpr double sliverness_w1p_p1 = 0.01, sliverness_other = 0.003, sliverness_lp_adapt = 0;
 // `--optimize auto`: on up to this many triangles (its cost grows faster than BAMG's).
 inline constexpr double optimize_auto_max = 10000;
 // Exact derivatives: one uniform split of the next background below this count; above, the
@@ -89,7 +96,7 @@ inline constexpr bool patch_supremum = false;
 
 // The per-metric regularisation (grading, lipschitz) and sliverness weight (both programs).
 RegularisationOptions default_regularisation(const MetricSpec& spec);
-double default_sliverness_weight(const MetricSpec& spec);
+double default_sliverness_weight(const MetricSpec& spec, Program program);
 
 // The bounding box of the domain (or of the plugin's mesh).
 struct Extent {
