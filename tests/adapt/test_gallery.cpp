@@ -125,4 +125,20 @@ TEST_CASE("gallery: the straight layer line-thick with the defaults, L2-P1 at 20
   MESSAGE("line-thick L2-P1: " << e << " at " << n << " triangles");
   CHECK(at_2000 < 3 * 6.0e-5);
 }
+TEST_CASE("gallery: the thin straight layer line-thin, L2-P2 at 2000 in one pass, within 1.5x MetricPk's error") {
+  // tanh((x - 0.4 y - 0.1)/0.02): the first remeshing (from the uniform grid) leaves a hole of
+  // near-isotropic triangles in the layer (L2-P2 5.4e-4); the pass finds it from rho and the
+  // error share, remeshes with a shorter diameter constraint and keeps the better mesh (5.4e-7).
+  // FreeFem's MetricPk in its plain loop reaches 7.4e-7 at 2000 (bench/gallery.py).
+  const auto tmp = test::process_tmp("gallery-line-thin");
+  const test::Run r = test::run_anisometric("adapt --case line-thin --norm L2 --degree 2 --target 2000 --iterations 1 "
+                                            "--optimize off --accept-count-miss --out " + (tmp / "out").string(), tmp);
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  const nlohmann::json s = nlohmann::json::parse(test::slurp(tmp / "out" / "summary.json"));
+  const auto& last = s["passes"].back();
+  const double n = last["triangles"].get<double>(), e = last["errors"]["L2_P2"].get<double>();
+  const double at_2000 = e * std::pow(n / 2000, 1.5);  // the optimal rate N^(-m/2), m = 3
+  MESSAGE("line-thin L2-P2: " << e << " at " << n << " triangles");
+  CHECK(at_2000 < 1.5 * 7.4e-7);
+}
 #endif
