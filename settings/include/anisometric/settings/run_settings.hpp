@@ -79,7 +79,9 @@ inline constexpr int gmsh_smoothing = 1;
 // (edges 0.05-0.17, rho 300-1500 in the metric) inside straight layers when the metric allows
 // triangles longer than ~0.4 along them: line-thick L2-P1 at 2000, 2 or 3 passes, --optimize
 // off: D = 10 1.1e-2..1.3e-2 (MetricPk 6.0e-5), D = 6 4.6e-5 then 9.5e-4 (a hole in pass 2),
-// D = 4 9.2e-5 (no hole); line-thin: D = 10 5.6e-2, D = 4 4.5e-5 (MetricPk 6.3e-5).
+// D = 4 9.2e-5 (no hole); line-thin: D = 10 5.6e-2, D = 4 4.5e-5 (MetricPk 6.3e-5). BAMG still
+// leaves a hole in some remeshings at D = 4; the adaptation loop finds them (the error share of
+// the triangles with rho > 20) and remeshes with a shorter constraint (adaptation_loop.cpp).
 inline constexpr double diameter = 4;
 // BAMG gradation and gmsh smoothing: off for every metric by default (the diameter constraint
 // and the regularisation grade the metric; on the reference L2-P1 0.77 -> 0.71); the mesher's
