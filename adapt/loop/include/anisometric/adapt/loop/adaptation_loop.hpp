@@ -3,7 +3,10 @@
 // recovered from discrete nodal data) -> metric (core build_metric_field) -> remesh, for a
 // number of passes or until the mesh stops changing. The requested triangle count is met
 // to a tolerance by correcting the metric's scaling constant with the ratio of predicted to
-// realised counts of the previous remeshing (remeshing the last pass again if needed).
+// realised counts of the previous remeshing (remeshing the last pass again if needed). A
+// remeshing that leaves a "hole" (triangles with rho > 20 against the metric carrying over half
+// of the own-norm error, core `realisation`) is done again with a shorter diameter constraint,
+// keeping the remeshing of least error (exact function, no solver only).
 // Inputs: the problem (domain and exact function, solver or field), the options and a remesher.
 // Throws std::invalid_argument on bad options, std::domain_error where the function is not finite,
 // std::runtime_error / GmshError on remeshing failures.
@@ -89,7 +92,7 @@ struct PassSummary {
   double requested = 0;              // target handed to build_metric_field (after correction)
   double predicted_on_background = 0;
   int remeshings = 1;                // 1 + retries to meet the count
-  std::string remesh_note;           // non-empty when the remesher failed and a safer setting was used
+  std::string remesh_note;           // non-empty when the remesher failed or left a hole and a safer setting was used
   bool has_errors = false;
   InterpolationErrors errors;
   // PDE cases (filled by the caller, e.g. `anisometric adapt`): the true errors of the
