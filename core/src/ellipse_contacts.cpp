@@ -21,6 +21,9 @@ namespace {
 
 constexpr int kIterations = 30;
 constexpr double kMaxStep = 0.25;  // radians: Newton steps are clamped far from the solution
+// A residual (relative tangency) this small is converged: a Newton step that fails to lower it
+// meets rounding, and no halving of that step is tried.
+constexpr double kRoundingResidual = 1e-12;
 
 // W and its first two derivatives in phi at one contact, and (cos 2phi, sin 2phi).
 struct Weight {
@@ -127,6 +130,7 @@ bool newton_three(const ContactProblem& cp, const ContactGuess* g, Sym2& out, do
     for (; halvings <= 8; ++halvings) {
       for (int i = 0; i < 3; ++i) trial[i] = phi[i] - step[i];
       if (triple_state(cp, g, trial, next) && next.norm() < st.norm()) break;
+      if (st.norm() <= kRoundingResidual) halvings = 8;  // converged to rounding: no halving helps
       for (double& v : step) v *= 0.5;
     }
     if (halvings > 8) break;  // no decrease: converged to rounding, or failed (tested below)
@@ -182,7 +186,10 @@ bool newton_two(const ContactProblem& cp, const ContactGuess& g1, const ContactG
     PairState next;
     int halvings = 0;
     while (!pair_state(cp, g1, g2, p1 - d1, p2 - d2, next) || next.norm() >= st.norm()) {
-      if (++halvings > 8) break;
+      if (++halvings > 8 || st.norm() <= kRoundingResidual) {  // (converged to rounding)
+        halvings = 9;
+        break;
+      }
       d1 *= 0.5, d2 *= 0.5;
     }
     if (halvings > 8) break;
@@ -233,17 +240,22 @@ struct DirectionTable {
     for (int i = 0; i < kDirs; ++i) cs[i] = std::cos(3.14159265358979323846 * i / kDirs), sn[i] = std::sin(3.14159265358979323846 * i / kDirs);
   }
 };
+// The form's ratio |F|^(1/n) / q is compared as |F| / q^n (one root at the end, not per direction).
 Violation worst_violation(const ContactProblem& cp, const Sym2& h) {
   static const DirectionTable tab;
-  Violation v;
+  double form_max = 0, floor_max = 0;
+  int form_at = 0, floor_at = 0;
   for (int i = 0; i < kDirs; ++i) {
-    const double phi = 3.14159265358979323846 * i / kDirs, c = tab.cs[i], s = tab.sn[i];
-    const double q = h.quad(c, s), f = std::fabs(cp.F(c, s));
-    const double wf = cp.n == 2 ? std::sqrt(f) : std::cbrt(f), wk = cp.K.quad(c, s);
-    if (wf / q > v.ratio) v = {{phi, false}, wf / q};
-    if (wk / q > v.ratio) v = {{phi, true}, wk / q};
+    const double c = tab.cs[i], s = tab.sn[i], q = h.quad(c, s);
+    const double f = std::fabs(cp.F(c, s)) / (cp.n == 2 ? q * q : q * q * q), k = cp.K.quad(c, s) / q;
+    if (f > form_max) form_max = f, form_at = i;
+    if (k > floor_max) floor_max = k, floor_at = i;
   }
-  return v;
+  const double form_ratio = cp.n == 2 ? std::sqrt(form_max) : std::cbrt(form_max);
+  // the first direction of the largest ratio, the form before the floor at the same direction
+  const bool floor = floor_max > form_ratio || (floor_max == form_ratio && floor_at < form_at);
+  const int at = floor ? floor_at : form_at;
+  return {{3.14159265358979323846 * at / kDirs, floor}, floor ? floor_max : form_ratio};
 }
 
 }  // namespace

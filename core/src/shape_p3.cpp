@@ -72,7 +72,17 @@ const SampleTable& samples() {
 }  // namespace
 
 double EvenForm::operator()(double x, double y) const {
-  // homogeneous Horner: v_i = v_(i-1) x + q_i y^i = sum_(j <= i) q_j x^(i-j) y^j
+  // homogeneous Horner: v_i = v_(i-1) x + q_i y^i = sum_(j <= i) q_j x^(i-j) y^j (unrolled for
+  // the two degrees used)
+  if (deg == 4) {
+    const double y2 = y * y;
+    return (((q[0] * x + q[1] * y) * x + q[2] * y2) * x + q[3] * (y2 * y)) * x + q[4] * (y2 * y2);
+  }
+  if (deg == 6) {
+    const double y2 = y * y, y3 = y2 * y;
+    const double v = (((q[0] * x + q[1] * y) * x + q[2] * y2) * x + q[3] * y3) * x + q[4] * (y3 * y);
+    return (v * x + q[5] * (y3 * y2)) * x + q[6] * (y3 * y3);
+  }
   double v = q[0], yp = 1;
   for (int i = 1; i <= deg; ++i) {
     yp *= y;
@@ -177,13 +187,22 @@ double max_quadratic_on_circle(double c, double s, double gx, double gy) {
 // max_{|z|=1} |P(z)| for a quartic in closed form: with psi = 2 phi, P(cos phi, sin phi) =
 // c0 + c1 cos psi + s1 sin psi + c2 cos 2psi + s2 sin 2psi, a quadratic function of
 // w = (cos psi, sin psi) on the unit circle.
+// The extremum on the side of c0's sign is solved first: with |Q| <= rho + |g| for the harmonic
+// part Q = P - c0 (rho = |(c2, s2)|, g = (c1, s1)), it is the answer whenever it bounds the
+// other side, and the second trust-region problem is skipped.
 double max_abs_quartic_on_circle(const EvenForm& f) {
   const double* q = f.q;
   const double c0 = (3 * q[0] + q[2] + 3 * q[4]) / 8, c1 = (q[0] - q[4]) / 2, s1 = (q[1] + q[3]) / 4;
   const double c2 = (q[0] - q[2] + q[4]) / 8, s2 = (q[1] - q[3]) / 8;
-  const double top = c0 + max_quadratic_on_circle(c2, s2, c1, s1);
-  const double bottom = c0 - max_quadratic_on_circle(-c2, -s2, -c1, -s1);
-  return std::fmax(std::fabs(top), std::fabs(bottom));
+  const double bound = std::fabs(c0) + norm(c2, s2) + norm(c1, s1);  // |c0| + rho + |g|
+  if (c0 >= 0) {
+    const double top = c0 + max_quadratic_on_circle(c2, s2, c1, s1);  // max P
+    if (top >= 0 && top >= bound - 2 * c0) return top;                 // -min P <= -c0 + rho + |g|
+    return std::fmax(std::fabs(top), std::fabs(c0 - max_quadratic_on_circle(-c2, -s2, -c1, -s1)));
+  }
+  const double bottom = c0 - max_quadratic_on_circle(-c2, -s2, -c1, -s1);  // min P
+  if (bottom <= 0 && -bottom >= bound + 2 * c0) return -bottom;              // max P <= c0 + rho + |g|
+  return std::fmax(std::fabs(bottom), std::fabs(c0 + max_quadratic_on_circle(c2, s2, c1, s1)));
 }
 
 namespace {
