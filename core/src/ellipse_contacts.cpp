@@ -258,75 +258,94 @@ Violation worst_violation(const ContactProblem& cp, const Sym2& h) {
   return {{3.14159265358979323846 * at / kDirs, floor}, floor ? floor_max : form_ratio};
 }
 
+// The state of the active-set iteration: the current contacts (two or three), the matrices met
+// so far and the index of a certified one.
+struct ActiveSet {
+  ContactGuess set[3];
+  int size = 0;
+  Sym2* out = nullptr;
+  int k = 0, certified = -1;
+  bool full() const { return k >= kMaxCandidates; }
+  void record(const Sym2& h) { out[k++] = h; }
+};
+enum class Next { iterate, stop };
+
+bool admissible(const ContactProblem& cp, const Sym2& h) { return !(worst_violation(cp, h).ratio > 1 + 1e-9); }
+
+// Exchange: the violated direction replaces the contact whose removal keeps the other two and it
+// around the centre (the first triple that converges with multipliers >= 0).
+Next exchange(const ContactProblem& cp, const ContactGuess& violated, ActiveSet& as) {
+  for (int i = 0; i < 3 && !as.full(); ++i) {
+    ContactGuess trial[3] = {as.set[0], as.set[1], as.set[2]};
+    trial[i] = violated;
+    double phi[3];
+    Sym2 h;
+    if (!newton_three(cp, trial, h, phi) || negative_multiplier(h, phi) >= 0) continue;
+    as.record(h);
+    for (int j = 0; j < 3; ++j) as.set[j] = trial[j], as.set[j].phi = phi[j];
+    if (admissible(cp, h)) as.certified = as.k - 1;
+    return as.certified >= 0 ? Next::stop : Next::iterate;
+  }
+  return Next::stop;  // no exchange converges
+}
+
+// Three contacts: a negative multiplier drops its contact, a violated direction is exchanged for
+// one of them, an admissible triple is certified.
+Next step_three(const ContactProblem& cp, ActiveSet& as) {
+  Sym2 h;
+  double phi[3];
+  if (!newton_three(cp, as.set, h, phi)) {
+    as.size = 2;  // degenerate triple: its two strongest contacts
+    return Next::iterate;
+  }
+  as.record(h);
+  for (int i = 0; i < 3; ++i) as.set[i].phi = phi[i];
+  const int drop = negative_multiplier(h, phi);
+  if (drop >= 0) {
+    std::swap(as.set[drop], as.set[2]);
+    as.size = 2;
+    return Next::iterate;
+  }
+  const Violation v = worst_violation(cp, h);
+  if (!(v.ratio > 1 + 1e-9)) {
+    as.certified = as.k - 1;
+    return Next::stop;
+  }
+  return exchange(cp, v.at, as);
+}
+
+// Two contacts: a pair without a critical point (its ridge descends until a third contact binds)
+// still gives, at its last iterate, the direction of that third contact, which is added.
+Next step_two(const ContactProblem& cp, ActiveSet& as) {
+  Sym2 h;
+  double phi[2];
+  const bool converged = newton_two(cp, as.set[0], as.set[1], h, phi);
+  if (!(h.det() > 0) || !h.finite()) return Next::stop;
+  as.record(h);
+  as.set[0].phi = phi[0], as.set[1].phi = phi[1];
+  const Violation v = worst_violation(cp, h);
+  if (!(v.ratio > 1 + 1e-9)) {
+    if (converged) as.certified = as.k - 1;
+    return Next::stop;
+  }
+  as.set[2] = v.at;
+  as.size = 3;
+  return Next::iterate;
+}
+
 }  // namespace
 
-// Active-set iteration: three contacts with a negative multiplier lose it; two contacts that
-// leave a direction outside the ellipse gain it; three admissible-multiplier contacts that leave
-// one exchange it for one of theirs. Every matrix met is returned; the index of one that meets
-// the optimality conditions (tangent contacts, multipliers >= 0, admissible to 1e-9) too.
+// Active-set iteration from the three strongest guesses (step_three, step_two); every matrix
+// met is returned, and the index of one that meets the optimality conditions.
 int contact_candidates(const ContactProblem& cp, const ContactGuess* guesses, int nguess, Sym2* out, int& certified) {
-  int k = 0;
-  certified = -1;
-  ContactGuess set[3];
-  int size = std::min(nguess, 3);
-  for (int i = 0; i < size; ++i) set[i] = guesses[i];
-  for (int step = 0; step < kMaxCandidates && k < kMaxCandidates && size >= 2; ++step) {
-    Sym2 h;
-    if (size == 3) {
-      double phi[3];
-      if (!newton_three(cp, set, h, phi)) {
-        size = 2;  // degenerate triple: its two strongest contacts
-        continue;
-      }
-      out[k++] = h;
-      for (int i = 0; i < 3; ++i) set[i].phi = phi[i];
-      const int drop = negative_multiplier(h, phi);
-      if (drop >= 0) {
-        std::swap(set[drop], set[2]);
-        size = 2;
-        continue;
-      }
-      const Violation v = worst_violation(cp, h);
-      if (!(v.ratio > 1 + 1e-9)) {
-        certified = k - 1;
-        break;
-      }
-      // exchange: the violated direction replaces the contact whose removal keeps the other two
-      // and it around the centre (the first triple that converges with multipliers >= 0)
-      bool exchanged = false;
-      for (int i = 0; i < 3 && !exchanged && k < kMaxCandidates; ++i) {
-        ContactGuess trial[3] = {set[0], set[1], set[2]};
-        trial[i] = v.at;
-        double tphi[3];
-        Sym2 th;
-        if (!newton_three(cp, trial, th, tphi) || negative_multiplier(th, tphi) >= 0) continue;
-        out[k++] = th;
-        for (int j = 0; j < 3; ++j) set[j] = trial[j], set[j].phi = tphi[j];
-        exchanged = true;
-        if (!(worst_violation(cp, th).ratio > 1 + 1e-9)) {
-          certified = k - 1;
-          return k;
-        }
-      }
-      if (!exchanged) break;
-    } else {
-      // a pair without a critical point (its ridge descends until a third contact binds) still
-      // gives, at its last iterate, the direction of that third contact
-      double phi[2];
-      const bool converged = newton_two(cp, set[0], set[1], h, phi);
-      if (!(h.det() > 0) || !h.finite()) break;
-      out[k++] = h;
-      set[0].phi = phi[0], set[1].phi = phi[1];
-      const Violation v = worst_violation(cp, h);
-      if (!(v.ratio > 1 + 1e-9)) {
-        if (converged) certified = k - 1;
-        break;
-      }
-      set[2] = v.at;
-      size = 3;
-    }
-  }
-  return k;
+  ActiveSet as;
+  as.out = out;
+  as.size = std::min(nguess, 3);
+  for (int i = 0; i < as.size; ++i) as.set[i] = guesses[i];
+  for (int step = 0; step < kMaxCandidates && !as.full() && as.size >= 2; ++step)
+    if ((as.size == 3 ? step_three(cp, as) : step_two(cp, as)) == Next::stop) break;
+  certified = as.certified;
+  return as.k;
 }
 
 }  // namespace anisometric::detail
