@@ -111,28 +111,47 @@ EvenForm EvenForm::compose(const Mat2& m) const {
   return r;
 }
 
+namespace {
+
+// Newton on T'(phi) = 0 from the sampled local maximum k of |T| (T = f on the circle), best
+// updated with every iterate (c, s, t0: the point phi and T there, reused by the next step).
+void refine_peak(const EvenForm& f, const EvenForm& d1, const EvenForm& d2, int k, CircleMax& best) {
+  const SampleTable& tab = samples();
+  double phi = kPi * k / kSamples, c = tab.cs[k], s = tab.sn[k], t0 = f(c, s);
+  for (int it = 0; it < 4; ++it) {
+    const double t1 = d1(c, s), t2 = d2(c, s);
+    if (!(t2 * t0 < 0)) break;  // not a maximum of |T| there
+    const double step = std::clamp(-t1 / t2, -kPi / kSamples, kPi / kSamples);
+    phi += step;
+    c = std::cos(phi), s = std::sin(phi), t0 = f(c, s);
+    if (std::fabs(t0) > best.value) best = {std::fabs(t0), c, s};
+    if (std::fabs(step) < 1e-15) break;
+  }
+}
+
+}  // namespace
+
+// The highest sampled peak is refined first; another peak is refined only if it may exceed it:
+// T is a trigonometric polynomial of degree deg <= 6, |T''| <= deg^2 M (Bernstein), so a peak
+// within h = pi/32 of its sample k, nearer than h/2 to a sample <= v_k, is at most
+// v_k + deg^2 M h^2 / 8 <= v_k + 0.044 M, M <= 1.05 max_k v_k: peaks below
+// best - 0.1 max_k v_k cannot win.
 CircleMax max_abs_on_circle(const EvenForm& f) {
   const SampleTable& tab = samples();
   double v[kSamples];
-  for (int k = 0; k < kSamples; ++k) v[k] = std::fabs(f(tab.cs[k], tab.sn[k]));
+  int top = 0;
+  for (int k = 0; k < kSamples; ++k) {
+    v[k] = std::fabs(f(tab.cs[k], tab.sn[k]));
+    if (v[k] > v[top]) top = k;
+  }
+  CircleMax best{v[top], tab.cs[top], tab.sn[top]};
+  if (v[top] == 0) return best;
   const EvenForm d1 = angular_derivative(f), d2 = angular_derivative(d1);
-  CircleMax best{-1, 1, 0};
+  refine_peak(f, d1, d2, top, best);
   for (int k = 0; k < kSamples; ++k) {
     const double prev = v[(k + kSamples - 1) % kSamples], next = v[(k + 1) % kSamples];
-    if (v[k] > best.value) best = {v[k], tab.cs[k], tab.sn[k]};
-    if (!(v[k] >= prev && v[k] >= next) || v[k] == 0) continue;
-    // Newton on T'(phi) = 0 from the sampled local maximum of |T|
-    // (c, s, t0: the point phi and T there, reused by the next step)
-    double phi = kPi * k / kSamples, c = tab.cs[k], s = tab.sn[k], t0 = f(c, s);
-    for (int it = 0; it < 4; ++it) {
-      const double t1 = d1(c, s), t2 = d2(c, s);
-      if (!(t2 * t0 < 0)) break;  // not a maximum of |T| there
-      const double step = std::clamp(-t1 / t2, -kPi / kSamples, kPi / kSamples);
-      phi += step;
-      c = std::cos(phi), s = std::sin(phi), t0 = f(c, s);
-      if (std::fabs(t0) > best.value) best = {std::fabs(t0), c, s};
-      if (std::fabs(step) < 1e-15) break;
-    }
+    if (k == top || !(v[k] >= prev && v[k] >= next) || v[k] == 0 || v[k] < best.value - 0.1 * v[top]) continue;
+    refine_peak(f, d1, d2, k, best);
   }
   return best;
 }
