@@ -263,12 +263,20 @@ Violation worst_violation(const ContactProblem& cp, const Sym2& h) {
 struct ActiveSet {
   ContactGuess set[3];
   int size = 0;
+  ContactGuess failed[3];  // the last triple whose Newton failed
+  bool has_failed = false;
   Sym2* out = nullptr;
   int k = 0, certified = -1;
   bool full() const { return k >= kMaxCandidates; }
   void record(const Sym2& h) { out[k++] = h; }
 };
 enum class Next { iterate, stop };
+
+bool same_contacts(const ContactGuess* a, const ContactGuess* b) {
+  for (int i = 0; i < 3; ++i)
+    if (a[i].phi != b[i].phi || a[i].floor != b[i].floor) return false;
+  return true;
+}
 
 bool admissible(const ContactProblem& cp, const Sym2& h) { return !(worst_violation(cp, h).ratio > 1 + 1e-9); }
 
@@ -295,6 +303,8 @@ Next step_three(const ContactProblem& cp, ActiveSet& as) {
   Sym2 h;
   double phi[3];
   if (!newton_three(cp, as.set, h, phi)) {
+    for (int i = 0; i < 3; ++i) as.failed[i] = as.set[i];
+    as.has_failed = true;
     as.size = 2;  // degenerate triple: its two strongest contacts
     return Next::iterate;
   }
@@ -330,7 +340,9 @@ Next step_two(const ContactProblem& cp, ActiveSet& as) {
   }
   as.set[2] = v.at;
   as.size = 3;
-  return Next::iterate;
+  // the triple that failed last time again: the iteration is deterministic, so it would only
+  // repeat that failure and this pair (the same matrices) until the candidates are full
+  return as.has_failed && same_contacts(as.set, as.failed) ? Next::stop : Next::iterate;
 }
 
 }  // namespace
