@@ -233,21 +233,26 @@ struct Violation {
   ContactGuess at;
   double ratio = 0;
 };
-constexpr int kDirs = 64;
 struct DirectionTable {
-  double cs[kDirs], sn[kDirs];
+  double cs[kDirections], sn[kDirections];
   DirectionTable() {
-    for (int i = 0; i < kDirs; ++i) cs[i] = std::cos(3.14159265358979323846 * i / kDirs), sn[i] = std::sin(3.14159265358979323846 * i / kDirs);
+    for (int i = 0; i < kDirections; ++i)
+      cs[i] = std::cos(3.14159265358979323846 * i / kDirections), sn[i] = std::sin(3.14159265358979323846 * i / kDirections);
   }
 };
+const DirectionTable& directions() {
+  static const DirectionTable table;
+  return table;
+}
+
 // The form's ratio |F|^(1/n) / q is compared as |F| / q^n (one root at the end, not per direction).
 Violation worst_violation(const ContactProblem& cp, const Sym2& h) {
-  static const DirectionTable tab;
+  const DirectionTable& tab = directions();
   double form_max = 0, floor_max = 0;
   int form_at = 0, floor_at = 0;
-  for (int i = 0; i < kDirs; ++i) {
-    const double c = tab.cs[i], s = tab.sn[i], q = h.quad(c, s);
-    const double f = std::fabs(cp.F(c, s)) / (cp.n == 2 ? q * q : q * q * q), k = cp.K.quad(c, s) / q;
+  for (int i = 0; i < kDirections; ++i) {
+    const double q = h.quad(tab.cs[i], tab.sn[i]);
+    const double f = cp.form_abs[i] / (cp.n == 2 ? q * q : q * q * q), k = cp.floor_quad[i] / q;
     if (f > form_max) form_max = f, form_at = i;
     if (k > floor_max) floor_max = k, floor_at = i;
   }
@@ -255,7 +260,7 @@ Violation worst_violation(const ContactProblem& cp, const Sym2& h) {
   // the first direction of the largest ratio, the form before the floor at the same direction
   const bool floor = floor_max > form_ratio || (floor_max == form_ratio && floor_at < form_at);
   const int at = floor ? floor_at : form_at;
-  return {{3.14159265358979323846 * at / kDirs, floor}, floor ? floor_max : form_ratio};
+  return {{3.14159265358979323846 * at / kDirections, floor}, floor ? floor_max : form_ratio};
 }
 
 // The state of the active-set iteration: the current contacts (two or three), the matrices met
@@ -346,6 +351,14 @@ Next step_two(const ContactProblem& cp, ActiveSet& as) {
 }
 
 }  // namespace
+
+void tabulate(ContactProblem& cp) {
+  const DirectionTable& tab = directions();
+  for (int i = 0; i < kDirections; ++i) {
+    cp.form_abs[i] = std::fabs(cp.F(tab.cs[i], tab.sn[i]));
+    cp.floor_quad[i] = cp.K.quad(tab.cs[i], tab.sn[i]);
+  }
+}
 
 // Active-set iteration from the three strongest guesses (step_three, step_two); every matrix
 // met is returned, and the index of one that meets the optimality conditions.

@@ -24,11 +24,20 @@
 
 namespace anisometric::detail {
 
+// Admissibility is checked on the directions phi_i = pi i / kDirections of [0, pi).
+constexpr int kDirections = 64;
+
 struct ContactProblem {
   EvenForm F, d1, d2;  // the form and its first two derivatives in phi
   int n = 2;
   Sym2 K;  // the floor: z^T H z >= z^T K z
+  // |F| and z^T K z at the directions phi_i (set by tabulate: F and K are fixed, the candidate
+  // ellipses change)
+  double form_abs[kDirections] = {}, floor_quad[kDirections] = {};
 };
+
+// Fills cp.form_abs and cp.floor_quad from cp.F and cp.K.
+void tabulate(ContactProblem& cp);
 
 // Angular derivative of a form on the unit circle: (x d_y - y d_x) f, same degree.
 EvenForm angular_derivative(const EvenForm& f);

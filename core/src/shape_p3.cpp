@@ -359,15 +359,17 @@ ContactProblem problem_at(const Problem& pb, double p, double q, double& cs, dou
   cp.d1 = angular_derivative(cp.F);
   cp.d2 = angular_derivative(cp.d1);
   cp.K = {pb.r / e, 0, pb.r * e};
+  tabulate(cp);
   return cp;
 }
 
 // Starting contacts in the working frame: the sampled local maxima of |F|^(1/n) and the floor's
 // maximum w = (0, 1), the strongest first.
+// (the samples pi k / kSamples are the even directions of the tabulated ones)
 int contact_guesses(const ContactProblem& cp, ContactGuess* out) {
-  const SampleTable& tab = samples();
+  static_assert(kDirections == 2 * kSamples);
   double v[kSamples];
-  for (int k = 0; k < kSamples; ++k) v[k] = std::fabs(cp.F(tab.cs[k], tab.sn[k]));
+  for (int k = 0; k < kSamples; ++k) v[k] = cp.form_abs[2 * k];
   int n = 0;
   for (int k = 0; k < kSamples; ++k) {
     const double prev = v[(k + kSamples - 1) % kSamples], next = v[(k + 1) % kSamples];
@@ -509,9 +511,11 @@ Point minimise(const Problem& pb) {
   }
   for (int i = 1; i < nrays; ++i)  // insertion sort by increasing objective
     for (int j = i; j > 0 && best_on_ray[j].f < best_on_ray[j - 1].f; --j) std::swap(best_on_ray[j], best_on_ray[j - 1]);
-  // Newton on the contacts from the best ray point (its objective now exact); the centre and the
-  // next two ray points are refined too when they lie below that local optimum (another basin).
-  for (int j = 0; j < 3; ++j) best_on_ray[j].f = objective(pb, best_on_ray[j].p, best_on_ray[j].q);
+  // Newton on the contacts from the best ray point (its objective now exact: the quartic's scan
+  // values are exact already); the centre and the next two ray points are refined too when they
+  // lie below that local optimum (another basin).
+  if (pb.P.deg != 4)
+    for (int j = 0; j < 3; ++j) best_on_ray[j].f = objective(pb, best_on_ray[j].p, best_on_ray[j].q);
   Point best = refine(pb, best_on_ray[0]);
   for (const Point& s : {center, best_on_ray[1], best_on_ray[2]})
     if (s.f < best.f) {
