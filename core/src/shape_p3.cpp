@@ -89,8 +89,53 @@ double EvenForm::operator()(double x, double y) const {
   return v;
 }
 
+namespace {
+
+// P o m for a form of degree D (plain coefficients q): the powers of the two linear forms
+// m00 x + m01 y and m10 x + m11 y as coefficient arrays, then the sum of q_i X^(D-i) Y^i
+// (the same products in the same order for every degree; D a constant: no loop bounds to test).
+template <int D>
+void compose_degree(const double* q, const Mat2& m, double* r) {
+  double X[D + 1][D + 1], Y[D + 1][D + 1];
+  X[0][0] = Y[0][0] = 1;
+#pragma GCC unroll 7
+  for (int k = 1; k <= D; ++k) {
+    X[k][0] = X[k - 1][0] * m.m00, Y[k][0] = Y[k - 1][0] * m.m10;
+#pragma GCC unroll 7
+    for (int j = 1; j < k; ++j) {
+      X[k][j] = X[k - 1][j] * m.m00 + X[k - 1][j - 1] * m.m01;
+      Y[k][j] = Y[k - 1][j] * m.m10 + Y[k - 1][j - 1] * m.m11;
+    }
+    X[k][k] = X[k - 1][k - 1] * m.m01, Y[k][k] = Y[k - 1][k - 1] * m.m11;
+  }
+  for (int i = 0; i <= D; ++i) r[i] = 0;
+#pragma GCC unroll 7
+  for (int i = 0; i <= D; ++i) {
+    if (q[i] == 0) continue;
+    const int a = D - i, b = i;  // q_i X^a Y^b
+#pragma GCC unroll 7
+    for (int j = 0; j <= a; ++j) {
+      const double qx = q[i] * X[a][j];
+#pragma GCC unroll 7
+      for (int k = 0; k <= b; ++k) r[j + k] += qx * Y[b][k];
+    }
+  }
+}
+
+}  // namespace
+
 EvenForm EvenForm::compose(const Mat2& m) const {
-  // P(m00 x + m01 y, m10 x + m11 y): powers of the two linear forms as coefficient arrays.
+  EvenForm r;
+  r.deg = deg;
+  if (deg == 4) {
+    compose_degree<4>(q, m, r.q);
+    return r;
+  }
+  if (deg == 6) {
+    compose_degree<6>(q, m, r.q);
+    return r;
+  }
+  // other degrees (not used by the P3 shapes): the same construction with runtime bounds
   double X[7][7] = {}, Y[7][7] = {};
   X[0][0] = Y[0][0] = 1;
   for (int k = 1; k <= deg; ++k)
@@ -98,11 +143,9 @@ EvenForm EvenForm::compose(const Mat2& m) const {
       X[k][j] = (j < k ? X[k - 1][j] * m.m00 : 0.0) + (j > 0 ? X[k - 1][j - 1] * m.m01 : 0.0);
       Y[k][j] = (j < k ? Y[k - 1][j] * m.m10 : 0.0) + (j > 0 ? Y[k - 1][j - 1] * m.m11 : 0.0);
     }
-  EvenForm r;
-  r.deg = deg;
   for (int i = 0; i <= deg; ++i) {
     if (q[i] == 0) continue;
-    const int a = deg - i, b = i;  // q_i X^a Y^b
+    const int a = deg - i, b = i;
     for (int j = 0; j <= a; ++j)
       for (int k = 0; k <= b; ++k) r.q[j + k] += q[i] * X[a][j] * Y[b][k];
   }
