@@ -71,24 +71,6 @@ const SampleTable& samples() {
 
 }  // namespace
 
-double EvenForm::operator()(double x, double y) const {
-  // homogeneous Horner: v_i = v_(i-1) x + q_i y^i = sum_(j <= i) q_j x^(i-j) y^j (unrolled for
-  // the quartic and the sextic: the same operations in the same order as the loop)
-  if (deg == 4 || deg == 6) {
-    const double y2 = y * y, y3 = y2 * y, y4 = y3 * y;
-    const double v = (((q[0] * x + q[1] * y) * x + q[2] * y2) * x + q[3] * y3) * x + q[4] * y4;
-    if (deg == 4) return v;
-    const double y5 = y4 * y, y6 = y5 * y;
-    return (v * x + q[5] * y5) * x + q[6] * y6;
-  }
-  double v = q[0], yp = 1;
-  for (int i = 1; i <= deg; ++i) {
-    yp *= y;
-    v = v * x + q[i] * yp;
-  }
-  return v;
-}
-
 namespace {
 
 // P o m for a form of degree D (plain coefficients q): the powers of the two linear forms
