@@ -279,7 +279,7 @@ void axis_of(double p, double q, double t, double& cs, double& sn) {
 // psi by 2 theta, and (cos 2theta, sin 2theta) = (p, q) / t. Back to plain coefficients
 // (q0 = c0 + c1 + c2, q1 = 2 s1 + 4 s2, q2 = 2 (c0 - 3 c2), q3 = 2 s1 - 4 s2, q4 = c0 - c1 + c2),
 // stretch q_i by e^((i - 2) t), and the circle maximum in closed form.
-double stretched_max_quartic(const EvenForm& P, double p, double q, double t) {
+double stretched_max_quartic(const EvenForm& P, double p, double q, double t, double e) {
   const double* a = P.q;
   const double c0 = (3 * a[0] + a[2] + 3 * a[4]) / 8, c1 = (a[0] - a[4]) / 2, s1 = (a[1] + a[3]) / 4;
   const double c2 = (a[0] - a[2] + a[4]) / 8, s2 = (a[1] - a[3]) / 8;
@@ -287,7 +287,7 @@ double stretched_max_quartic(const EvenForm& P, double p, double q, double t) {
   const double k4 = k2 * k2 - n2 * n2, n4 = 2 * k2 * n2;
   const double r1 = c1 * k2 + s1 * n2, u1 = s1 * k2 - c1 * n2;  // harmonics of P o R
   const double r2 = c2 * k4 + s2 * n4, u2 = s2 * k4 - c2 * n4;
-  const double e = std::exp(t), ie = 1 / e;
+  const double ie = 1 / e;
   EvenForm f;
   f.q[0] = (c0 + r1 + r2) * ie * ie;
   f.q[1] = (2 * u1 + 4 * u2) * ie;
@@ -301,16 +301,14 @@ double stretched_max_quartic(const EvenForm& P, double p, double q, double t) {
 // D = diag(e^(-t/2), e^(t/2)): the rotation back is absorbed by the circle, and D multiplies
 // the coefficient q_i of P o R by e^((i - deg/2) t) exactly (no cancellation at large t).
 // rough: for the sextic, the largest of 16 samples without refinement (a lower bound within a
-// few percent, for ranking the scan's points only).
-double stretched_max(const Problem& pb, double p, double q, bool rough = false) {
-  const double t = norm(p, q);
+// few percent, for ranking the scan's points only). t = |(p, q)| and e = e^t are the caller's.
+double stretched_max(const Problem& pb, double p, double q, double t, double e, bool rough) {
   // The harmonic form loses ~1e-16 e^(2t) to cancellation in the coefficients that the stretch
   // amplifies: used up to t = 4 (3e-13), the direct composition beyond.
-  if (pb.P.deg == 4 && t <= 4) return stretched_max_quartic(pb.P, p, q, t);
+  if (pb.P.deg == 4 && t <= 4) return stretched_max_quartic(pb.P, p, q, t, e);
   double cs, sn;
   axis_of(p, q, t, cs, sn);
   EvenForm f = pb.P.compose({cs, -sn, sn, cs});
-  const double e = std::exp(t);
   double w = std::pow(e, -0.5 * f.deg);
   for (int i = 0; i <= f.deg; ++i, w *= e) f.q[i] *= w;
   if (f.deg == 4) return max_abs_quartic_on_circle(f);
@@ -322,8 +320,8 @@ double stretched_max(const Problem& pb, double p, double q, bool rough = false) 
 }
 
 double scale_of(const Problem& pb, double p, double q, bool rough = false) {
-  const double t = norm(p, q);
-  return std::fmax(root_n(stretched_max(pb, p, q, rough), pb.n), pb.r * std::exp(t));
+  const double t = norm(p, q), e = std::exp(t);
+  return std::fmax(root_n(stretched_max(pb, p, q, t, e, rough), pb.n), pb.r * e);
 }
 
 double objective(const Problem& pb, double p, double q, bool rough = false) {
