@@ -536,15 +536,23 @@ Point minimise(const Problem& pb) {
     for (int j = i; j > 0 && best_on_ray[j].f < best_on_ray[j - 1].f; --j) std::swap(best_on_ray[j], best_on_ray[j - 1]);
   // Newton on the contacts from the best ray point (its objective now exact: the quartic's scan
   // values are exact already); the centre and the next two ray points are refined too when they
-  // lie below that local optimum (another basin).
-  if (pb.P.deg != 4)
-    for (int j = 0; j < 3; ++j) best_on_ray[j].f = objective(pb, best_on_ray[j].p, best_on_ray[j].q);
+  // lie below that local optimum (another basin). The sextic's rough value is a lower bound of
+  // the exact one (16 of the 32 samples that max_abs_on_circle refines): a point whose rough
+  // value is not below the optimum found needs no exact value.
+  auto exact = [&](Point& s) {
+    if (pb.P.deg != 4) s.f = objective(pb, s.p, s.q);
+  };
+  exact(best_on_ray[0]);
   Point best = refine(pb, best_on_ray[0]);
-  for (const Point& s : {center, best_on_ray[1], best_on_ray[2]})
+  for (int j = -1; j < 2; ++j) {
+    Point s = j < 0 ? center : best_on_ray[j + 1];
+    if (!(s.f < best.f)) continue;
+    if (j >= 0) exact(s);
     if (s.f < best.f) {
       const Point r = refine(pb, s);
       if (r.f < best.f) best = r;
     }
+  }
   return center.f <= best.f ? center : best;
 }
 
