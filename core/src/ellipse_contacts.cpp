@@ -86,13 +86,16 @@ bool triple_state(const ContactProblem& cp, const ContactGuess* g, const double*
     for (int j = 0; j < i; ++j)  // 1 - cos 2(phi_i - phi_j) = 2 sin^2(phi_i - phi_j)
       if (1 - (c2[i] * c2[j] + s2[i] * s2[j]) < 2e-8) return false;
   }
-  if (!through_three(c2, s2, w, st.h) || !(st.h.m > std::hypot(st.h.d, st.h.b))) return false;
+  if (!through_three(c2, s2, w, st.h) || !(st.h.m > std::sqrt(st.h.d * st.h.d + st.h.b * st.h.b))) return false;
   for (int i = 0; i < 3; ++i) st.res[i] = wt[i].d1 - st.h.d1(c2[i], s2[i]);
+  // the columns of A^(-1): through_three of the unit vectors, its cofactors written out
+  const double det = (c2[1] * s2[2] - c2[2] * s2[1]) - (c2[0] * s2[2] - c2[2] * s2[0]) + (c2[0] * s2[1] - c2[1] * s2[0]);
+  const Harmonic cols[3] = {
+      {(c2[1] * s2[2] - c2[2] * s2[1]) / det, (s2[1] - s2[2]) / det, (c2[2] - c2[1]) / det},
+      {-(c2[0] * s2[2] - c2[2] * s2[0]) / det, (s2[2] - s2[0]) / det, (c2[0] - c2[2]) / det},
+      {(c2[0] * s2[1] - c2[1] * s2[0]) / det, (s2[0] - s2[1]) / det, (c2[1] - c2[0]) / det}};
   for (int j = 0; j < 3; ++j) {
-    double e[3] = {0, 0, 0};
-    e[j] = 1;
-    Harmonic col;
-    through_three(c2, s2, e, col);
+    const Harmonic& col = cols[j];
     for (int i = 0; i < 3; ++i)
       st.jac[i][j] = (i == j ? wt[i].d2 - st.h.d2(c2[i], s2[i]) : 0.0) - st.res[j] * col.d1(c2[i], s2[i]);
   }
