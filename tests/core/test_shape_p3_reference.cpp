@@ -52,8 +52,10 @@ TEST_CASE("P3 shape optima equal the stored reference on 3000 quartics (det to 1
     const double tolerance = i < kFirstPerturbed ? 1e-9 : 1e-4;
     const bool lp_ok = same_det(h, kReference[i].lp, tolerance), w1p_ok = same_det(m, kReference[i].w1p, tolerance);
     lp_off += !lp_ok, w1p_off += !w1p_ok;
-    if (!lp_ok) CHECK_MESSAGE(false, "L^p case " << i << std::setprecision(17) << ": det " << h.det() << " vs " << kReference[i].lp);
-    if (!w1p_ok) CHECK_MESSAGE(false, "W1p case " << i << std::setprecision(17) << ": det " << m.det() << " vs " << kReference[i].w1p);
+    if (!lp_ok)
+      CHECK_MESSAGE(false, "L^p case " << i << std::setprecision(17) << ": det " << h.det() << " vs " << kReference[i].lp);
+    if (!w1p_ok)
+      CHECK_MESSAGE(false, "W1p case " << i << std::setprecision(17) << ": det " << m.det() << " vs " << kReference[i].w1p);
     if (i % 5 != 0) continue;
     const detail::EvenForm P = detail::as_form(pi), G = detail::gradient_square(pi);
     const double mu = largest_inscribed_disc(pi), nu = std::cbrt(detail::max_abs_on_circle(G).value);
