@@ -21,6 +21,9 @@ namespace {
 
 constexpr int kIterations = 30;
 constexpr double kMaxStep = 0.25;  // radians: Newton steps are clamped far from the solution
+// A residual (relative tangency) this small is converged: a Newton step that fails to lower it
+// meets rounding, and no halving of that step is tried.
+constexpr double kRoundingResidual = 1e-12;
 
 // W and its first two derivatives in phi at one contact, and (cos 2phi, sin 2phi).
 struct Weight {
@@ -83,13 +86,16 @@ bool triple_state(const ContactProblem& cp, const ContactGuess* g, const double*
     for (int j = 0; j < i; ++j)  // 1 - cos 2(phi_i - phi_j) = 2 sin^2(phi_i - phi_j)
       if (1 - (c2[i] * c2[j] + s2[i] * s2[j]) < 2e-8) return false;
   }
-  if (!through_three(c2, s2, w, st.h) || !(st.h.m > std::hypot(st.h.d, st.h.b))) return false;
+  if (!through_three(c2, s2, w, st.h) || !(st.h.m > std::sqrt(st.h.d * st.h.d + st.h.b * st.h.b))) return false;
   for (int i = 0; i < 3; ++i) st.res[i] = wt[i].d1 - st.h.d1(c2[i], s2[i]);
+  // the columns of A^(-1): through_three of the unit vectors, its cofactors written out
+  const double det = (c2[1] * s2[2] - c2[2] * s2[1]) - (c2[0] * s2[2] - c2[2] * s2[0]) + (c2[0] * s2[1] - c2[1] * s2[0]);
+  const Harmonic cols[3] = {
+      {(c2[1] * s2[2] - c2[2] * s2[1]) / det, (s2[1] - s2[2]) / det, (c2[2] - c2[1]) / det},
+      {-(c2[0] * s2[2] - c2[2] * s2[0]) / det, (s2[2] - s2[0]) / det, (c2[0] - c2[2]) / det},
+      {(c2[0] * s2[1] - c2[1] * s2[0]) / det, (s2[0] - s2[1]) / det, (c2[1] - c2[0]) / det}};
   for (int j = 0; j < 3; ++j) {
-    double e[3] = {0, 0, 0};
-    e[j] = 1;
-    Harmonic col;
-    through_three(c2, s2, e, col);
+    const Harmonic& col = cols[j];
     for (int i = 0; i < 3; ++i)
       st.jac[i][j] = (i == j ? wt[i].d2 - st.h.d2(c2[i], s2[i]) : 0.0) - st.res[j] * col.d1(c2[i], s2[i]);
   }
@@ -127,6 +133,7 @@ bool newton_three(const ContactProblem& cp, const ContactGuess* g, Sym2& out, do
     for (; halvings <= 8; ++halvings) {
       for (int i = 0; i < 3; ++i) trial[i] = phi[i] - step[i];
       if (triple_state(cp, g, trial, next) && next.norm() < st.norm()) break;
+      if (st.norm() <= kRoundingResidual) halvings = 8;  // converged to rounding: no halving helps
       for (double& v : step) v *= 0.5;
     }
     if (halvings > 8) break;  // no decrease: converged to rounding, or failed (tested below)
@@ -182,7 +189,10 @@ bool newton_two(const ContactProblem& cp, const ContactGuess& g1, const ContactG
     PairState next;
     int halvings = 0;
     while (!pair_state(cp, g1, g2, p1 - d1, p2 - d2, next) || next.norm() >= st.norm()) {
-      if (++halvings > 8) break;
+      if (++halvings > 8 || st.norm() <= kRoundingResidual) {  // (converged to rounding)
+        halvings = 9;
+        break;
+      }
       d1 *= 0.5, d2 *= 0.5;
     }
     if (halvings > 8) break;
@@ -226,95 +236,144 @@ struct Violation {
   ContactGuess at;
   double ratio = 0;
 };
-constexpr int kDirs = 64;
 struct DirectionTable {
-  double cs[kDirs], sn[kDirs];
+  double cs[kDirections], sn[kDirections];
   DirectionTable() {
-    for (int i = 0; i < kDirs; ++i) cs[i] = std::cos(3.14159265358979323846 * i / kDirs), sn[i] = std::sin(3.14159265358979323846 * i / kDirs);
+    for (int i = 0; i < kDirections; ++i)
+      cs[i] = std::cos(3.14159265358979323846 * i / kDirections), sn[i] = std::sin(3.14159265358979323846 * i / kDirections);
   }
 };
+const DirectionTable& directions() {
+  static const DirectionTable table;
+  return table;
+}
+
+// The form's ratio |F|^(1/n) / q is compared as |F| / q^n (one root at the end, not per direction).
 Violation worst_violation(const ContactProblem& cp, const Sym2& h) {
-  static const DirectionTable tab;
-  Violation v;
-  for (int i = 0; i < kDirs; ++i) {
-    const double phi = 3.14159265358979323846 * i / kDirs, c = tab.cs[i], s = tab.sn[i];
-    const double q = h.quad(c, s), f = std::fabs(cp.F(c, s));
-    const double wf = cp.n == 2 ? std::sqrt(f) : std::cbrt(f), wk = cp.K.quad(c, s);
-    if (wf / q > v.ratio) v = {{phi, false}, wf / q};
-    if (wk / q > v.ratio) v = {{phi, true}, wk / q};
+  const DirectionTable& tab = directions();
+  double form_max = 0, floor_max = 0;
+  int form_at = 0, floor_at = 0;
+  for (int i = 0; i < kDirections; ++i) {
+    const double q = h.quad(tab.cs[i], tab.sn[i]);
+    const double f = cp.form_abs[i] / (cp.n == 2 ? q * q : q * q * q), k = cp.floor_quad[i] / q;
+    if (f > form_max) form_max = f, form_at = i;
+    if (k > floor_max) floor_max = k, floor_at = i;
   }
-  return v;
+  const double form_ratio = cp.n == 2 ? std::sqrt(form_max) : std::cbrt(form_max);
+  // the first direction of the largest ratio, the form before the floor at the same direction
+  const bool floor = floor_max > form_ratio || (floor_max == form_ratio && floor_at < form_at);
+  const int at = floor ? floor_at : form_at;
+  return {{3.14159265358979323846 * at / kDirections, floor}, floor ? floor_max : form_ratio};
+}
+
+// The state of the active-set iteration: the current contacts (two or three), the matrices met
+// so far and the index of a certified one.
+struct ActiveSet {
+  ContactGuess set[3];
+  int size = 0;
+  ContactGuess failed[3];  // the last triple whose Newton failed
+  bool has_failed = false;
+  Sym2* out = nullptr;
+  int k = 0, certified = -1;
+  bool full() const { return k >= kMaxCandidates; }
+  void record(const Sym2& h) { out[k++] = h; }
+};
+enum class Next { iterate, stop };
+
+bool same_contacts(const ContactGuess* a, const ContactGuess* b) {
+  for (int i = 0; i < 3; ++i)
+    if (a[i].phi != b[i].phi || a[i].floor != b[i].floor) return false;
+  return true;
+}
+
+bool admissible(const ContactProblem& cp, const Sym2& h) { return !(worst_violation(cp, h).ratio > 1 + 1e-9); }
+
+// Exchange: the violated direction replaces the contact whose removal keeps the other two and it
+// around the centre (the first triple that converges with multipliers >= 0).
+Next exchange(const ContactProblem& cp, const ContactGuess& violated, ActiveSet& as) {
+  for (int i = 0; i < 3 && !as.full(); ++i) {
+    ContactGuess trial[3] = {as.set[0], as.set[1], as.set[2]};
+    trial[i] = violated;
+    double phi[3];
+    Sym2 h;
+    if (!newton_three(cp, trial, h, phi) || negative_multiplier(h, phi) >= 0) continue;
+    as.record(h);
+    for (int j = 0; j < 3; ++j) as.set[j] = trial[j], as.set[j].phi = phi[j];
+    if (admissible(cp, h)) as.certified = as.k - 1;
+    return as.certified >= 0 ? Next::stop : Next::iterate;
+  }
+  return Next::stop;  // no exchange converges
+}
+
+// Three contacts: a negative multiplier drops its contact, a violated direction is exchanged for
+// one of them, an admissible triple is certified.
+Next step_three(const ContactProblem& cp, ActiveSet& as) {
+  Sym2 h;
+  double phi[3];
+  if (!newton_three(cp, as.set, h, phi)) {
+    for (int i = 0; i < 3; ++i) as.failed[i] = as.set[i];
+    as.has_failed = true;
+    as.size = 2;  // degenerate triple: its two strongest contacts
+    return Next::iterate;
+  }
+  as.record(h);
+  for (int i = 0; i < 3; ++i) as.set[i].phi = phi[i];
+  const int drop = negative_multiplier(h, phi);
+  if (drop >= 0) {
+    std::swap(as.set[drop], as.set[2]);
+    as.size = 2;
+    return Next::iterate;
+  }
+  const Violation v = worst_violation(cp, h);
+  if (!(v.ratio > 1 + 1e-9)) {
+    as.certified = as.k - 1;
+    return Next::stop;
+  }
+  return exchange(cp, v.at, as);
+}
+
+// Two contacts: a pair without a critical point (its ridge descends until a third contact binds)
+// still gives, at its last iterate, the direction of that third contact, which is added.
+Next step_two(const ContactProblem& cp, ActiveSet& as) {
+  Sym2 h;
+  double phi[2];
+  const bool converged = newton_two(cp, as.set[0], as.set[1], h, phi);
+  if (!(h.det() > 0) || !h.finite()) return Next::stop;
+  as.record(h);
+  as.set[0].phi = phi[0], as.set[1].phi = phi[1];
+  const Violation v = worst_violation(cp, h);
+  if (!(v.ratio > 1 + 1e-9)) {
+    if (converged) as.certified = as.k - 1;
+    return Next::stop;
+  }
+  as.set[2] = v.at;
+  as.size = 3;
+  // the triple that failed last time again: the iteration is deterministic, so it would only
+  // repeat that failure and this pair (the same matrices) until the candidates are full
+  return as.has_failed && same_contacts(as.set, as.failed) ? Next::stop : Next::iterate;
 }
 
 }  // namespace
 
-// Active-set iteration: three contacts with a negative multiplier lose it; two contacts that
-// leave a direction outside the ellipse gain it; three admissible-multiplier contacts that leave
-// one exchange it for one of theirs. Every matrix met is returned; the index of one that meets
-// the optimality conditions (tangent contacts, multipliers >= 0, admissible to 1e-9) too.
-int contact_candidates(const ContactProblem& cp, const ContactGuess* guesses, int nguess, Sym2* out, int& certified) {
-  int k = 0;
-  certified = -1;
-  ContactGuess set[3];
-  int size = std::min(nguess, 3);
-  for (int i = 0; i < size; ++i) set[i] = guesses[i];
-  for (int step = 0; step < kMaxCandidates && k < kMaxCandidates && size >= 2; ++step) {
-    Sym2 h;
-    if (size == 3) {
-      double phi[3];
-      if (!newton_three(cp, set, h, phi)) {
-        size = 2;  // degenerate triple: its two strongest contacts
-        continue;
-      }
-      out[k++] = h;
-      for (int i = 0; i < 3; ++i) set[i].phi = phi[i];
-      const int drop = negative_multiplier(h, phi);
-      if (drop >= 0) {
-        std::swap(set[drop], set[2]);
-        size = 2;
-        continue;
-      }
-      const Violation v = worst_violation(cp, h);
-      if (!(v.ratio > 1 + 1e-9)) {
-        certified = k - 1;
-        break;
-      }
-      // exchange: the violated direction replaces the contact whose removal keeps the other two
-      // and it around the centre (the first triple that converges with multipliers >= 0)
-      bool exchanged = false;
-      for (int i = 0; i < 3 && !exchanged && k < kMaxCandidates; ++i) {
-        ContactGuess trial[3] = {set[0], set[1], set[2]};
-        trial[i] = v.at;
-        double tphi[3];
-        Sym2 th;
-        if (!newton_three(cp, trial, th, tphi) || negative_multiplier(th, tphi) >= 0) continue;
-        out[k++] = th;
-        for (int j = 0; j < 3; ++j) set[j] = trial[j], set[j].phi = tphi[j];
-        exchanged = true;
-        if (!(worst_violation(cp, th).ratio > 1 + 1e-9)) {
-          certified = k - 1;
-          return k;
-        }
-      }
-      if (!exchanged) break;
-    } else {
-      // a pair without a critical point (its ridge descends until a third contact binds) still
-      // gives, at its last iterate, the direction of that third contact
-      double phi[2];
-      const bool converged = newton_two(cp, set[0], set[1], h, phi);
-      if (!(h.det() > 0) || !h.finite()) break;
-      out[k++] = h;
-      set[0].phi = phi[0], set[1].phi = phi[1];
-      const Violation v = worst_violation(cp, h);
-      if (!(v.ratio > 1 + 1e-9)) {
-        if (converged) certified = k - 1;
-        break;
-      }
-      set[2] = v.at;
-      size = 3;
-    }
+void tabulate(ContactProblem& cp) {
+  const DirectionTable& tab = directions();
+  for (int i = 0; i < kDirections; ++i) {
+    cp.form_abs[i] = std::fabs(cp.F(tab.cs[i], tab.sn[i]));
+    cp.floor_quad[i] = cp.K.quad(tab.cs[i], tab.sn[i]);
   }
-  return k;
+}
+
+// Active-set iteration from the three strongest guesses (step_three, step_two); every matrix
+// met is returned, and the index of one that meets the optimality conditions.
+int contact_candidates(const ContactProblem& cp, const ContactGuess* guesses, int nguess, Sym2* out, int& certified) {
+  ActiveSet as;
+  as.out = out;
+  as.size = std::min(nguess, 3);
+  for (int i = 0; i < as.size; ++i) as.set[i] = guesses[i];
+  for (int step = 0; step < kMaxCandidates && !as.full() && as.size >= 2; ++step)
+    if ((as.size == 3 ? step_three(cp, as) : step_two(cp, as)) == Next::stop) break;
+  certified = as.certified;
+  return as.k;
 }
 
 }  // namespace anisometric::detail

@@ -71,18 +71,53 @@ const SampleTable& samples() {
 
 }  // namespace
 
-double EvenForm::operator()(double x, double y) const {
-  // homogeneous Horner: v_i = v_(i-1) x + q_i y^i = sum_(j <= i) q_j x^(i-j) y^j
-  double v = q[0], yp = 1;
-  for (int i = 1; i <= deg; ++i) {
-    yp *= y;
-    v = v * x + q[i] * yp;
+namespace {
+
+// P o m for a form of degree D (plain coefficients q): the powers of the two linear forms
+// m00 x + m01 y and m10 x + m11 y as coefficient arrays, then the sum of q_i X^(D-i) Y^i
+// (the same products in the same order for every degree; D a constant: no loop bounds to test).
+template <int D>
+void compose_degree(const double* q, const Mat2& m, double* r) {
+  double X[D + 1][D + 1], Y[D + 1][D + 1];
+  X[0][0] = Y[0][0] = 1;
+#pragma GCC unroll 7
+  for (int k = 1; k <= D; ++k) {
+    X[k][0] = X[k - 1][0] * m.m00, Y[k][0] = Y[k - 1][0] * m.m10;
+#pragma GCC unroll 7
+    for (int j = 1; j < k; ++j) {
+      X[k][j] = X[k - 1][j] * m.m00 + X[k - 1][j - 1] * m.m01;
+      Y[k][j] = Y[k - 1][j] * m.m10 + Y[k - 1][j - 1] * m.m11;
+    }
+    X[k][k] = X[k - 1][k - 1] * m.m01, Y[k][k] = Y[k - 1][k - 1] * m.m11;
   }
-  return v;
+  for (int i = 0; i <= D; ++i) r[i] = 0;
+#pragma GCC unroll 7
+  for (int i = 0; i <= D; ++i) {
+    if (q[i] == 0) continue;
+    const int a = D - i, b = i;  // q_i X^a Y^b
+#pragma GCC unroll 7
+    for (int j = 0; j <= a; ++j) {
+      const double qx = q[i] * X[a][j];
+#pragma GCC unroll 7
+      for (int k = 0; k <= b; ++k) r[j + k] += qx * Y[b][k];
+    }
+  }
 }
 
+}  // namespace
+
 EvenForm EvenForm::compose(const Mat2& m) const {
-  // P(m00 x + m01 y, m10 x + m11 y): powers of the two linear forms as coefficient arrays.
+  EvenForm r;
+  r.deg = deg;
+  if (deg == 4) {
+    compose_degree<4>(q, m, r.q);
+    return r;
+  }
+  if (deg == 6) {
+    compose_degree<6>(q, m, r.q);
+    return r;
+  }
+  // other degrees (not used by the P3 shapes): the same construction with runtime bounds
   double X[7][7] = {}, Y[7][7] = {};
   X[0][0] = Y[0][0] = 1;
   for (int k = 1; k <= deg; ++k)
@@ -90,39 +125,56 @@ EvenForm EvenForm::compose(const Mat2& m) const {
       X[k][j] = (j < k ? X[k - 1][j] * m.m00 : 0.0) + (j > 0 ? X[k - 1][j - 1] * m.m01 : 0.0);
       Y[k][j] = (j < k ? Y[k - 1][j] * m.m10 : 0.0) + (j > 0 ? Y[k - 1][j - 1] * m.m11 : 0.0);
     }
-  EvenForm r;
-  r.deg = deg;
   for (int i = 0; i <= deg; ++i) {
     if (q[i] == 0) continue;
-    const int a = deg - i, b = i;  // q_i X^a Y^b
+    const int a = deg - i, b = i;
     for (int j = 0; j <= a; ++j)
       for (int k = 0; k <= b; ++k) r.q[j + k] += q[i] * X[a][j] * Y[b][k];
   }
   return r;
 }
 
+namespace {
+
+// Newton on T'(phi) = 0 from the sampled local maximum k of |T| (T = f on the circle), best
+// updated with every iterate (c, s, t0: the point phi and T there, reused by the next step).
+void refine_peak(const EvenForm& f, const EvenForm& d1, const EvenForm& d2, int k, CircleMax& best) {
+  const SampleTable& tab = samples();
+  double phi = kPi * k / kSamples, c = tab.cs[k], s = tab.sn[k], t0 = f(c, s);
+  for (int it = 0; it < 4; ++it) {
+    const double t1 = d1(c, s), t2 = d2(c, s);
+    if (!(t2 * t0 < 0)) break;  // not a maximum of |T| there
+    const double step = std::clamp(-t1 / t2, -kPi / kSamples, kPi / kSamples);
+    phi += step;
+    c = std::cos(phi), s = std::sin(phi), t0 = f(c, s);
+    if (std::fabs(t0) > best.value) best = {std::fabs(t0), c, s};
+    if (std::fabs(step) < 1e-15) break;
+  }
+}
+
+}  // namespace
+
+// The highest sampled peak is refined first; another peak is refined only if it may exceed it:
+// T is a trigonometric polynomial of degree deg <= 6, |T''| <= deg^2 M (Bernstein), so a peak
+// within h = pi/32 of its sample k, nearer than h/2 to a sample <= v_k, is at most
+// v_k + deg^2 M h^2 / 8 <= v_k + 0.044 M, M <= 1.05 max_k v_k: peaks below
+// best - 0.1 max_k v_k cannot win.
 CircleMax max_abs_on_circle(const EvenForm& f) {
   const SampleTable& tab = samples();
   double v[kSamples];
-  for (int k = 0; k < kSamples; ++k) v[k] = std::fabs(f(tab.cs[k], tab.sn[k]));
+  int top = 0;
+  for (int k = 0; k < kSamples; ++k) {
+    v[k] = std::fabs(f(tab.cs[k], tab.sn[k]));
+    if (v[k] > v[top]) top = k;
+  }
+  CircleMax best{v[top], tab.cs[top], tab.sn[top]};
+  if (v[top] == 0) return best;
   const EvenForm d1 = angular_derivative(f), d2 = angular_derivative(d1);
-  CircleMax best{-1, 1, 0};
+  refine_peak(f, d1, d2, top, best);
   for (int k = 0; k < kSamples; ++k) {
     const double prev = v[(k + kSamples - 1) % kSamples], next = v[(k + 1) % kSamples];
-    if (v[k] > best.value) best = {v[k], tab.cs[k], tab.sn[k]};
-    if (!(v[k] >= prev && v[k] >= next) || v[k] == 0) continue;
-    // Newton on T'(phi) = 0 from the sampled local maximum of |T|
-    // (c, s, t0: the point phi and T there, reused by the next step)
-    double phi = kPi * k / kSamples, c = tab.cs[k], s = tab.sn[k], t0 = f(c, s);
-    for (int it = 0; it < 4; ++it) {
-      const double t1 = d1(c, s), t2 = d2(c, s);
-      if (!(t2 * t0 < 0)) break;  // not a maximum of |T| there
-      const double step = std::clamp(-t1 / t2, -kPi / kSamples, kPi / kSamples);
-      phi += step;
-      c = std::cos(phi), s = std::sin(phi), t0 = f(c, s);
-      if (std::fabs(t0) > best.value) best = {std::fabs(t0), c, s};
-      if (std::fabs(step) < 1e-15) break;
-    }
+    if (k == top || !(v[k] >= prev && v[k] >= next) || v[k] == 0 || v[k] < best.value - 0.1 * v[top]) continue;
+    refine_peak(f, d1, d2, k, best);
   }
   return best;
 }
@@ -177,13 +229,22 @@ double max_quadratic_on_circle(double c, double s, double gx, double gy) {
 // max_{|z|=1} |P(z)| for a quartic in closed form: with psi = 2 phi, P(cos phi, sin phi) =
 // c0 + c1 cos psi + s1 sin psi + c2 cos 2psi + s2 sin 2psi, a quadratic function of
 // w = (cos psi, sin psi) on the unit circle.
+// The extremum on the side of c0's sign is solved first: with |Q| <= rho + |g| for the harmonic
+// part Q = P - c0 (rho = |(c2, s2)|, g = (c1, s1)), it is the answer whenever it bounds the
+// other side, and the second trust-region problem is skipped.
 double max_abs_quartic_on_circle(const EvenForm& f) {
   const double* q = f.q;
   const double c0 = (3 * q[0] + q[2] + 3 * q[4]) / 8, c1 = (q[0] - q[4]) / 2, s1 = (q[1] + q[3]) / 4;
   const double c2 = (q[0] - q[2] + q[4]) / 8, s2 = (q[1] - q[3]) / 8;
-  const double top = c0 + max_quadratic_on_circle(c2, s2, c1, s1);
-  const double bottom = c0 - max_quadratic_on_circle(-c2, -s2, -c1, -s1);
-  return std::fmax(std::fabs(top), std::fabs(bottom));
+  const double bound = std::fabs(c0) + norm(c2, s2) + norm(c1, s1);  // |c0| + rho + |g|
+  if (c0 >= 0) {
+    const double top = c0 + max_quadratic_on_circle(c2, s2, c1, s1);  // max P
+    if (top >= 0 && top >= bound - 2 * c0) return top;                 // -min P <= -c0 + rho + |g|
+    return std::fmax(std::fabs(top), std::fabs(c0 - max_quadratic_on_circle(-c2, -s2, -c1, -s1)));
+  }
+  const double bottom = c0 - max_quadratic_on_circle(-c2, -s2, -c1, -s1);  // min P
+  if (bottom <= 0 && -bottom >= bound + 2 * c0) return -bottom;              // max P <= c0 + rho + |g|
+  return std::fmax(std::fabs(bottom), std::fabs(c0 + max_quadratic_on_circle(c2, s2, c1, s1)));
 }
 
 namespace {
@@ -218,7 +279,7 @@ void axis_of(double p, double q, double t, double& cs, double& sn) {
 // psi by 2 theta, and (cos 2theta, sin 2theta) = (p, q) / t. Back to plain coefficients
 // (q0 = c0 + c1 + c2, q1 = 2 s1 + 4 s2, q2 = 2 (c0 - 3 c2), q3 = 2 s1 - 4 s2, q4 = c0 - c1 + c2),
 // stretch q_i by e^((i - 2) t), and the circle maximum in closed form.
-double stretched_max_quartic(const EvenForm& P, double p, double q, double t) {
+double stretched_max_quartic(const EvenForm& P, double p, double q, double t, double e) {
   const double* a = P.q;
   const double c0 = (3 * a[0] + a[2] + 3 * a[4]) / 8, c1 = (a[0] - a[4]) / 2, s1 = (a[1] + a[3]) / 4;
   const double c2 = (a[0] - a[2] + a[4]) / 8, s2 = (a[1] - a[3]) / 8;
@@ -226,7 +287,7 @@ double stretched_max_quartic(const EvenForm& P, double p, double q, double t) {
   const double k4 = k2 * k2 - n2 * n2, n4 = 2 * k2 * n2;
   const double r1 = c1 * k2 + s1 * n2, u1 = s1 * k2 - c1 * n2;  // harmonics of P o R
   const double r2 = c2 * k4 + s2 * n4, u2 = s2 * k4 - c2 * n4;
-  const double e = std::exp(t), ie = 1 / e;
+  const double ie = 1 / e;
   EvenForm f;
   f.q[0] = (c0 + r1 + r2) * ie * ie;
   f.q[1] = (2 * u1 + 4 * u2) * ie;
@@ -240,16 +301,14 @@ double stretched_max_quartic(const EvenForm& P, double p, double q, double t) {
 // D = diag(e^(-t/2), e^(t/2)): the rotation back is absorbed by the circle, and D multiplies
 // the coefficient q_i of P o R by e^((i - deg/2) t) exactly (no cancellation at large t).
 // rough: for the sextic, the largest of 16 samples without refinement (a lower bound within a
-// few percent, for ranking the scan's points only).
-double stretched_max(const Problem& pb, double p, double q, bool rough = false) {
-  const double t = norm(p, q);
+// few percent, for ranking the scan's points only). t = |(p, q)| and e = e^t are the caller's.
+double stretched_max(const Problem& pb, double p, double q, double t, double e, bool rough) {
   // The harmonic form loses ~1e-16 e^(2t) to cancellation in the coefficients that the stretch
   // amplifies: used up to t = 4 (3e-13), the direct composition beyond.
-  if (pb.P.deg == 4 && t <= 4) return stretched_max_quartic(pb.P, p, q, t);
+  if (pb.P.deg == 4 && t <= 4) return stretched_max_quartic(pb.P, p, q, t, e);
   double cs, sn;
   axis_of(p, q, t, cs, sn);
   EvenForm f = pb.P.compose({cs, -sn, sn, cs});
-  const double e = std::exp(t);
   double w = std::pow(e, -0.5 * f.deg);
   for (int i = 0; i <= f.deg; ++i, w *= e) f.q[i] *= w;
   if (f.deg == 4) return max_abs_quartic_on_circle(f);
@@ -261,8 +320,8 @@ double stretched_max(const Problem& pb, double p, double q, bool rough = false) 
 }
 
 double scale_of(const Problem& pb, double p, double q, bool rough = false) {
-  const double t = norm(p, q);
-  return std::fmax(root_n(stretched_max(pb, p, q, rough), pb.n), pb.r * std::exp(t));
+  const double t = norm(p, q), e = std::exp(t);
+  return std::fmax(root_n(stretched_max(pb, p, q, t, e, rough), pb.n), pb.r * e);
 }
 
 double objective(const Problem& pb, double p, double q, bool rough = false) {
@@ -323,15 +382,17 @@ ContactProblem problem_at(const Problem& pb, double p, double q, double& cs, dou
   cp.d1 = angular_derivative(cp.F);
   cp.d2 = angular_derivative(cp.d1);
   cp.K = {pb.r / e, 0, pb.r * e};
+  tabulate(cp);
   return cp;
 }
 
 // Starting contacts in the working frame: the sampled local maxima of |F|^(1/n) and the floor's
 // maximum w = (0, 1), the strongest first.
+// (the samples pi k / kSamples are the even directions of the tabulated ones)
 int contact_guesses(const ContactProblem& cp, ContactGuess* out) {
-  const SampleTable& tab = samples();
+  static_assert(kDirections == 2 * kSamples);
   double v[kSamples];
-  for (int k = 0; k < kSamples; ++k) v[k] = std::fabs(cp.F(tab.cs[k], tab.sn[k]));
+  for (int k = 0; k < kSamples; ++k) v[k] = cp.form_abs[2 * k];
   int n = 0;
   for (int k = 0; k < kSamples; ++k) {
     const double prev = v[(k + kSamples - 1) % kSamples], next = v[(k + 1) % kSamples];
@@ -473,15 +534,25 @@ Point minimise(const Problem& pb) {
   }
   for (int i = 1; i < nrays; ++i)  // insertion sort by increasing objective
     for (int j = i; j > 0 && best_on_ray[j].f < best_on_ray[j - 1].f; --j) std::swap(best_on_ray[j], best_on_ray[j - 1]);
-  // Newton on the contacts from the best ray point (its objective now exact); the centre and the
-  // next two ray points are refined too when they lie below that local optimum (another basin).
-  for (int j = 0; j < 3; ++j) best_on_ray[j].f = objective(pb, best_on_ray[j].p, best_on_ray[j].q);
+  // Newton on the contacts from the best ray point (its objective now exact: the quartic's scan
+  // values are exact already); the centre and the next two ray points are refined too when they
+  // lie below that local optimum (another basin). The sextic's rough value is a lower bound of
+  // the exact one (16 of the 32 samples that max_abs_on_circle refines): a point whose rough
+  // value is not below the optimum found needs no exact value.
+  auto exact = [&](Point& s) {
+    if (pb.P.deg != 4) s.f = objective(pb, s.p, s.q);
+  };
+  exact(best_on_ray[0]);
   Point best = refine(pb, best_on_ray[0]);
-  for (const Point& s : {center, best_on_ray[1], best_on_ray[2]})
+  for (int j = -1; j < 2; ++j) {
+    Point s = j < 0 ? center : best_on_ray[j + 1];
+    if (!(s.f < best.f)) continue;
+    if (j >= 0) exact(s);
     if (s.f < best.f) {
       const Point r = refine(pb, s);
       if (r.f < best.f) best = r;
     }
+  }
   return center.f <= best.f ? center : best;
 }
 
