@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -195,12 +196,12 @@ class PatchBuilder {
 
 // ---- one vertex -----------------------------------------------------------------------------
 detail::FitResult fit_of_degree(int q, const detail::FitOffsets& d, const double* f, int m, const RecoveryOptions& o,
-                                bool force, double* rows, double* b, double* dg) {
+                                bool force, double* rows, double* b, double* dg, double* op) {
   switch (q) {
-    case 2: return detail::fit<2>(d, f, m, o.weighted, o.rank_tolerance, force, rows, b, dg);
-    case 3: return detail::fit<3>(d, f, m, o.weighted, o.rank_tolerance, force, rows, b, dg);
-    case 4: return detail::fit<4>(d, f, m, o.weighted, o.rank_tolerance, force, rows, b, dg);
-    default: return detail::fit<5>(d, f, m, o.weighted, o.rank_tolerance, force, rows, b, dg);
+    case 2: return detail::fit<2>(d, f, m, o.weighted, o.rank_tolerance, force, rows, b, dg, op);
+    case 3: return detail::fit<3>(d, f, m, o.weighted, o.rank_tolerance, force, rows, b, dg, op);
+    case 4: return detail::fit<4>(d, f, m, o.weighted, o.rank_tolerance, force, rows, b, dg, op);
+    default: return detail::fit<5>(d, f, m, o.weighted, o.rank_tolerance, force, rows, b, dg, op);
   }
 }
 
@@ -214,14 +215,15 @@ struct Scratch {
   std::vector<double> rows = std::vector<double>(kMaxPatchNodes * detail::kMaxCoefficients);
   std::vector<double> b = std::vector<double>(kMaxPatchNodes);
   std::vector<double> f = std::vector<double>(kMaxPatchNodes);
+  std::vector<double> op = std::vector<double>((detail::kMaxOrder + 1) * kMaxPatchNodes);
 };
 
-// Values minus the centre value at the patch nodes; returns max |value| (noise floor scale).
-double patch_values(const PatchBuilder& patch, const std::vector<double>& node_values, std::size_t v, double* f) {
+// Values minus the centre value at the n patch nodes `ids`; returns max |value| (noise floor scale).
+double patch_values(const int* ids, int n, std::span<const double> node_values, std::size_t v, double* f) {
   const double fc = node_values[v];
   double scale = std::fabs(fc);
-  for (int i = 0; i < patch.size(); ++i) {
-    const double fi = node_values[static_cast<std::size_t>(patch.node_ids()[i])];
+  for (int i = 0; i < n; ++i) {
+    const double fi = node_values[static_cast<std::size_t>(ids[i])];
     scale = std::max(scale, std::fabs(fi));
     f[i] = fi - fc;
   }
@@ -239,14 +241,41 @@ void finish(double* dg, const Sym2& whitening, int m, double noise_floor, double
   detail::pull_back(whitening, m, dg, out);
 }
 
-// The growing-patch search of recovery.hpp step 4 for vertex v, then its derivatives to out.
-VertexFit fit_vertex(int v, bool boundary, int order, const RecoveryOptions& opt, const std::vector<double>& values,
-                     PatchBuilder& patch, Scratch& s, double* out) {
+// Where the fit of a vertex goes: without `values`, the operator (`op`, (order + 1) rows of
+// `nodes` entries on the patch nodes `ids`, and `whitening`), else the derivatives to `out`.
+struct FitSink {
+  const std::vector<double>* values = nullptr;
+  double* out = nullptr;
+  int nodes = 0;
+  Sym2 whitening;
+};
+
+// One fit of degree q on the current patch; true if full rank (or forced).
+bool fit_patch(int v, int q, int order, const RecoveryOptions& opt, bool force, const PatchBuilder& patch,
+               Scratch& s, FitSink& sink) {
+  double dg[detail::kMaxOrder + 1];
+  if (!sink.values) {
+    const detail::FitResult r = fit_of_degree(q, patch.offsets(), nullptr, order, opt, force, s.rows.data(),
+                                              s.b.data(), dg, s.op.data());
+    sink.nodes = patch.size();
+    sink.whitening = r.whitening;
+    return r.full_rank || force;
+  }
+  const double scale = patch_values(patch.node_ids(), patch.size(), *sink.values, static_cast<std::size_t>(v), s.f.data());
+  const detail::FitResult r =
+      fit_of_degree(q, patch.offsets(), s.f.data(), order, opt, force, s.rows.data(), s.b.data(), dg, nullptr);
+  if (r.full_rank || force) finish(dg, r.whitening, order, opt.noise_floor, scale, sink.out);
+  return r.full_rank || force;
+}
+
+// The growing-patch search of recovery.hpp step 4 for vertex v (it depends on the geometry
+// only: the rank test is on the weighted Vandermonde matrix), then the fit into `sink`.
+VertexFit fit_vertex(int v, bool boundary, int order, const RecoveryOptions& opt, PatchBuilder& patch, Scratch& s,
+                     FitSink& sink) {
   const double ratio = boundary ? opt.boundary_points_ratio : opt.points_ratio;
   VertexFit fit;
   patch.start(v);
   int last_ring = 1;
-  double dg[detail::kMaxOrder + 1];
   for (int q = order + opt.extra_degree; q >= order; --q) {
     const int p = dim_poly(q);
     const auto need = static_cast<int>(std::ceil(ratio * p));
@@ -259,11 +288,7 @@ VertexFit fit_vertex(int v, bool boundary, int order, const RecoveryOptions& opt
         if (n < p) continue;
         if (k < opt.max_rings && patch.grow_to(k + 1)) continue;
       }
-      const double scale = patch_values(patch, values, static_cast<std::size_t>(v), s.f.data());
-      const detail::FitResult r =
-          fit_of_degree(q, patch.offsets(), s.f.data(), order, opt, false, s.rows.data(), s.b.data(), dg);
-      if (r.full_rank) {
-        finish(dg, r.whitening, order, opt.noise_floor, scale, out);
+      if (fit_patch(v, q, order, opt, false, patch, s, sink)) {
         fit.ring = k;
         fit.reduced = q < order + opt.extra_degree;
         return fit;
@@ -272,10 +297,7 @@ VertexFit fit_vertex(int v, bool boundary, int order, const RecoveryOptions& opt
   }
   // rank-deficient even at the lowest degree: basic solution, finite
   patch.gather(last_ring);
-  const double scale = patch_values(patch, values, static_cast<std::size_t>(v), s.f.data());
-  const detail::FitResult r =
-      fit_of_degree(order, patch.offsets(), s.f.data(), order, opt, true, s.rows.data(), s.b.data(), dg);
-  finish(dg, r.whitening, order, opt.noise_floor, scale, out);
+  fit_patch(v, order, order, opt, true, patch, s, sink);
   fit.ring = last_ring;
   fit.degenerate = true;
   return fit;
@@ -304,6 +326,7 @@ void check_values(std::span<const double> values, std::size_t expected, const ch
 
 // Optional Jacobi smoothing over the vertex neighbourhoods.
 void smooth(const Csr& nbr, int sweeps, DerivativeField& field) {
+  if (sweeps == 0) return;
   const int m1 = field.order + 1;
   const auto nv = static_cast<std::ptrdiff_t>(nbr.start.size() - 1);
   std::vector<double> next(field.values.size());
@@ -349,8 +372,10 @@ DerivativeField recover(const Layout& lay, const std::vector<double>& node_value
     for (std::ptrdiff_t c = 0; c < nchunks; ++c) {
       const std::size_t b = static_cast<std::size_t>(c) * kChunk, e = std::min(nv, b + kChunk);
       for (std::size_t v = b; v < e; ++v) {
-        fits[v] = fit_vertex(static_cast<int>(v), on_boundary[v] != 0, order, opt, node_values, patch, s,
-                             field.values.data() + v * static_cast<std::size_t>(order + 1));
+        FitSink sink;
+        sink.values = &node_values;
+        sink.out = field.values.data() + v * static_cast<std::size_t>(order + 1);
+        fits[v] = fit_vertex(static_cast<int>(v), on_boundary[v] != 0, order, opt, patch, s, sink);
       }
     }
   }
@@ -359,37 +384,174 @@ DerivativeField recover(const Layout& lay, const std::vector<double>& node_value
   return field;
 }
 
-
-// Checks, the layout of the data's nodes (vertices, edge nodes, triangle nodes), then recover().
-DerivativeField recover_from(const TriangleMesh& mesh, const EdgeTable* edges, int data_degree,
-                             std::span<const double> vertex_values, std::span<const double> edge_values,
-                             std::span<const double> triangle_values, int order, const RecoveryOptions& options,
-                             RecoveryReport* report, const char* who) {
+// The checks of the mesh, the edge table and the options, then the layout of the data's
+// nodes (vertices, edge nodes, triangle nodes).
+Layout make_layout(const TriangleMesh& mesh, const EdgeTable* edges, int data_degree, int order,
+                   const RecoveryOptions& options, const char* who) {
   check_order(order, detail::kMaxOrder, who);
   check_options(options);
   mesh.validate();
   const std::size_t nv = mesh.num_vertices();
-  check_values(vertex_values, nv, who, "vertex");
   if (edges) {
-    check_values(edge_values, edges->edges.size() * static_cast<std::size_t>(data_degree - 1), who, "edge");
     if (edges->triangle_edges.size() != mesh.num_triangles())
       throw std::invalid_argument(std::string(who) + ": the edge table does not belong to this mesh");
     for (const auto& e : edges->edges)
       if (e[0] < 0 || e[1] < 0 || static_cast<std::size_t>(e[0]) >= nv || static_cast<std::size_t>(e[1]) >= nv)
         throw std::invalid_argument(std::string(who) + ": the edge table does not belong to this mesh");
   }
-  if (data_degree == 3) check_values(triangle_values, mesh.num_triangles(), who, "triangle");
   Layout lay{mesh, edges, data_degree, vertex_rows(mesh, false), vertex_rows(mesh, true), {}};
   if (edges) lay.vedges = vertex_edges(*edges, nv);
+  return lay;
+}
+
+// The nodal values in node order (vertices, edge nodes, triangle nodes), checked.
+std::vector<double> node_values_of(std::size_t nv, std::size_t ne, std::size_t nt, int data_degree,
+                                   std::span<const double> vertex_values, std::span<const double> edge_values,
+                                   std::span<const double> triangle_values, const char* who) {
+  check_values(vertex_values, nv, who, "vertex");
+  if (data_degree > 1) check_values(edge_values, ne * static_cast<std::size_t>(data_degree - 1), who, "edge");
+  if (data_degree == 3) check_values(triangle_values, nt, who, "triangle");
   std::vector<double> node_values;
   node_values.reserve(vertex_values.size() + edge_values.size() + triangle_values.size());
   node_values.insert(node_values.end(), vertex_values.begin(), vertex_values.end());
   node_values.insert(node_values.end(), edge_values.begin(), edge_values.end());
   node_values.insert(node_values.end(), triangle_values.begin(), triangle_values.end());
+  return node_values;
+}
+
+// Checks, the layout of the data's nodes, then recover().
+DerivativeField recover_from(const TriangleMesh& mesh, const EdgeTable* edges, int data_degree,
+                             std::span<const double> vertex_values, std::span<const double> edge_values,
+                             std::span<const double> triangle_values, int order, const RecoveryOptions& options,
+                             RecoveryReport* report, const char* who) {
+  const Layout lay = make_layout(mesh, edges, data_degree, order, options, who);
+  const std::vector<double> node_values =
+      node_values_of(mesh.num_vertices(), edges ? edges->edges.size() : 0, mesh.num_triangles(), data_degree,
+                     vertex_values, edge_values, triangle_values, who);
   return recover(lay, node_values, order, options, report);
 }
 
 }  // namespace
+
+// ---- the prepared recovery ------------------------------------------------------------------
+struct RecoveryOperator::Impl {
+  int data_degree = 1, order = 2;
+  RecoveryOptions options;
+  std::size_t num_vertices = 0, num_edges = 0, num_triangles = 0;
+  std::vector<std::size_t> start;  // the patch of v: nodes[start[v] .. start[v+1])
+  std::vector<int> nodes;
+  std::vector<double> rows;        // (order + 1) rows of the patch's length per vertex, from (order+1) start[v]
+  std::vector<Sym2> whitening;
+  std::vector<VertexFit> fits;
+  std::vector<std::uint8_t> on_boundary;
+  Csr nbr;                         // the smoothing sweeps
+};
+
+namespace {
+
+// The fits of the vertices [b, e) into chunk-local arrays (appended in vertex order).
+void build_chunk(RecoveryOperator::Impl& op, std::size_t b, std::size_t e, PatchBuilder& patch,
+                 Scratch& s, std::vector<int>& nodes, std::vector<double>& rows) {
+  const int m1 = op.order + 1;
+  for (std::size_t v = b; v < e; ++v) {
+    FitSink sink;
+    op.fits[v] = fit_vertex(static_cast<int>(v), op.on_boundary[v] != 0, op.order, op.options, patch, s, sink);
+    op.whitening[v] = sink.whitening;
+    op.start[v + 1] = static_cast<std::size_t>(sink.nodes);  // lengths, summed afterwards
+    nodes.insert(nodes.end(), patch.node_ids(), patch.node_ids() + sink.nodes);
+    rows.insert(rows.end(), s.op.data(), s.op.data() + m1 * sink.nodes);
+  }
+}
+
+}  // namespace
+
+RecoveryOperator::RecoveryOperator(const TriangleMesh& mesh, const EdgeTable* edges, int data_degree, int order,
+                                   const RecoveryOptions& options, const char* who) {
+  const Layout lay = make_layout(mesh, edges, data_degree, order, options, who);
+  auto op = std::make_shared<Impl>();
+  const std::size_t nv = mesh.num_vertices();
+  op->data_degree = data_degree, op->order = order, op->options = options;
+  op->num_vertices = nv, op->num_edges = edges ? edges->edges.size() : 0, op->num_triangles = mesh.num_triangles();
+  op->start.assign(nv + 1, 0);
+  op->whitening.resize(nv);
+  op->fits.resize(nv);
+  op->on_boundary = boundary_vertices(lay.nbr, lay.tris);
+  const std::size_t nchunks = (nv + kChunk - 1) / kChunk;
+  std::vector<std::vector<int>> nodes(nchunks);
+  std::vector<std::vector<double>> rows(nchunks);
+#pragma omp parallel if (nchunks > 1)
+  {
+    PatchBuilder patch(lay);
+    Scratch s;
+#pragma omp for schedule(dynamic, 1)
+    for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(nchunks); ++c) {
+      const std::size_t b = static_cast<std::size_t>(c) * kChunk;
+      build_chunk(*op, b, std::min(nv, b + kChunk), patch, s, nodes[c], rows[c]);
+    }
+  }
+  for (std::size_t v = 0; v < nv; ++v) op->start[v + 1] += op->start[v];
+  op->nodes.reserve(op->start[nv]);
+  op->rows.reserve(op->start[nv] * static_cast<std::size_t>(order + 1));
+  for (std::size_t c = 0; c < nchunks; ++c) {
+    op->nodes.insert(op->nodes.end(), nodes[c].begin(), nodes[c].end());
+    op->rows.insert(op->rows.end(), rows[c].begin(), rows[c].end());
+    std::vector<int>().swap(nodes[c]);
+    std::vector<double>().swap(rows[c]);
+  }
+  if (options.smoothing_sweeps > 0) op->nbr = lay.nbr;
+  impl_ = std::move(op);
+}
+
+RecoveryOperator RecoveryOperator::p1(const TriangleMesh& mesh, int order, const RecoveryOptions& options) {
+  return RecoveryOperator(mesh, nullptr, 1, order, options, "RecoveryOperator::p1");
+}
+RecoveryOperator RecoveryOperator::p2(const TriangleMesh& mesh, const EdgeTable& edges, int order,
+                                      const RecoveryOptions& options) {
+  return RecoveryOperator(mesh, &edges, 2, order, options, "RecoveryOperator::p2");
+}
+RecoveryOperator RecoveryOperator::p3(const TriangleMesh& mesh, const EdgeTable& edges, int order,
+                                      const RecoveryOptions& options) {
+  return RecoveryOperator(mesh, &edges, 3, order, options, "RecoveryOperator::p3");
+}
+
+int RecoveryOperator::data_degree() const { return impl_->data_degree; }
+int RecoveryOperator::order() const { return impl_->order; }
+const RecoveryOptions& RecoveryOperator::options() const { return impl_->options; }
+
+std::size_t RecoveryOperator::memory_bytes() const {
+  const Impl& op = *impl_;
+  return op.start.size() * sizeof(std::size_t) + op.nodes.size() * sizeof(int) + op.rows.size() * sizeof(double) +
+         op.whitening.size() * sizeof(Sym2) + op.fits.size() * sizeof(VertexFit) + op.on_boundary.size() +
+         (op.nbr.start.size() + op.nbr.items.size()) * sizeof(int);
+}
+
+// Step 5 of recovery.hpp with the stored fit: dg = rows (f - f_v), the noise floor, the pull-back.
+DerivativeField RecoveryOperator::apply(std::span<const double> vertex_values, std::span<const double> edge_values,
+                                        std::span<const double> triangle_values, RecoveryReport* report) const {
+  const Impl& op = *impl_;
+  const std::vector<double> values =
+      node_values_of(op.num_vertices, op.num_edges, op.num_triangles, op.data_degree, vertex_values, edge_values,
+                     triangle_values, "RecoveryOperator::apply");
+  const int m1 = op.order + 1;
+  DerivativeField field = make_field(op.num_vertices, op.order);
+  for_each_chunk(op.num_vertices, [&](std::size_t b, std::size_t e) {
+    double f[kMaxPatchNodes], dg[detail::kMaxOrder + 1];
+    for (std::size_t v = b; v < e; ++v) {
+      const int n = static_cast<int>(op.start[v + 1] - op.start[v]);
+      const double scale = patch_values(op.nodes.data() + op.start[v], n, values, v, f);
+      const double* row = op.rows.data() + op.start[v] * static_cast<std::size_t>(m1);
+      for (int s = 0; s < m1; ++s, row += n) {
+        double sum = 0;
+        for (int i = 0; i < n; ++i) sum += row[i] * f[i];
+        dg[s] = sum;
+      }
+      finish(dg, op.whitening[v], op.order, op.options.noise_floor, scale, field.values.data() + v * m1);
+    }
+  });
+  smooth(op.nbr, op.options.smoothing_sweeps, field);
+  if (report) summarise(op.fits, op.on_boundary, *report);
+  return field;
+}
 
 DerivativeField sample_derivatives(const TriangleMesh& mesh, const SmoothFunction& f, int order) {
   check_order(order, 3, "sample_derivatives");

@@ -7,6 +7,8 @@
 // column-pivoted Householder QR of the weighted Vandermonde matrix Phi (rank test
 // |R_jj| > tol |R_00|, as Eigen's ColPivHouseholderQR), Q^T b and a back substitution.
 // The rank-deficient fallback (basic least-squares solution) uses Eigen's column-pivoted QR.
+// The same factorisation gives the fit as a linear operator on the values (the rows of the
+// pseudo-inverse for the m-th derivatives), which depends on the patch geometry only.
 // Throws nothing; degenerate patches give zero derivatives.
 #include <Eigen/Dense>
 
@@ -156,27 +158,77 @@ inline void basic_solution(const double* rows, const double* b, int n, int p, do
   for (int j = 0; j < p; ++j) x[j] = sol(j);
 }
 
+// The least-squares operator instead of one solution: the row of coefficient perm[k] of
+// x = Pi R^-1 Q^T (W f) is w_i (Q [R^-T e_k; 0])_i (W = diag(w), the weights). Written to
+// row[0..n), times `factor`.
+template <int P>
+void qr_operator_row(const double* a, int n, const double (&diag)[P], const double (&vnorm2)[P], int k,
+                     const double* w, double factor, double* row) {
+  double y[P];
+  for (int i = 0; i < P; ++i) {  // R^T y = e_k (R^T lower triangular)
+    double s = i == k ? 1.0 : 0.0;
+    for (int j = 0; j < i; ++j) s -= a[j * P + i] * y[j];
+    y[i] = s / diag[i];
+  }
+  for (int i = 0; i < n; ++i) row[i] = i < P ? y[i] : 0.0;
+  for (int r = P - 1; r >= 0; --r) {  // row = H_0 ... H_{P-1} row
+    double dot = 0;
+    for (int i = r; i < n; ++i) dot += a[i * P + r] * row[i];
+    const double f = 2 * dot / vnorm2[r];
+    for (int i = r; i < n; ++i) row[i] -= f * a[i * P + r];
+  }
+  for (int i = 0; i < n; ++i) row[i] *= factor * w[i];
+}
+
+// The operator of the basic solution above: column i is the solution for w_i e_i. Allocates.
+inline void basic_operator(const double* rows, const double* w, int n, int p, double tol, int m, double* op) {
+  Eigen::MatrixXd phi(n, p);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < p; ++j) phi(i, j) = rows[i * p + j];
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
+  qr.setThreshold(tol);
+  qr.compute(phi);
+  const Eigen::MatrixXd sol = qr.solve(Eigen::MatrixXd(Eigen::VectorXd::Map(w, n).asDiagonal()));
+  for (int s = 0; s <= m; ++s)
+    for (int i = 0; i < n; ++i) op[s * n + i] = kFactorial[m - s] * kFactorial[s] * sol(dim_poly(m - 1) + s, i);
+}
+
 // The fit of degree Q to the values f (minus the centre value) for derivatives of order m:
 // writes the m-th derivatives of the whitened polynomial, dg_s = (m-s)! s! g_{m-s,s}.
+// With `op` (then f and dg are unused), the linear map from the values to dg instead:
+// op[s n + i], so that dg_s = sum_i op[s n + i] f_i (the fit depends on the geometry only).
 // `rows`, `b`: scratch of kMaxPatchNodes * kMaxCoefficients and kMaxPatchNodes doubles.
 // With `force`, a rank-deficient patch gets the basic solution instead of failing.
 template <int Q>
 FitResult fit(const FitOffsets& d, const double* f, int m, bool weighted, double tol, bool force, double* rows,
-              double* b, double* dg) {
+              double* b, double* dg, double* op = nullptr) {
   constexpr int P = dim_poly(Q);
   FitResult out;
-  std::fill(dg, dg + m + 1, 0.0);
+  if (!op) std::fill(dg, dg + m + 1, 0.0);
+  if (op) std::fill(op, op + (m + 1) * d.n, 0.0);
   if (d.n == 0 || !whitening_of(d, out.whitening)) return out;
   weighted_rows<Q>(d, out.whitening, weighted, rows, b);  // b = weights
-  for (int i = 0; i < d.n; ++i) b[i] *= f[i];
+  if (!op)
+    for (int i = 0; i < d.n; ++i) b[i] *= f[i];
   double diag[P], vnorm2[P], x[P];
   int perm[P];
   out.full_rank = d.n >= P && pivoted_qr<P>(rows, d.n, tol, diag, vnorm2, perm) == P;
+  if (out.full_rank && op) {
+    for (int k = 0; k < P; ++k) {
+      const int s = perm[k] - dim_poly(m - 1);
+      if (s >= 0 && s <= m) qr_operator_row<P>(rows, d.n, diag, vnorm2, k, b, kFactorial[m - s] * kFactorial[s], op + s * d.n);
+    }
+    return out;
+  }
   if (out.full_rank) {
     qr_solve<P>(rows, d.n, diag, vnorm2, perm, b, x);
   } else {
     if (!force) return out;
     weighted_rows<Q>(d, out.whitening, weighted, rows, b);  // the factorisation overwrote them
+    if (op) {
+      basic_operator(rows, b, d.n, P, tol, m, op);
+      return out;
+    }
     for (int i = 0; i < d.n; ++i) b[i] *= f[i];
     basic_solution(rows, b, d.n, P, tol, x);
   }

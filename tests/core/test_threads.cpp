@@ -25,7 +25,7 @@ namespace {
 double reference(Vec2 p) { return std::tanh((2 * p.x - std::sin(5 * p.y)) / 0.1) + p.x * p.x * p.x + p.x * p.y * p.y; }
 
 struct Run {
-  std::vector<double> p1, p2, p3;
+  std::vector<double> p1, p2, p3, prepared;  // prepared: RecoveryOperator
   std::vector<Sym2> metric, constrained, regularised;
   double scale = 0;
   std::vector<double> errors;  // totals then per-triangle values, fixed then adaptive rule
@@ -69,6 +69,7 @@ Run run_all(const TriangleMesh& mesh, const EdgeTable& edges) {
   const DerivativeField d3 = recover_derivatives_p2(mesh, edges, vertex, mid, 3);
   r.p2 = d3.values;
   r.p3 = recover_derivatives_p3(mesh, edges, vertex, thirds, centres, 4).values;
+  r.prepared = RecoveryOperator::p2(mesh, edges, 3).apply(vertex, mid).values;
   MetricOptions opt;
   opt.spec.degree = 2;
   opt.target_triangles = 5000;
@@ -138,6 +139,7 @@ TEST_CASE("threads: recovery, metric field, errors, quality and regularisation a
     CHECK(same_bits(one.p1, many.p1));
     CHECK(same_bits(one.p2, many.p2));
     CHECK(same_bits(one.p3, many.p3));
+    CHECK(same_bits(one.prepared, many.prepared));
     CHECK(std::memcmp(&one.scale, &many.scale, sizeof(double)) == 0);
     CHECK(same_bits(one.metric, many.metric));
     CHECK(same_bits(one.constrained, many.constrained));

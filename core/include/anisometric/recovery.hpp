@@ -45,6 +45,7 @@
 // values, std::domain_error where a closed-form function is not finite.
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -113,5 +114,42 @@ DerivativeField recover_derivatives_p3(const TriangleMesh& mesh, const EdgeTable
                                        std::span<const double> vertex_values, std::span<const double> edge_values,
                                        std::span<const double> triangle_values, int order,
                                        const RecoveryOptions& options = {}, RecoveryReport* report = nullptr);
+
+// The recovery prepared for one mesh, node layout (P1, P2 or P3 data) and order: the patch
+// search and every fit depend on the geometry only (the rank test is on the weighted
+// Vandermonde matrix), so each vertex's fit is stored as the linear map from its patch values
+// to its whitened m-th derivatives (the rows of the pseudo-inverse: (order + 1) x patch nodes)
+// and apply() costs one small matrix-vector product per vertex, then the noise floor and the
+// pull-back of step 5. For a mesh whose data changes but not its geometry (repeated calls on
+// one mesh). Same results as recover_derivatives_* up to rounding (the same fits, the same
+// rank decisions), the same for any number of threads. Memory: 8 (order + 1) + 4 bytes per
+// patch node and vertex (about 0.5 kB per vertex for P1 Hessians on 2-rings).
+// The constructors throw as recover_derivatives_*; apply() throws std::invalid_argument on
+// sizes or non-finite values.
+class RecoveryOperator {
+ public:
+  static RecoveryOperator p1(const TriangleMesh& mesh, int order, const RecoveryOptions& options = {});
+  static RecoveryOperator p2(const TriangleMesh& mesh, const EdgeTable& edges, int order,
+                             const RecoveryOptions& options = {});
+  static RecoveryOperator p3(const TriangleMesh& mesh, const EdgeTable& edges, int order,
+                             const RecoveryOptions& options = {});
+
+  // The derivatives of the data (the layout of recover_derivatives_p1/_p2/_p3: empty spans
+  // for the node kinds the data degree does not have).
+  DerivativeField apply(std::span<const double> vertex_values, std::span<const double> edge_values = {},
+                        std::span<const double> triangle_values = {}, RecoveryReport* report = nullptr) const;
+
+  int data_degree() const;
+  int order() const;
+  const RecoveryOptions& options() const;
+  std::size_t memory_bytes() const;
+
+  struct Impl;
+
+ private:
+  RecoveryOperator(const TriangleMesh& mesh, const EdgeTable* edges, int data_degree, int order,
+                   const RecoveryOptions& options, const char* who);
+  std::shared_ptr<const Impl> impl_;
+};
 
 }  // namespace anisometric
