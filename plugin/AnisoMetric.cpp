@@ -2,7 +2,7 @@
 //
 //   load "AnisoMetric"
 //   real[int] m = anisoMetric(Th, u, degree=2, norm="H1", p=2, alpha=100, target=2000,
-//                             hmin=1e-5, hmax=0.5, threads=0);
+//                             hmin=1e-5, hmax=0.5, threads=0, cache=1);
 //   fespace Mh(Th, [P1, P1, P1]); Mh [m11, m12, m22]; m11[] = m;
 //   Th = adaptmesh(Th, m11, m12, m22, IsMetric=1, nbvx=100000);
 //
@@ -14,6 +14,9 @@
 // [1/hmax^2, 1/hmin^2].
 //
 // threads= (0 = all cores), diameter= and patch= as the program's --threads, --diameter, --patch.
+// cache=1 (default) keeps the core's copy of the last mesh and its prepared recoveries (the
+// least-squares fits of every vertex patch, which depend on the geometry only) for the next
+// call on the same mesh; cache=0 converts the mesh for this call only and recovers directly.
 //
 // MetricPk's named parameters are accepted too, with MetricPk's meaning (kDeg, rDeg, pExp,
 // mass, Derivatives, ...; metricpk_names.hpp): a MetricPk script runs with only the name
@@ -92,10 +95,10 @@ class AnisoMetric : public E_F0mps {
  public:
   static basicAC_F0::name_and_type name_param[];
   typedef KN_<double> Result;
-  static const int n_name_param = 23;
+  static const int n_name_param = 24;
   // Our names, then MetricPk's (metricpk_names.hpp gives their meaning).
   enum Param {
-    kDegree, kNorm, kP, kAlpha, kTarget, kHmin, kHmax, kDerivatives, kGrading, kLipschitz, kThreads, kDiameter, kPatch,
+    kDegree, kNorm, kP, kAlpha, kTarget, kHmin, kHmax, kDerivatives, kGrading, kLipschitz, kThreads, kDiameter, kPatch, kCache,
     kKDeg, kRDeg, kPExp, kMass, kDerivativesPk, kMetricType, kTriangulationType,
     kIterJacobiDeriv, kIterJacobiMetric, kRmax
   };
@@ -139,7 +142,7 @@ class AnisoMetric : public E_F0mps {
   }
 
   amp::PluginNames read_names(Stack stack) const;
-  Call read_options(Stack stack, const am::TriangleMesh& mesh) const;
+  Call read_options(Stack stack, const am::Extent& extent) const;
   AnyType compute(Stack stack) const;
 };
 
@@ -148,7 +151,7 @@ basicAC_F0::name_and_type AnisoMetric::name_param[AnisoMetric::n_name_param] = {
     {"alpha", &typeid(double)},  {"target", &typeid(double)}, {"hmin", &typeid(double)},
     {"hmax", &typeid(double)},   {"derivatives", &typeid(KN<double>*)},
     {"grading", &typeid(double)}, {"lipschitz", &typeid(double)}, {"threads", &typeid(long)},
-    {"diameter", &typeid(double)}, {"patch", &typeid(long)},
+    {"diameter", &typeid(double)}, {"patch", &typeid(long)}, {"cache", &typeid(long)},
     // MetricPk's names
     {"kDeg", &typeid(long)},     {"rDeg", &typeid(long)},     {"pExp", &typeid(double)},
     {"mass", &typeid(double)},   {"Derivatives", &typeid(KN<double>*)},
@@ -177,14 +180,14 @@ amp::PluginNames AnisoMetric::read_names(Stack s) const {
 
 // Both spellings resolved (metricpk_names.hpp), then our defaults and the validation of every
 // value in the run settings (run_settings.hpp); a refused value is an execution error.
-AnisoMetric::Call AnisoMetric::read_options(Stack stack, const am::TriangleMesh& mesh) const {
+AnisoMetric::Call AnisoMetric::read_options(Stack stack, const am::Extent& extent) const {
   amp::ResolvedNames names;
   am::RunSettings settings;
   try {
     names = amp::resolve_names(read_names(stack));
     am::RunRequest request;
     request.program = am::Program::Plugin;
-    request.extent = bounding_box(mesh);
+    request.extent = extent;
     request.degree = static_cast<int>(names.degree.value_or(1L));
     request.norm = names.norm.value_or("L2");
     request.p = names.p;
@@ -306,11 +309,65 @@ am::FeFunction read_dofs(Stack stack, Expression expfe, const Mesh& Th, const am
   return u;
 }
 
-// Derivatives of order m from nodal values of degree 1..3 (core recovery).
-am::DerivativeField recover(const am::TriangleMesh& mesh, const am::EdgeTable& edges, const am::FeFunction& u, int order) {
+// The core's view of a FreeFem mesh, kept between calls (cache=1): the mesh, its edges, its
+// extent and the prepared recoveries (RecoveryOperator: the fits of every vertex patch as
+// pseudo-inverse rows, ~0.5 kB per vertex each) of the last mesh seen. A call on a mesh with
+// the same vertices and triangles (compared exactly, not by a checksum) reuses them; any other
+// mesh replaces them, so a changed mesh is never served stale.
+struct PreparedMesh {
+  am::TriangleMesh mesh;
+  am::EdgeTable edges;
+  am::Extent extent;
+  std::vector<am::RecoveryOperator> recoveries;  // at most kMaxRecoveries, the newest last
+  static constexpr std::size_t kMaxRecoveries = 4;
+
+  const am::RecoveryOperator& recovery(int data_degree, int order) {
+    for (const am::RecoveryOperator& r : recoveries)
+      if (r.data_degree() == data_degree && r.order() == order) return r;
+    if (recoveries.size() == kMaxRecoveries) recoveries.erase(recoveries.begin());
+    recoveries.push_back(data_degree == 1   ? am::RecoveryOperator::p1(mesh, order)
+                         : data_degree == 2 ? am::RecoveryOperator::p2(mesh, edges, order)
+                                            : am::RecoveryOperator::p3(mesh, edges, order));
+    return recoveries.back();
+  }
+};
+
+bool same_mesh(const Mesh& Th, const am::TriangleMesh& mesh) {
+  if (static_cast<std::size_t>(Th.nv) != mesh.num_vertices() || static_cast<std::size_t>(Th.nt) != mesh.num_triangles())
+    return false;
+  for (int i = 0; i < Th.nv; ++i)
+    if (Th(i).x != mesh.vertices[i].x || Th(i).y != mesh.vertices[i].y) return false;
+  for (int k = 0; k < Th.nt; ++k)
+    for (int j = 0; j < 3; ++j)
+      if (Th(k, j) != mesh.triangles[k][j]) return false;
+  return true;
+}
+
+PreparedMesh prepare(const Mesh& Th) {
+  PreparedMesh p;
+  p.mesh = to_core_mesh(Th);
+  p.edges = am::build_edges(p.mesh);
+  p.extent = bounding_box(p.mesh);
+  return p;
+}
+
+PreparedMesh& cached_mesh(const Mesh& Th) {
+  static PreparedMesh last;
+  if (!same_mesh(Th, last.mesh)) {
+    last = PreparedMesh{};  // free the old one first
+    last = prepare(Th);
+  }
+  return last;
+}
+
+// Derivatives of order m from nodal values of degree 1..3 (core recovery; with the cache, by
+// the mesh's prepared recovery).
+am::DerivativeField recover(PreparedMesh& prep, const am::FeFunction& u, int order, bool cache) {
+  if (cache) return prep.recovery(u.degree, order).apply(u.vertex_values, u.edge_values, u.cell_values);
+  const am::TriangleMesh& mesh = prep.mesh;
   if (u.degree == 1) return am::recover_derivatives_p1(mesh, u.vertex_values, order);
-  if (u.degree == 2) return am::recover_derivatives_p2(mesh, edges, u.vertex_values, u.edge_values, order);
-  return am::recover_derivatives_p3(mesh, edges, u.vertex_values, u.edge_values, u.cell_values, order);
+  if (u.degree == 2) return am::recover_derivatives_p2(mesh, prep.edges, u.vertex_values, u.edge_values, order);
+  return am::recover_derivatives_p3(mesh, prep.edges, u.vertex_values, u.edge_values, u.cell_values, order);
 }
 
 AnyType AnisoMetric::operator()(Stack stack) const {
@@ -355,10 +412,14 @@ AnyType AnisoMetric::compute(Stack stack) const {
     stages << ' ' << name << ' ' << static_cast<double>(now - clk) / CLOCKS_PER_SEC;
     clk = now;
   };
-  const am::TriangleMesh mesh = to_core_mesh(Th);
-  const Call call = read_options(stack, mesh);
+  const long cache = arg(kCache, stack, 1L);
+  if (cache != 0 && cache != 1) ExecError("anisoMetric: cache must be 0 or 1, got " + num(cache));
+  std::optional<PreparedMesh> once;
+  PreparedMesh& prep = cache == 1 ? cached_mesh(Th) : once.emplace(prepare(Th));
+  const am::TriangleMesh& mesh = prep.mesh;
+  const am::EdgeTable& edges = prep.edges;
+  const Call call = read_options(stack, prep.extent);
   const am::MetricOptions& options = call.metric;
-  const am::EdgeTable edges = am::build_edges(mesh);
   stage("mesh");
 
   // ---- derivatives (core recovery) and metric (core metric field) ----
@@ -368,7 +429,7 @@ AnyType AnisoMetric::compute(Stack stack) const {
   const am::FeFunction values =
       data == Data::Sampled ? sample_nodes(stack, expu, Th, edges, nodes) : read_dofs(stack, expfe, Th, edges, data);
   stage("values");
-  const am::DerivativeField derivatives = recover(mesh, edges, values, options.spec.order());
+  const am::DerivativeField derivatives = recover(prep, values, options.spec.order(), cache == 1);
   stage("recovery");
   am::MetricFieldResult field = am::build_metric_field(mesh, derivatives, options);
   stage("metric");

@@ -313,6 +313,15 @@ void throughput(int n) {
   run("P2 Hessian, q=3 (default)", [&] { return recover_derivatives_p2(mesh, edges, vv, ev, 2); });
   run("P2 d3f, q=4 (default)", [&] { return recover_derivatives_p2(mesh, edges, vv, ev, 3); });
   run("P2 d3f, q=3", [&] { return recover_derivatives_p2(mesh, edges, vv, ev, 3, q2); });
+  // the prepared recovery (RecoveryOperator): cold = building it, warm = applying it to data
+  run("P1 Hessian, prepared: build (cold)", [&] { return RecoveryOperator::p1(mesh, 2); });
+  const RecoveryOperator p1h = RecoveryOperator::p1(mesh, 2);
+  run("P1 Hessian, prepared: apply (warm)", [&] { return p1h.apply(vv); });
+  run("P2 d3f, prepared: build (cold)", [&] { return RecoveryOperator::p2(mesh, edges, 3); });
+  const RecoveryOperator p2t = RecoveryOperator::p2(mesh, edges, 3);
+  run("P2 d3f, prepared: apply (warm)", [&] { return p2t.apply(vv, ev); });
+  std::printf("   prepared memory: P1 Hessian %.0f B/vertex, P2 d3f %.0f B/vertex\n",
+              double(p1h.memory_bytes()) / double(mesh.num_vertices()), double(p2t.memory_bytes()) / double(mesh.num_vertices()));
   run("P1 Hessian, Green + 3 Jacobi (MetricPk-style)", [&] { return green_jacobi(mesh, edges, vv, ev, 2); });
   run("P2 d3f, Green + 3 Jacobi (MetricPk-style)", [&] { return green_jacobi(mesh, edges, vv, ev, 3); });
   run("sample_derivatives, AnalyticFunction, order 3", [&] { return sample_derivatives(mesh, fun, 3); });
@@ -403,6 +412,10 @@ void expression_accuracy() {
 
 int main(int argc, char** argv) {
   const int max_n = argc > 1 ? std::atoi(argv[1]) : 256;
+  if (argc > 2 && std::string(argv[2]) == "throughput") {  // bench_recovery N throughput: that table only
+    throughput(max_n);
+    return 0;
+  }
   expression_accuracy();
   expression_speed();
   throughput(max_n);

@@ -434,33 +434,44 @@ DerivativeField recover_from(const TriangleMesh& mesh, const EdgeTable* edges, i
 }  // namespace
 
 // ---- the prepared recovery ------------------------------------------------------------------
+// The fits of the vertices of one chunk [b, b + kChunk): the patch of vertex b + j is
+// nodes[start[j] .. start[j+1]), its (order + 1) rows (of that length) from (order + 1) start[j].
+struct OperatorChunk {
+  std::vector<int> start, nodes;
+  std::vector<double> rows;
+};
+
 struct RecoveryOperator::Impl {
   int data_degree = 1, order = 2;
   RecoveryOptions options;
   std::size_t num_vertices = 0, num_edges = 0, num_triangles = 0;
-  std::vector<std::size_t> start;  // the patch of v: nodes[start[v] .. start[v+1])
-  std::vector<int> nodes;
-  std::vector<double> rows;        // (order + 1) rows of the patch's length per vertex, from (order+1) start[v]
+  std::vector<OperatorChunk> chunks;  // written once each, by one thread: no copy, no regrowth
   std::vector<Sym2> whitening;
   std::vector<VertexFit> fits;
   std::vector<std::uint8_t> on_boundary;
-  Csr nbr;                         // the smoothing sweeps
+  Csr nbr;  // the smoothing sweeps
 };
 
 namespace {
 
-// The fits of the vertices [b, e) into chunk-local arrays (appended in vertex order).
-void build_chunk(RecoveryOperator::Impl& op, std::size_t b, std::size_t e, PatchBuilder& patch,
-                 Scratch& s, std::vector<int>& nodes, std::vector<double>& rows) {
+// The fits of the vertices [b, e) into their chunk.
+void build_chunk(RecoveryOperator::Impl& op, std::size_t b, std::size_t e, PatchBuilder& patch, Scratch& s,
+                 OperatorChunk& chunk) {
   const int m1 = op.order + 1;
+  constexpr std::size_t kTypicalPatch = 20;  // nodes of an interior 2-ring (P1) or 1-ring (P2)
+  chunk.start.assign(1, 0);
+  chunk.nodes.reserve((e - b) * kTypicalPatch);
+  chunk.rows.reserve((e - b) * kTypicalPatch * m1);
   for (std::size_t v = b; v < e; ++v) {
     FitSink sink;
     op.fits[v] = fit_vertex(static_cast<int>(v), op.on_boundary[v] != 0, op.order, op.options, patch, s, sink);
     op.whitening[v] = sink.whitening;
-    op.start[v + 1] = static_cast<std::size_t>(sink.nodes);  // lengths, summed afterwards
-    nodes.insert(nodes.end(), patch.node_ids(), patch.node_ids() + sink.nodes);
-    rows.insert(rows.end(), s.op.data(), s.op.data() + m1 * sink.nodes);
+    chunk.nodes.insert(chunk.nodes.end(), patch.node_ids(), patch.node_ids() + sink.nodes);
+    chunk.rows.insert(chunk.rows.end(), s.op.data(), s.op.data() + m1 * sink.nodes);
+    chunk.start.push_back(static_cast<int>(chunk.nodes.size()));
   }
+  chunk.nodes.shrink_to_fit();
+  chunk.rows.shrink_to_fit();
 }
 
 }  // namespace
@@ -472,31 +483,20 @@ RecoveryOperator::RecoveryOperator(const TriangleMesh& mesh, const EdgeTable* ed
   const std::size_t nv = mesh.num_vertices();
   op->data_degree = data_degree, op->order = order, op->options = options;
   op->num_vertices = nv, op->num_edges = edges ? edges->edges.size() : 0, op->num_triangles = mesh.num_triangles();
-  op->start.assign(nv + 1, 0);
   op->whitening.resize(nv);
   op->fits.resize(nv);
   op->on_boundary = boundary_vertices(lay.nbr, lay.tris);
-  const std::size_t nchunks = (nv + kChunk - 1) / kChunk;
-  std::vector<std::vector<int>> nodes(nchunks);
-  std::vector<std::vector<double>> rows(nchunks);
+  op->chunks.resize((nv + kChunk - 1) / kChunk);
+  const auto nchunks = static_cast<std::ptrdiff_t>(op->chunks.size());
 #pragma omp parallel if (nchunks > 1)
   {
     PatchBuilder patch(lay);
     Scratch s;
 #pragma omp for schedule(dynamic, 1)
-    for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(nchunks); ++c) {
+    for (std::ptrdiff_t c = 0; c < nchunks; ++c) {
       const std::size_t b = static_cast<std::size_t>(c) * kChunk;
-      build_chunk(*op, b, std::min(nv, b + kChunk), patch, s, nodes[c], rows[c]);
+      build_chunk(*op, b, std::min(nv, b + kChunk), patch, s, op->chunks[c]);
     }
-  }
-  for (std::size_t v = 0; v < nv; ++v) op->start[v + 1] += op->start[v];
-  op->nodes.reserve(op->start[nv]);
-  op->rows.reserve(op->start[nv] * static_cast<std::size_t>(order + 1));
-  for (std::size_t c = 0; c < nchunks; ++c) {
-    op->nodes.insert(op->nodes.end(), nodes[c].begin(), nodes[c].end());
-    op->rows.insert(op->rows.end(), rows[c].begin(), rows[c].end());
-    std::vector<int>().swap(nodes[c]);
-    std::vector<double>().swap(rows[c]);
   }
   if (options.smoothing_sweeps > 0) op->nbr = lay.nbr;
   impl_ = std::move(op);
@@ -520,9 +520,11 @@ const RecoveryOptions& RecoveryOperator::options() const { return impl_->options
 
 std::size_t RecoveryOperator::memory_bytes() const {
   const Impl& op = *impl_;
-  return op.start.size() * sizeof(std::size_t) + op.nodes.size() * sizeof(int) + op.rows.size() * sizeof(double) +
-         op.whitening.size() * sizeof(Sym2) + op.fits.size() * sizeof(VertexFit) + op.on_boundary.size() +
-         (op.nbr.start.size() + op.nbr.items.size()) * sizeof(int);
+  std::size_t bytes = op.whitening.size() * sizeof(Sym2) + op.fits.size() * sizeof(VertexFit) +
+                      op.on_boundary.size() + (op.nbr.start.size() + op.nbr.items.size()) * sizeof(int);
+  for (const OperatorChunk& c : op.chunks)
+    bytes += (c.start.capacity() + c.nodes.capacity()) * sizeof(int) + c.rows.capacity() * sizeof(double);
+  return bytes;
 }
 
 // Step 5 of recovery.hpp with the stored fit: dg = rows (f - f_v), the noise floor, the pull-back.
@@ -534,20 +536,24 @@ DerivativeField RecoveryOperator::apply(std::span<const double> vertex_values, s
                      triangle_values, "RecoveryOperator::apply");
   const int m1 = op.order + 1;
   DerivativeField field = make_field(op.num_vertices, op.order);
-  for_each_chunk(op.num_vertices, [&](std::size_t b, std::size_t e) {
-    double f[kMaxPatchNodes], dg[detail::kMaxOrder + 1];
-    for (std::size_t v = b; v < e; ++v) {
-      const int n = static_cast<int>(op.start[v + 1] - op.start[v]);
-      const double scale = patch_values(op.nodes.data() + op.start[v], n, values, v, f);
-      const double* row = op.rows.data() + op.start[v] * static_cast<std::size_t>(m1);
-      for (int s = 0; s < m1; ++s, row += n) {
-        double sum = 0;
-        for (int i = 0; i < n; ++i) sum += row[i] * f[i];
-        dg[s] = sum;
-      }
-      finish(dg, op.whitening[v], op.order, op.options.noise_floor, scale, field.values.data() + v * m1);
-    }
-  });
+  for_each_chunk(
+      op.num_vertices,
+      [&](std::size_t b, std::size_t e) {
+        const OperatorChunk& chunk = op.chunks[b / kChunk];
+        double f[kMaxPatchNodes], dg[detail::kMaxOrder + 1];
+        for (std::size_t v = b; v < e; ++v) {
+          const int j = static_cast<int>(v - b), n = chunk.start[j + 1] - chunk.start[j];
+          const double scale = patch_values(chunk.nodes.data() + chunk.start[j], n, values, v, f);
+          const double* row = chunk.rows.data() + static_cast<std::size_t>(chunk.start[j]) * m1;
+          for (int s = 0; s < m1; ++s, row += n) {
+            double sum = 0;
+            for (int i = 0; i < n; ++i) sum += row[i] * f[i];
+            dg[s] = sum;
+          }
+          finish(dg, op.whitening[v], op.order, op.options.noise_floor, scale, field.values.data() + v * m1);
+        }
+      },
+      true, kChunk);
   smooth(op.nbr, op.options.smoothing_sweeps, field);
   if (report) summarise(op.fits, op.on_boundary, *report);
   return field;
