@@ -15,6 +15,8 @@
 #include <fmt/format.h>
 
 #include "anisometric/metric_field.hpp"
+#include "anisometric/recovery.hpp"
+#include "anisometric/reference_function.hpp"
 #include "anisometric/shape_matrix.hpp"
 #include "bench_timing.hpp"
 
@@ -25,6 +27,28 @@ namespace {
 template <class F>
 double time_per_call(std::size_t n, F&& f) {
   return n / bench::best_cpu_seconds(3, f) / 1e6;  // million per second, best of 3 runs
+}
+
+// The plugin's call on square(s, s) of [-1, 1]^2 (s^2 ~ n): the reference function's exact
+// derivatives, the plugin's defaults (target 20000, hmin 1e-6 diam, hmax 1, the diameter
+// constraint of 4 edges of the uniform mesh, alpha 1000 for L2-P2).
+void plugin_settings(std::size_t n) {
+  const int side = static_cast<int>(std::sqrt(static_cast<double>(n)));
+  const TriangleMesh mesh = structured_rectangle(-1, 1, -1, 1, side, side);
+  fmt::print("build_metric_field, the plugin's defaults, reference function, {} vertices\n", mesh.num_vertices());
+  volatile double sink = 0;
+  for (int degree : {1, 2})
+    for (Norm norm : {Norm::Lp, Norm::W1p}) {
+      const DerivativeField field = sample_derivatives(mesh, *thesis_reference_function(), degree + 1);
+      MetricOptions opt;
+      opt.spec = {norm, 2, degree, degree == 2 && norm == Norm::Lp ? 1000.0 : 0.0};
+      opt.target_triangles = 20000;
+      opt.hmin = 1e-6 * std::sqrt(8.0);
+      opt.hmax = 1;
+      opt.max_diameter = diameter_bound(4, 4, opt.target_triangles);
+      const double rate = time_per_call(mesh.num_vertices(), [&] { sink = sink + build_metric_field(mesh, field, opt).scale; });
+      fmt::print("{:<36} {:>14.2f}\n", fmt::format("  {}-P{}", norm_name(norm, 2), degree), rate);
+    }
 }
 
 }  // namespace
@@ -92,5 +116,6 @@ int main(int argc, char** argv) {
       const double rate = time_per_call(mesh.num_vertices(), [&] { sink = sink + build_metric_field(mesh, field, opt).scale; });
       fmt::print("{:<36} {:>14.2f}\n", fmt::format("build_metric_field {}-P{} (scaled)", norm_name(norm, 2), degree), rate);
     }
+  plugin_settings(n);
   return 0;
 }

@@ -3,12 +3,14 @@
 #include "anisometric/metric_field.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cstdint>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -151,8 +153,10 @@ constexpr std::size_t kParallelMinimum = 4096;
 // The unscaled metric g = (det H)^e H, computed on H normalised by its largest eigenvalue s:
 // g = s^(1 + 2e) (det Hn)^e Hn, so that no power of a tiny determinant under/overflows.
 // Returned as eigen-decomposition so that scaling and clamping are cheap.
-Eigen2 unscaled_metric(const Sym2& shape, double e) {
+// `shape_l1`: the largest eigenvalue of the shape itself (before the safety net).
+Eigen2 unscaled_metric(const Sym2& shape, double e, double& shape_l1) {
   Eigen2 eig = eigen(shape);
+  shape_l1 = eig.l1;
   eig.l1 = std::fmax(eig.l1, 0.0);
   eig.l2 = std::fmax(eig.l2, eig.l1 / (kMaxAnisotropy * kMaxAnisotropy));
   const double s = eig.l1;
@@ -170,14 +174,19 @@ struct ScaleSolution {
 // w_v the integral of the vertex's hat function. Without clamps count is linear in C; with
 // them it is continuous and non-decreasing: bracket in log C, then a safeguarded secant in
 // (log C, log count). Unreachable targets saturate at the clamps.
-ScaleSolution solve_scale(const TriangleMesh& mesh, const std::vector<Eigen2>& g, double target, double hmin,
-                          double hmax) {
-  const std::size_t n = g.size();
-  std::vector<double> weight(n, 0.0);
+// w_v: the integral of the hat function of v (a third of the area of its triangles).
+std::vector<double> hat_integrals(const TriangleMesh& mesh) {
+  std::vector<double> weight(mesh.num_vertices(), 0.0);
   for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
     const double a = mesh.area(t) / 3;
     for (int k : mesh.triangles[t]) weight[k] += a;
   }
+  return weight;
+}
+
+ScaleSolution solve_scale(const std::vector<double>& weight, const std::vector<Eigen2>& g, double target, double hmin,
+                          double hmax) {
+  const std::size_t n = g.size();
   const double lmin = 1 / (hmax * hmax), lmax = 1 / (hmin * hmin);
   auto clampl = [&](double l) { return std::clamp(l, lmin, lmax); };
   auto count = [&](double scale) {
@@ -189,6 +198,10 @@ ScaleSolution solve_scale(const TriangleMesh& mesh, const std::vector<Eigen2>& g
       4 / std::sqrt(3.0) * chunked_sum(n, [&](std::size_t v) { return weight[v] * std::sqrt(g[v].l1 * g[v].l2); });
   double scale = unclamped > 0 ? target / unclamped : 1.0;
   if (!std::isfinite(scale) || scale <= 0) scale = 1.0;
+  // no clamp binds at the linear solution (the usual case): it is the solution
+  double largest = 0, smallest = kInf;
+  for (const Eigen2& e : g) largest = std::fmax(largest, e.l1), smallest = std::fmin(smallest, e.l2);
+  if (unclamped > 0 && scale * largest <= lmax && scale * smallest >= lmin) return {scale, count(scale)};
   const double cmin = count(0.0), cmax = count(1e300);
   if (target <= cmin) return {0.0, cmin};
   if (target >= cmax) return {1e300, cmax};
@@ -309,9 +322,105 @@ void unscaled_metrics(const std::vector<Sym2>& shapes, double e, std::vector<Eig
   g.resize(shapes.size());
   l1.resize(shapes.size());
 #pragma omp parallel for schedule(static) if (shapes.size() > kParallelMinimum)
-  for (std::size_t v = 0; v < shapes.size(); ++v) {
-    g[v] = unscaled_metric(shapes[v], e);
-    l1[v] = eigen(shapes[v]).l1;
+  for (std::size_t v = 0; v < shapes.size(); ++v) g[v] = unscaled_metric(shapes[v], e, l1[v]);
+}
+
+// The floor delta_v = 1 / (C (det h_v)^e D^2) of the diameter constraint from the current
+// unscaled metric (g, l1 = its shape's largest eigenvalue): (det h)^e = g.l1 / h.l1; a zero
+// shape (no derivative) gives the fixed point of delta = 1 / (C delta^(2e) D^2) directly.
+double diameter_floor(const Eigen2& g, double l1, double scale, double d2, double e) {
+  const double factor = g.l1 > 0 ? g.l1 / l1 : std::pow(1 / (scale * d2), 2 * e / (1 + 2 * e));
+  return 1 / (scale * factor * d2);
+}
+
+// What the rounds of one vertex start from: its unconstrained shape (floor 0), metric and
+// shape eigenvalues. A floor at most the shape's smallest eigenvalue leaves it unchanged (the
+// unconstrained optimum satisfies the constraint: eq. family2, Proposition family3), except for
+// L^p P2 without alpha, whose constrained family has an absolute floor instead of the relative
+// one of the unconstrained shape (then every floor is computed).
+// `eigenvalue_floor`: the constrained shape is the unconstrained one with its eigenvalues
+// floored, max(l_i, delta) in its frame: L^p P1 (eigenvalues max(|lambda_i|, lambda_max /
+// alpha^2, delta), eq. family2) and, without alpha, W^{1,p} P1/P2 and P3. Then the rounds run
+// on log l_i (ln[0] >= ln[1]) without building any matrix.
+struct Unconstrained {
+  std::vector<Eigen2> g;
+  std::vector<double> l1, lmin;  // lmin (no eigenvalue floor): the floor below which the shape is unchanged (-1: none)
+  bool eigenvalue_floor = false;
+  std::vector<std::array<double, 2>> ln;  // log of the shape's eigenvalues (-inf for <= 0)
+};
+
+bool floors_eigenvalues(const MetricSpec& spec) {
+  return (spec.degree == 1 && spec.norm == Norm::Lp) || spec.alpha == 0;
+}
+
+Unconstrained unconstrained(const std::vector<Sym2>& shapes, const MetricSpec& spec, const std::vector<Eigen2>& g,
+                            const std::vector<double>& l1) {
+  Unconstrained u{g, l1, {}, floors_eigenvalues(spec), {}};
+  if (u.eigenvalue_floor) {
+    u.ln.resize(shapes.size());
+  } else {
+    u.lmin.assign(shapes.size(), -1.0);
+    if (spec.norm == Norm::Lp && spec.degree == 2 && spec.alpha == 0) return u;
+  }
+  auto log_of = [](double l) { return l > 0 ? std::log(l) : -kInf; };
+  for_each_chunk(shapes.size(), [&](std::size_t b, std::size_t end) {
+    for (std::size_t v = b; v < end; ++v) {
+      const Eigen2 eig = eigen(shapes[v]);
+      if (u.eigenvalue_floor) u.ln[v] = {log_of(eig.l1), log_of(eig.l2)};
+      else u.lmin[v] = eig.l2;
+    }
+  });
+  return u;
+}
+
+// vertex_rounds for an eigenvalue floor, in logs: ln delta = -ln(C D^2) - e (ln a + ln b) with
+// a, b the floored eigenvalues (b >= a / kMaxAnisotropy^2, the safety net of unscaled_metric),
+// and the unscaled metric a^(1+e) b^e (1, b/a) in the shape's frame at the end.
+void vertex_rounds_in_logs(std::size_t v, double e, double ln_cd2, const Unconstrained& u, Eigen2& g, double& l1) {
+  const double ln_net = 2 * std::log(kMaxAnisotropy);
+  const double l_a = u.ln[v][0], l_b = u.ln[v][1];
+  double la = 0, lb = 0;
+  double ln_delta = -ln_cd2 / (1 + 2 * e);  // a zero shape: the fixed point, isotropic at the floor
+  if (l_a > -kInf) {
+    double ln_factor = std::log(g.l1 / l1);  // (det h)^e of the current shape
+    for (int inner = 0; inner < 3; ++inner) {
+      ln_delta = -ln_cd2 - ln_factor;
+      if (ln_delta <= l_b) {  // inactive: the unconstrained shape
+        g = u.g[v], l1 = u.l1[v];
+        return;
+      }
+      la = std::max(l_a, ln_delta);  // logs of positive numbers or -inf: no NaN
+      lb = std::max(ln_delta, la - ln_net);
+      ln_factor = e * (la + lb);
+    }
+  } else {
+    la = lb = ln_delta;
+  }
+  const double cs = u.g[v].cs, sn = u.g[v].sn, factor = std::exp((1 + e) * la + e * lb);
+  g = {factor, factor * std::exp(lb - la), cs, sn};
+  l1 = std::exp(la);
+}
+
+// The inner rounds of one vertex at the scale C (no patch supremum: vertices are independent):
+// floor, constrained shape, metric, three times, stopping where the floor is inactive.
+void vertex_rounds(std::size_t v, const DerivativeField& derivatives, const MetricOptions& options, double e,
+                   double scale, double d2, const std::vector<Sym2>& p3, const Unconstrained& u, Eigen2& g,
+                   double& l1) {
+  if (u.eigenvalue_floor) return vertex_rounds_in_logs(v, e, std::log(scale * d2), u, g, l1);
+  for (int inner = 0; inner < 3; ++inner) {
+    const double delta = diameter_floor(g, l1, scale, d2, e);
+    if (delta <= u.lmin[v]) {
+      g = u.g[v], l1 = u.l1[v];
+      return;
+    }
+    Sym2 shape;
+    try {
+      shape = p3.empty() ? shape_matrix(options.spec, derivatives.at(v), delta) : floored_p3(options.spec, p3[v], delta);
+    } catch (const std::invalid_argument& err) {
+      throw std::invalid_argument(fmt::format("vertex {}: {}", v, err.what()));
+    }
+    if (!shape.finite()) throw std::invalid_argument(fmt::format("vertex {}: derivatives too large: the shape matrix overflows", v));
+    g = unscaled_metric(shape, e, l1);
   }
 }
 
@@ -319,27 +428,32 @@ void unscaled_metrics(const std::vector<Sym2>& shapes, double e, std::vector<Eig
 // final metric is C (det h_v)^e h_v; with h_v >= delta_v Id its eigenvalues are >= 1/D^2 when
 // delta_v = 1 / (C (det h_v)^e D^2). delta_v depends on h_v (through det, with e < 0: a
 // contraction of rate |e| <= 1/4) and C on all of them: rounds of both until C settles (1e-4).
-// p3: the P3 optima without floor (empty for P1/P2).
-ScaleSolution constrain_diameter(const TriangleMesh& mesh, const DerivativeField& derivatives,
+// Without the patch supremum the three inner rounds run per vertex (and stop where the floor
+// is inactive); with it the shapes of neighbours couple, so each inner round is a sweep.
+// p3: the P3 optima without floor (empty for P1/P2). shapes: the unconstrained shapes.
+ScaleSolution constrain_diameter(const std::vector<double>& weight, const DerivativeField& derivatives,
                                  const MetricOptions& options, double e, const Patches* patches,
-                                 const std::vector<Sym2>& p3, std::vector<Eigen2>& g, std::vector<double>& l1,
-                                 ScaleSolution sol) {
+                                 const std::vector<Sym2>& p3, std::vector<Sym2> shapes, std::vector<Eigen2>& g,
+                                 std::vector<double>& l1, ScaleSolution sol) {
   const double d2 = options.max_diameter * options.max_diameter;
-  std::vector<double> delta(g.size(), 0.0);
+  const Unconstrained u = patches ? Unconstrained{} : unconstrained(shapes, options.spec, g, l1);
+  std::vector<Sym2>().swap(shapes);
+  std::vector<double> delta(patches ? g.size() : 0, 0.0);
   for (int round = 0; round < 30; ++round) {
     const double previous = sol.scale;
     // saturated at the clamps (e.g. no derivative anywhere: the count does not depend on C)
     if (!(sol.scale > 0) || !(sol.scale < 1e300)) break;
-    for (int inner = 0; inner < 3; ++inner) {
-      for (std::size_t v = 0; v < g.size(); ++v) {
-        // (det h)^e = g.l1 / h.l1; a zero shape (no derivative) gives the fixed point of
-        // delta = 1 / (C delta^(2e) D^2) directly
-        const double factor = g[v].l1 > 0 ? g[v].l1 / l1[v] : std::pow(1 / (sol.scale * d2), 2 * e / (1 + 2 * e));
-        delta[v] = 1 / (sol.scale * factor * d2);
+    if (!patches) {
+      for_each_chunk(g.size(), [&](std::size_t b, std::size_t end) {
+        for (std::size_t v = b; v < end; ++v) vertex_rounds(v, derivatives, options, e, sol.scale, d2, p3, u, g[v], l1[v]);
+      });
+    } else {
+      for (int inner = 0; inner < 3; ++inner) {
+        for (std::size_t v = 0; v < g.size(); ++v) delta[v] = diameter_floor(g[v], l1[v], sol.scale, d2, e);
+        unscaled_metrics(shapes_of(derivatives, options, delta, patches, p3), e, g, l1);
       }
-      unscaled_metrics(shapes_of(derivatives, options, delta, patches, p3), e, g, l1);
     }
-    sol = solve_scale(mesh, g, options.target_triangles, options.hmin, options.hmax);
+    sol = solve_scale(weight, g, options.target_triangles, options.hmin, options.hmax);
     if (std::fabs(sol.scale / previous - 1) < 1e-4) break;
   }
   return sol;
@@ -366,9 +480,11 @@ MetricFieldResult build_metric_field(const TriangleMesh& mesh, const DerivativeF
   const std::vector<Sym2> p3 = spec.degree == 3 ? point_shapes(derivatives, options, {}, {}) : std::vector<Sym2>{};
   std::vector<Eigen2> g;
   std::vector<double> l1;
-  unscaled_metrics(shapes_of(derivatives, options, {}, pp, p3), e, g, l1);
-  ScaleSolution sol = solve_scale(mesh, g, options.target_triangles, options.hmin, options.hmax);
-  if (options.max_diameter > 0) sol = constrain_diameter(mesh, derivatives, options, e, pp, p3, g, l1, sol);
+  std::vector<Sym2> shapes = shapes_of(derivatives, options, {}, pp, p3);
+  unscaled_metrics(shapes, e, g, l1);
+  const std::vector<double> weight = hat_integrals(mesh);
+  ScaleSolution sol = solve_scale(weight, g, options.target_triangles, options.hmin, options.hmax);
+  if (options.max_diameter > 0) sol = constrain_diameter(weight, derivatives, options, e, pp, p3, std::move(shapes), g, l1, sol);
   MetricFieldResult result;
   result.metric = apply_scale(g, sol.scale, options.hmin, options.hmax);
   result.scale = sol.scale;
@@ -384,7 +500,7 @@ double rescale_to_target(const TriangleMesh& mesh, std::vector<Sym2>& metric, do
   for_each_chunk(metric.size(), [&](std::size_t b, std::size_t e) {
     for (std::size_t v = b; v < e; ++v) g[v] = eigen(metric[v]);
   });
-  const ScaleSolution sol = solve_scale(mesh, g, target, hmin, hmax);
+  const ScaleSolution sol = solve_scale(hat_integrals(mesh), g, target, hmin, hmax);
   metric = apply_scale(g, sol.scale, hmin, hmax);
   return sol.scale;
 }
