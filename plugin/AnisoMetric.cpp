@@ -25,8 +25,10 @@
 // Data: `u` is any real expression (a func, a formula, an FE function).
 //  - A scalar P1 FE function on Th: its vertex values (the dofs), P1 recovery.
 //  - A scalar P2 FE function on Th: its dofs (vertices + edge midpoints), P2 recovery.
-//  - Anything else: sampled at the P2 Lagrange nodes of Th (P3 nodes for degree 3),
-//    recovery of the derivatives of order m = degree + 1 from those nodes.
+//  - Anything else: sampled at the Lagrange nodes of Th of the metric's degree (vertices for
+//    degree 1, P2 nodes for 2, P3 nodes for 3), recovery of the derivatives of order
+//    m = degree + 1 from those nodes.
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <exception>
@@ -34,6 +36,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ff++.hpp"
@@ -311,24 +314,33 @@ am::FeFunction read_dofs(Stack stack, Expression expfe, const Mesh& Th, const am
 
 // The core's view of a FreeFem mesh, kept between calls (cache=1): the mesh, its edges, its
 // extent and the prepared recoveries (RecoveryOperator: the fits of every vertex patch as
-// pseudo-inverse rows, ~0.5 kB per vertex each) of the last mesh seen. A call on a mesh with
+// pseudo-inverse rows, 0.5-1.5 kB per vertex each) of the last mesh seen. A call on a mesh with
 // the same vertices and triangles (compared exactly, not by a checksum) reuses them; any other
-// mesh replaces them, so a changed mesh is never served stale.
+// mesh replaces them, so a changed mesh is never served stale. Preparing a recovery costs
+// about twice a direct one, so the first call of a (data layout, order) on a mesh recovers
+// directly (an adaptation loop, a new mesh per call, pays nothing more) and the second one
+// prepares it for the next.
 struct PreparedMesh {
   am::TriangleMesh mesh;
   am::EdgeTable edges;
   am::Extent extent;
   std::vector<am::RecoveryOperator> recoveries;  // at most kMaxRecoveries, the newest last
+  std::vector<std::pair<int, int>> seen;         // (data degree, order) recovered once directly
   static constexpr std::size_t kMaxRecoveries = 4;
 
-  const am::RecoveryOperator& recovery(int data_degree, int order) {
+  const am::RecoveryOperator* recovery(int data_degree, int order) {
     for (const am::RecoveryOperator& r : recoveries)
-      if (r.data_degree() == data_degree && r.order() == order) return r;
+      if (r.data_degree() == data_degree && r.order() == order) return &r;
+    const std::pair<int, int> key{data_degree, order};
+    if (std::find(seen.begin(), seen.end(), key) == seen.end()) {
+      seen.push_back(key);
+      return nullptr;
+    }
     if (recoveries.size() == kMaxRecoveries) recoveries.erase(recoveries.begin());
     recoveries.push_back(data_degree == 1   ? am::RecoveryOperator::p1(mesh, order)
                          : data_degree == 2 ? am::RecoveryOperator::p2(mesh, edges, order)
                                             : am::RecoveryOperator::p3(mesh, edges, order));
-    return recoveries.back();
+    return &recoveries.back();
   }
 };
 
@@ -363,7 +375,8 @@ PreparedMesh& cached_mesh(const Mesh& Th) {
 // Derivatives of order m from nodal values of degree 1..3 (core recovery; with the cache, by
 // the mesh's prepared recovery).
 am::DerivativeField recover(PreparedMesh& prep, const am::FeFunction& u, int order, bool cache) {
-  if (cache) return prep.recovery(u.degree, order).apply(u.vertex_values, u.edge_values, u.cell_values);
+  if (const am::RecoveryOperator* op = cache ? prep.recovery(u.degree, order) : nullptr)
+    return op->apply(u.vertex_values, u.edge_values, u.cell_values);
   const am::TriangleMesh& mesh = prep.mesh;
   if (u.degree == 1) return am::recover_derivatives_p1(mesh, u.vertex_values, order);
   if (u.degree == 2) return am::recover_derivatives_p2(mesh, prep.edges, u.vertex_values, u.edge_values, order);
@@ -424,8 +437,10 @@ AnyType AnisoMetric::compute(Stack stack) const {
 
   // ---- derivatives (core recovery) and metric (core metric field) ----
   const Data data = classify(stack, expfe, Th, edges.edges.size());
-  // P1/P2 dofs are used as they are; other data is sampled at the P2 nodes (P3 for degree 3)
-  const int nodes = data == Data::P1Dofs ? 1 : data == Data::P2Dofs ? 2 : std::max(2, options.spec.degree);
+  // P1/P2 dofs are used as they are; other data is sampled at the Lagrange nodes of the
+  // metric's degree: the vertices for degree 1 (the Hessian from vertex values, as P1 data),
+  // the P2 nodes for degree 2 and the P3 nodes for degree 3
+  const int nodes = data == Data::P1Dofs ? 1 : data == Data::P2Dofs ? 2 : options.spec.degree;
   const am::FeFunction values =
       data == Data::Sampled ? sample_nodes(stack, expu, Th, edges, nodes) : read_dofs(stack, expfe, Th, edges, data);
   stage("values");
