@@ -16,7 +16,10 @@
 // threads= (0 = all cores), diameter= and patch= as the program's --threads, --diameter, --patch.
 // cache=1 (default) keeps the core's copy of the last mesh and its prepared recoveries (the
 // least-squares fits of every vertex patch, which depend on the geometry only) for the next
-// call on the same mesh; cache=0 converts the mesh for this call only and recovers directly.
+// call on the same mesh (the first call of a data layout and order recovers directly, the
+// second prepares, the next ones reuse); cache=0 converts the mesh for this call only and
+// recovers directly. Both recoveries are the same fits, rounded differently: results agree to
+// ~1e-12 relative, and each is bitwise the same for any number of threads.
 //
 // MetricPk's named parameters are accepted too, with MetricPk's meaning (kDeg, rDeg, pExp,
 // mass, Derivatives, ...; metricpk_names.hpp): a MetricPk script runs with only the name
@@ -25,9 +28,8 @@
 // Data: `u` is any real expression (a func, a formula, an FE function).
 //  - A scalar P1 FE function on Th: its vertex values (the dofs), P1 recovery.
 //  - A scalar P2 FE function on Th: its dofs (vertices + edge midpoints), P2 recovery.
-//  - Anything else: sampled at the Lagrange nodes of Th of the metric's degree (vertices for
-//    degree 1, P2 nodes for 2, P3 nodes for 3), recovery of the derivatives of order
-//    m = degree + 1 from those nodes.
+//  - Anything else: sampled at the P2 Lagrange nodes of Th (P3 nodes for degree 3),
+//    recovery of the derivatives of order m = degree + 1 from those nodes.
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -437,10 +439,8 @@ AnyType AnisoMetric::compute(Stack stack) const {
 
   // ---- derivatives (core recovery) and metric (core metric field) ----
   const Data data = classify(stack, expfe, Th, edges.edges.size());
-  // P1/P2 dofs are used as they are; other data is sampled at the Lagrange nodes of the
-  // metric's degree: the vertices for degree 1 (the Hessian from vertex values, as P1 data),
-  // the P2 nodes for degree 2 and the P3 nodes for degree 3
-  const int nodes = data == Data::P1Dofs ? 1 : data == Data::P2Dofs ? 2 : options.spec.degree;
+  // P1/P2 dofs are used as they are; other data is sampled at the P2 nodes (P3 for degree 3)
+  const int nodes = data == Data::P1Dofs ? 1 : data == Data::P2Dofs ? 2 : std::max(2, options.spec.degree);
   const am::FeFunction values =
       data == Data::Sampled ? sample_nodes(stack, expu, Th, edges, nodes) : read_dofs(stack, expfe, Th, edges, data);
   stage("values");

@@ -373,32 +373,34 @@ Unconstrained unconstrained(const std::vector<Sym2>& shapes, const MetricSpec& s
   return u;
 }
 
-// vertex_rounds for an eigenvalue floor, in logs: ln delta = -ln(C D^2) - e (ln a + ln b) with
-// a, b the floored eigenvalues (b >= a / kMaxAnisotropy^2, the safety net of unscaled_metric),
-// and the unscaled metric a^(1+e) b^e (1, b/a) in the shape's frame at the end.
-void vertex_rounds_in_logs(std::size_t v, double e, double ln_cd2, const Unconstrained& u, Eigen2& g, double& l1) {
-  const double ln_net = 2 * std::log(kMaxAnisotropy);
+// The rounds of one vertex for an eigenvalue floor, in logs: ln delta = -ln(C D^2) - ln_factor,
+// ln_factor = ln (det h)^e = e (ln a + ln b) with a, b the floored eigenvalues (b >= a /
+// kMaxAnisotropy^2, the safety net of unscaled_metric), kept between rounds; the unscaled metric
+// a^(1+e) b^e (1, b/a) in the shape's frame at the end. A zero shape (no derivative) is
+// isotropic at the fixed point delta^(1+2e) = 1/(C D^2).
+double unconstrained_ln_factor(double e, double l_a, double l_b, double ln_net) {
+  return l_a == -kInf ? 0.0 : e * (l_a + std::max(l_b, l_a - ln_net));
+}
+
+void vertex_rounds_in_logs(std::size_t v, double e, double ln_cd2, double ln_net, const Unconstrained& u, Eigen2& g,
+                           double& ln_factor) {
   const double l_a = u.ln[v][0], l_b = u.ln[v][1];
-  double la = 0, lb = 0;
-  double ln_delta = -ln_cd2 / (1 + 2 * e);  // a zero shape: the fixed point, isotropic at the floor
+  double la = -ln_cd2 / (1 + 2 * e), lb = la;
   if (l_a > -kInf) {
-    double ln_factor = std::log(g.l1 / l1);  // (det h)^e of the current shape
     for (int inner = 0; inner < 3; ++inner) {
-      ln_delta = -ln_cd2 - ln_factor;
+      const double ln_delta = -ln_cd2 - ln_factor;
       if (ln_delta <= l_b) {  // inactive: the unconstrained shape
-        g = u.g[v], l1 = u.l1[v];
+        g = u.g[v];
+        ln_factor = unconstrained_ln_factor(e, l_a, l_b, ln_net);
         return;
       }
       la = std::max(l_a, ln_delta);  // logs of positive numbers or -inf: no NaN
       lb = std::max(ln_delta, la - ln_net);
       ln_factor = e * (la + lb);
     }
-  } else {
-    la = lb = ln_delta;
   }
-  const double cs = u.g[v].cs, sn = u.g[v].sn, factor = std::exp((1 + e) * la + e * lb);
-  g = {factor, factor * std::exp(lb - la), cs, sn};
-  l1 = std::exp(la);
+  const double factor = std::exp((1 + e) * la + e * lb);
+  g = {factor, factor * std::exp(lb - la), u.g[v].cs, u.g[v].sn};
 }
 
 // The inner rounds of one vertex at the scale C (no patch supremum: vertices are independent):
@@ -406,7 +408,6 @@ void vertex_rounds_in_logs(std::size_t v, double e, double ln_cd2, const Unconst
 void vertex_rounds(std::size_t v, const DerivativeField& derivatives, const MetricOptions& options, double e,
                    double scale, double d2, const std::vector<Sym2>& p3, const Unconstrained& u, Eigen2& g,
                    double& l1) {
-  if (u.eigenvalue_floor) return vertex_rounds_in_logs(v, e, std::log(scale * d2), u, g, l1);
   for (int inner = 0; inner < 3; ++inner) {
     const double delta = diameter_floor(g, l1, scale, d2, e);
     if (delta <= u.lmin[v]) {
@@ -439,11 +440,19 @@ ScaleSolution constrain_diameter(const std::vector<double>& weight, const Deriva
   const Unconstrained u = patches ? Unconstrained{} : unconstrained(shapes, options.spec, g, l1);
   std::vector<Sym2>().swap(shapes);
   std::vector<double> delta(patches ? g.size() : 0, 0.0);
+  const double ln_net = 2 * std::log(kMaxAnisotropy);
+  std::vector<double> ln_factor(u.eigenvalue_floor ? g.size() : 0);
+  for (std::size_t v = 0; v < ln_factor.size(); ++v) ln_factor[v] = unconstrained_ln_factor(e, u.ln[v][0], u.ln[v][1], ln_net);
   for (int round = 0; round < 30; ++round) {
     const double previous = sol.scale;
     // saturated at the clamps (e.g. no derivative anywhere: the count does not depend on C)
     if (!(sol.scale > 0) || !(sol.scale < 1e300)) break;
-    if (!patches) {
+    if (u.eigenvalue_floor) {
+      const double ln_cd2 = std::log(sol.scale * d2);
+      for_each_chunk(g.size(), [&](std::size_t b, std::size_t end) {
+        for (std::size_t v = b; v < end; ++v) vertex_rounds_in_logs(v, e, ln_cd2, ln_net, u, g[v], ln_factor[v]);
+      });
+    } else if (!patches) {
       for_each_chunk(g.size(), [&](std::size_t b, std::size_t end) {
         for (std::size_t v = b; v < end; ++v) vertex_rounds(v, derivatives, options, e, sol.scale, d2, p3, u, g[v], l1[v]);
       });

@@ -454,24 +454,25 @@ struct RecoveryOperator::Impl {
 
 namespace {
 
-// The fits of the vertices [b, e) into their chunk.
+// The fits of the vertices [b, e) into `scratch` (per thread, reused: no regrowth), then
+// copied once into their chunk at its exact size.
 void build_chunk(RecoveryOperator::Impl& op, std::size_t b, std::size_t e, PatchBuilder& patch, Scratch& s,
-                 OperatorChunk& chunk) {
+                 OperatorChunk& scratch, OperatorChunk& chunk) {
   const int m1 = op.order + 1;
-  constexpr std::size_t kTypicalPatch = 20;  // nodes of an interior 2-ring (P1) or 1-ring (P2)
-  chunk.start.assign(1, 0);
-  chunk.nodes.reserve((e - b) * kTypicalPatch);
-  chunk.rows.reserve((e - b) * kTypicalPatch * m1);
+  scratch.start.assign(1, 0);
+  scratch.nodes.clear();
+  scratch.rows.clear();
   for (std::size_t v = b; v < e; ++v) {
     FitSink sink;
     op.fits[v] = fit_vertex(static_cast<int>(v), op.on_boundary[v] != 0, op.order, op.options, patch, s, sink);
     op.whitening[v] = sink.whitening;
-    chunk.nodes.insert(chunk.nodes.end(), patch.node_ids(), patch.node_ids() + sink.nodes);
-    chunk.rows.insert(chunk.rows.end(), s.op.data(), s.op.data() + m1 * sink.nodes);
-    chunk.start.push_back(static_cast<int>(chunk.nodes.size()));
+    scratch.nodes.insert(scratch.nodes.end(), patch.node_ids(), patch.node_ids() + sink.nodes);
+    scratch.rows.insert(scratch.rows.end(), s.op.data(), s.op.data() + m1 * sink.nodes);
+    scratch.start.push_back(static_cast<int>(scratch.nodes.size()));
   }
-  chunk.nodes.shrink_to_fit();
-  chunk.rows.shrink_to_fit();
+  chunk.start.assign(scratch.start.begin(), scratch.start.end());
+  chunk.nodes.assign(scratch.nodes.begin(), scratch.nodes.end());
+  chunk.rows.assign(scratch.rows.begin(), scratch.rows.end());
 }
 
 }  // namespace
@@ -492,10 +493,11 @@ RecoveryOperator::RecoveryOperator(const TriangleMesh& mesh, const EdgeTable* ed
   {
     PatchBuilder patch(lay);
     Scratch s;
+    OperatorChunk scratch;
 #pragma omp for schedule(dynamic, 1)
     for (std::ptrdiff_t c = 0; c < nchunks; ++c) {
       const std::size_t b = static_cast<std::size_t>(c) * kChunk;
-      build_chunk(*op, b, std::min(nv, b + kChunk), patch, s, op->chunks[c]);
+      build_chunk(*op, b, std::min(nv, b + kChunk), patch, s, scratch, op->chunks[c]);
     }
   }
   if (options.smoothing_sweeps > 0) op->nbr = lay.nbr;
