@@ -219,7 +219,18 @@ struct Scratch {
 };
 
 // Values minus the centre value at the n patch nodes `ids`; returns max |value| (noise floor scale).
-double patch_values(const int* ids, int n, std::span<const double> node_values, std::size_t v, double* f) {
+// The nodal values in node order (vertices, edge nodes, triangle nodes) without copying them.
+struct NodeValues {
+  std::span<const double> vertex, edge, triangle;
+  double operator[](std::size_t id) const {
+    if (id < vertex.size()) return vertex[id];
+    id -= vertex.size();
+    return id < edge.size() ? edge[id] : triangle[id - edge.size()];
+  }
+};
+
+template <class Values>  // std::span<const double> or NodeValues
+double patch_values(const int* ids, int n, const Values& node_values, std::size_t v, double* f) {
   const double fc = node_values[v];
   double scale = std::fabs(fc);
   for (int i = 0; i < n; ++i) {
@@ -261,7 +272,8 @@ bool fit_patch(int v, int q, int order, const RecoveryOptions& opt, bool force, 
     sink.whitening = r.whitening;
     return r.full_rank || force;
   }
-  const double scale = patch_values(patch.node_ids(), patch.size(), *sink.values, static_cast<std::size_t>(v), s.f.data());
+  const double scale = patch_values(patch.node_ids(), patch.size(), std::span<const double>(*sink.values),
+                                    static_cast<std::size_t>(v), s.f.data());
   const detail::FitResult r =
       fit_of_degree(q, patch.offsets(), s.f.data(), order, opt, force, s.rows.data(), s.b.data(), dg, nullptr);
   if (r.full_rank || force) finish(dg, r.whitening, order, opt.noise_floor, scale, sink.out);
@@ -533,9 +545,12 @@ std::size_t RecoveryOperator::memory_bytes() const {
 DerivativeField RecoveryOperator::apply(std::span<const double> vertex_values, std::span<const double> edge_values,
                                         std::span<const double> triangle_values, RecoveryReport* report) const {
   const Impl& op = *impl_;
-  const std::vector<double> values =
-      node_values_of(op.num_vertices, op.num_edges, op.num_triangles, op.data_degree, vertex_values, edge_values,
-                     triangle_values, "RecoveryOperator::apply");
+  const char* who = "RecoveryOperator::apply";
+  check_values(vertex_values, op.num_vertices, who, "vertex");
+  if (op.data_degree > 1) check_values(edge_values, op.num_edges * static_cast<std::size_t>(op.data_degree - 1), who, "edge");
+  if (op.data_degree == 3) check_values(triangle_values, op.num_triangles, who, "triangle");
+  const NodeValues values{vertex_values, op.data_degree > 1 ? edge_values : std::span<const double>{},
+                          op.data_degree == 3 ? triangle_values : std::span<const double>{}};
   const int m1 = op.order + 1;
   DerivativeField field = make_field(op.num_vertices, op.order);
   for_each_chunk(
