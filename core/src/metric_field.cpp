@@ -339,9 +339,11 @@ double diameter_floor(const Eigen2& g, double l1, double scale, double d2, doubl
 // L^p P2 without alpha, whose constrained family has an absolute floor instead of the relative
 // one of the unconstrained shape (then every floor is computed).
 // `eigenvalue_floor`: the constrained shape is the unconstrained one with its eigenvalues
-// floored, max(l_i, delta) in its frame: L^p P1 (eigenvalues max(|lambda_i|, lambda_max /
-// alpha^2, delta), eq. family2) and, without alpha, W^{1,p} P1/P2 and P3. Then the rounds run
-// on log l_i (ln[0] >= ln[1]) without building any matrix.
+// floored, max(l_i, delta) in its frame, for every generator but L^p P2 without alpha: L^p P1
+// (eigenvalues max(|lambda_i|, lambda_max / alpha^2, delta), eq. family2); the others floor the
+// eigenvalues and cap the anisotropy (l_2 >= l_1 / alpha^2, cap_anisotropy), two maps of the
+// eigenvalues in one frame that commute, and flooring a capped shape keeps it capped. Then the
+// rounds run on log l_i (ln[0] >= ln[1]) without building any matrix.
 struct Unconstrained {
   std::vector<Eigen2> g;
   std::vector<double> l1, lmin;  // lmin (no eigenvalue floor): the floor below which the shape is unchanged (-1: none)
@@ -350,7 +352,7 @@ struct Unconstrained {
 };
 
 bool floors_eigenvalues(const MetricSpec& spec) {
-  return (spec.degree == 1 && spec.norm == Norm::Lp) || spec.alpha == 0;
+  return !(spec.norm == Norm::Lp && spec.degree == 2 && spec.alpha == 0);
 }
 
 Unconstrained unconstrained(const std::vector<Sym2>& shapes, const MetricSpec& spec, const std::vector<Eigen2>& g,
