@@ -18,6 +18,8 @@
 #include <vector>
 
 #include "anisometric/jet.hpp"
+#include "constant_powers.hpp"
+#include "expression_token.hpp"
 
 namespace anisometric {
 
@@ -136,10 +138,7 @@ class ExpressionFunction final : public SmoothFunction {
 };
 
 // ---- lexical check --------------------------------------------------------------------
-struct Token {
-  std::string text;
-  std::size_t pos;
-};
+using Token = detail::ExpressionToken;
 
 bool ident_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
 bool ident_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
@@ -554,6 +553,7 @@ class Compiler {
 
 std::unique_ptr<SmoothFunction> parse_expression(const std::string& text) {
   const std::vector<Token> tokens = lexical_check(text);
+  detail::check_constant_powers(tokens, detail::SignGrouping::NextFactor);
   // GiNaC's expression objects share global state (reference counts, flyweights): one
   // parse at a time. The compiled program does not touch GiNaC, so evaluation is lock-free.
   static std::mutex ginac_mutex;
@@ -580,6 +580,8 @@ std::unique_ptr<SmoothFunction> parse_expression(const std::string& text) {
     // syntax error: parse the text as typed below, to locate the error in it
   }
   std::istringstream in(text);
+  // the text as typed groups signs differently: its powers are bounded too before GiNaC reads it
+  if (!parsed) detail::check_constant_powers(tokens, detail::SignGrouping::RestOfGroup);
   if (!parsed) try {
     GiNaC::parser parse(table, true, funcs);
     e = parse(in);

@@ -164,3 +164,20 @@ TEST_CASE("a function singular on the domain is refused with the point; steep on
   CHECK(steep.status == 0);
   CHECK(fs::exists(tmp / "steep" / "final.msh"));
 }
+
+TEST_CASE("constant powers GiNaC would evaluate exactly are refused at once: exit 2 with the reason") {
+  const fs::path tmp = process_tmp("hostile-power");
+  fs::remove_all(tmp);
+  // before: `adapt --function '2^222222222*x'` hung with growing memory inside GiNaC's parser
+  const std::map<std::string, std::string> said{{"2^222222222*x", "\"2^222222222\" is out of the range of double precision"},
+                                                {"9^+-9^26 ", "\"9^+-9^26\" is out of the range of double precision"},
+                                                {"(1+1/2^222222222)(x)", "\"2^222222222\" is out of the range"},
+                                                {"(2*x)^99999999", "too large an exponent"}};
+  for (const auto& [f, reason] : said) {
+    const Run r = run_anisometric("adapt --function '" + f + "' --target 300 --out " + (tmp / "out").string(), tmp);
+    CHECK_MESSAGE(r.status == 2, f);
+    CHECK_MESSAGE(r.err.find("malformed --function: position ") != std::string::npos, f << ": " << r.err);
+    CHECK_MESSAGE(r.err.find(reason) != std::string::npos, f << ": " << r.err);
+    CHECK_FALSE(fs::exists(tmp / "out"));
+  }
+}

@@ -114,7 +114,8 @@ TEST_CASE("expression: malformed input names the position and the problem") {
   CHECK(error_position("pow(x) + y", "takes 2 arguments, got 1") == 0);
   CHECK(error_position("2^3^2", "ambiguous") == 3);
   CHECK(error_position("x + \xc3\xa9", "non-ASCII") == 4);
-  CHECK(error_position("10^400*x", "overflows") == 0);
+  CHECK(error_position("10^400*x", "out of the range of double precision") == 2);  // at its ^
+  CHECK(error_position("10^300*10^300*x", "overflows") == 0);
   CHECK_THROWS_AS(parse_expression("log(0) + x"), ExpressionError);
   CHECK_THROWS_AS(parse_expression("x + I"), ExpressionError);
 }
@@ -189,4 +190,31 @@ TEST_CASE("expression: numbers beyond double precision are refused (an exact 1E6
   CHECK_THROWS_AS(parse_expression("x + 1e-500"), ExpressionError);
   CHECK_THROWS_AS(parse_expression("1e309 * x"), ExpressionError);
   CHECK(parse_expression("1e300 * x")->taylor(1, 0, 0).f == doctest::Approx(1e300));
+}
+
+TEST_CASE("expression: constant powers are bounded before GiNaC evaluates them exactly (9^+-9^26 hung it)") {
+  // found by the expression fuzzer: each took > 17 s and 0.6-1.5 GB inside GiNaC's parser
+  CHECK(error_position("9^+-9^26 ", "constant power \"9^+-9^26\" is out of the range of double precision") == 1);
+  CHECK(error_position("(1+222++ +333333^432326632)++ +66", "\"333333^432326632\" is out of the range") == 16);
+  CHECK(error_position("(1+1/2^222222222)(x)", "\"2^222222222\" is out of the range") == 6);
+  // nested and signed powers, powers of negative bases, underflow, pow(), the text as typed
+  CHECK(error_position("-(-9)^999*x", "out of the range") == 5);
+  CHECK(error_position("x + 1/2^1075", "out of the range") == 7);
+  CHECK(error_position("pow(2, 5000)*x", "out of the range") == 5);
+  CHECK(error_position("2^(2^(2^5))", "out of the range") == 1);
+  CHECK(error_position("2^-1*99999999(x)", "out of the range") == 1);  // GiNaC reads 2^-(1*99999999...)
+  // within double's range but with an exact value of billions of bits: (2*x)^n = 2^n x^n
+  CHECK(error_position("(2*x)^99999999", "too large an exponent") == 5);
+  CHECK(error_position("(sqrt(2)*y)^99999999 + x", "too large an exponent") == 11);
+  CHECK(error_position("((10^20+1)/10^20)^1000000*x", "too large an exponent") == 17);
+  // a chain is refused by GiNaC before it evaluates anything: its own message stays
+  CHECK(error_position("2^999999999^2", "chained power") == 11);
+  // what stays accepted, with its value
+  CHECK(parse_expression("2^1000*x")->value(1, 0) == doctest::Approx(std::ldexp(1.0, 1000)));
+  CHECK(parse_expression("9^+-2*x")->value(81, 0) == doctest::Approx(1.0));
+  CHECK(parse_expression("2^-3*x")->value(1, 0) == doctest::Approx(0.125));
+  CHECK(parse_expression("(1+x)^100000")->value(0, 0) == doctest::Approx(1.0));
+  CHECK(parse_expression("x^99999999")->value(1, 0) == doctest::Approx(1.0));
+  CHECK(parse_expression("1.0000001^1000000000*x")->value(1, 0) ==
+        doctest::Approx(std::exp(1e9 * std::log1p(1e-7))).epsilon(1e-9));
 }
