@@ -244,7 +244,7 @@ inline bool quartic_critical_points(const double* dc, double lo, double hi, doub
 inline bool poly_extreme_root(const double* c, int deg, double lo, double hi, bool rightmost, double& root,
                               double rel_tol = 1e-14) {
   while (deg > 0 && c[deg] == 0) --deg;
-  if (deg <= 0 || !(lo <= hi)) return false;
+  if (deg <= 0 || deg > 4 || !(lo <= hi)) return false;  // deg > 4: not supported
   if (deg == 1) {
     const double x = -c[0] / c[1];
     if (x >= lo && x <= hi) {
