@@ -23,6 +23,24 @@ TEST_CASE("domain text forms") {
   CHECK(h.parent()[1] == 0);
 }
 
+TEST_CASE("closest_point: the point itself inside, the nearest boundary point outside (also in a hole)") {
+  auto check = [](const Domain& d, Vec2 p, Vec2 expected) {
+    INFO(p.x << ", " << p.y);
+    const Vec2 q = d.closest_point(p);
+    CHECK(q.x == doctest::Approx(expected.x));
+    CHECK(q.y == doctest::Approx(expected.y));
+    CHECK(d.contains(q));
+  };
+  const Domain l = Domain::l_shape();  // [-1,1]^2 minus (0,1]^2
+  check(l, {-0.5, 0.5}, {-0.5, 0.5});
+  check(l, {0.5, 0.7}, {0, 0.7});  // in the removed quadrant: the nearer of its two edges
+  check(l, {0.3, 0.2}, {0.3, 0});
+  check(l, {2, -2}, {1, -1});      // beyond a corner
+  const Domain h = Domain::parse("polygon:0,0;4,0;4,4;0,4|1,1;3,1;3,3;1,3");
+  check(h, {2, 1.4}, {2, 1});      // inside the hole
+  check(h, {5, 2}, {4, 2});
+}
+
 TEST_CASE("bad domains are refused with a reason") {
   CHECK_THROWS_AS(Domain::parse("rect:1,0,0,1"), std::invalid_argument);   // inverted
   CHECK_THROWS_AS(Domain::parse("rect:0,0,0,1"), std::invalid_argument);   // empty

@@ -181,3 +181,16 @@ TEST_CASE("constant powers GiNaC would evaluate exactly are refused at once: exi
     CHECK_FALSE(fs::exists(tmp / "out"));
   }
 }
+
+TEST_CASE("a pole just outside the L-shape: the first background takes the function on the domain only") {
+  const fs::path tmp = process_tmp("hostile-pole-outside");
+  fs::remove_all(tmp);
+  // (0.5, 0.5) is in the removed quadrant. Before, the first background (a grid on the bounding
+  // box) sampled the function at the pole's neighbours: its metric there took the whole count,
+  // the pass gave 130 triangles for 2000 and the run exited 3
+  const Run r = run_anisometric("adapt --function '1/((x-0.5)^2+(y-0.5)^2)' --domain lshape --target 2000 --iterations 1 "
+                                "--optimize off --out " + (tmp / "out").string(), tmp);
+  CHECK_MESSAGE(r.status == 0, r.err);
+  CHECK(r.err.find("warning") == std::string::npos);
+  CHECK(fs::exists(tmp / "out" / "final.msh"));
+}

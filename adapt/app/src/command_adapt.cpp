@@ -238,7 +238,8 @@ AdaptOptions adapt_options(const Settings& s, const RunSettings& rs) {
 
 // The function must be finite (with the derivatives the metric takes from it) and bounded on the
 // domain (function_check.hpp: log(x) at x <= 0, poles of 1/(x - 0.3) or tan that no sample
-// hits), and finite on the first background, which covers the domain's bounding box.
+// hits), and finite where the first background (a grid on the bounding box) takes it: at the
+// nearest domain point of each of its vertices.
 void check_function_on_domain(const AdaptProblem& problem, const AdaptOptions& options) {
   if (problem.input_mesh || problem.solve || !problem.exact) return;
   const Domain& domain = problem.domain;
@@ -251,7 +252,7 @@ void check_function_on_domain(const AdaptProblem& problem, const AdaptOptions& o
   }
   const TriangleMesh bg = initial_background(problem.domain, options.metric.target_triangles, options.loop.initial_resolution);
   try {
-    (void)sample_values(bg, *problem.exact);
+    (void)sample_values(bg, FunctionOnDomain(*problem.exact, domain));
   } catch (const std::exception& e) {
     throw BadInput(fmt::format("--function cannot be evaluated on the domain: {}", e.what()));
   }

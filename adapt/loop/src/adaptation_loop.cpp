@@ -52,6 +52,11 @@ std::vector<double> sample_values(const TriangleMesh& mesh, const SmoothFunction
   return v;
 }
 
+Taylor3 FunctionOnDomain::taylor(double x, double y, int order) const {
+  const Vec2 p = domain_.closest_point({x, y});
+  return f_.taylor(p.x, p.y, order);
+}
+
 TriangleMesh initial_background(const Domain& domain, double target, int resolution) {
   const BoundingBox& b = domain.bounds();
   int n = resolution > 0 ? resolution : std::clamp(static_cast<int>(std::lround(2.5 * std::sqrt(target))), 60, 400);
@@ -80,13 +85,14 @@ Sampled derivatives_on(const TriangleMesh& mesh, const AdaptProblem& problem, co
     return s;
   }
   if (!problem.exact) throw std::invalid_argument("adaptation: no function, solver or field to adapt to");
-  s.values = sample_values(mesh, *problem.exact);
+  const FunctionOnDomain f(*problem.exact, problem.domain);
+  s.values = sample_values(mesh, f);
   if (options.loop.source == DerivativeSource::Exact && order <= kLargestExactOrder) {
-    s.derivatives = sample_derivatives(mesh, *problem.exact, order);
+    s.derivatives = sample_derivatives(mesh, f, order);
   } else if (degree == 1) {
     s.derivatives = recover_derivatives_p1(mesh, s.values, order);
   } else {
-    s.derivatives = recover_from(mesh, interpolate(mesh, build_edges(mesh), *problem.exact, degree), order);
+    s.derivatives = recover_from(mesh, interpolate(mesh, build_edges(mesh), f, degree), order);
   }
   return s;
 }

@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -35,16 +36,21 @@ bool point_in_loop(const Loop& loop, Vec2 p) {
 
 namespace {
 
-double distance_to_loop(const Loop& loop, Vec2 p) {
+// The point of the loop's boundary nearest to p, and its distance.
+std::pair<Vec2, double> closest_on_loop(const Loop& loop, Vec2 p) {
+  Vec2 best = p;
   double d = INFINITY;
   for (std::size_t i = 0, n = loop.size(); i < n; ++i) {
     const Vec2 a = loop[i], b = loop[(i + 1) % n];
     const double ex = b.x - a.x, ey = b.y - a.y, len2 = ex * ex + ey * ey;
     const double t = len2 > 0 ? std::clamp(((p.x - a.x) * ex + (p.y - a.y) * ey) / len2, 0.0, 1.0) : 0.0;
-    d = std::min(d, std::hypot(p.x - a.x - t * ex, p.y - a.y - t * ey));
+    const Vec2 q{a.x + t * ex, a.y + t * ey};
+    if (const double dq = std::hypot(p.x - q.x, p.y - q.y); dq < d) d = dq, best = q;
   }
-  return d;
+  return {best, d};
 }
+
+double distance_to_loop(const Loop& loop, Vec2 p) { return closest_on_loop(loop, p).second; }
 
 }  // namespace
 
@@ -63,6 +69,17 @@ bool Domain::contains(Vec2 p) const {
     if (!in_hole) return true;
   }
   return false;
+}
+
+Vec2 Domain::closest_point(Vec2 p) const {
+  if (contains(p)) return p;
+  const BoundingBox& b = bounds_;
+  if (kind_ == Kind::GeoFile) return {std::clamp(p.x, b.x0, b.x1), std::clamp(p.y, b.y0, b.y1)};
+  Vec2 best = p;
+  double d = INFINITY;
+  for (const Loop& loop : loops_)  // outside: the nearest point is on the boundary
+    if (const auto [q, dq] = closest_on_loop(loop, p); dq < d) d = dq, best = q;
+  return best;
 }
 
 namespace {

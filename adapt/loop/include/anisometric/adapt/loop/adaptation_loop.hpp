@@ -140,4 +140,19 @@ TriangleMesh initial_background(const Domain& domain, double target, int resolut
 // Per-vertex P1 values of f (throws std::domain_error naming the point where not finite).
 std::vector<double> sample_values(const TriangleMesh& mesh, const SmoothFunction& f);
 
+// f as the backgrounds see it: at a point outside the domain (the first background is a grid
+// on the bounding box), the value and derivatives of f at the nearest domain point, so that f
+// is only ever evaluated on the domain: a pole just outside it neither makes the samples
+// non-finite nor dominates the first metric. Keeps references to f and the domain.
+class FunctionOnDomain final : public SmoothFunction {
+ public:
+  FunctionOnDomain(const SmoothFunction& f, const Domain& domain) : f_(f), domain_(domain) {}
+  Taylor3 taylor(double x, double y, int order) const override;
+  bool thread_safe() const override { return f_.thread_safe(); }
+
+ private:
+  const SmoothFunction& f_;
+  const Domain& domain_;
+};
+
 }  // namespace anisometric

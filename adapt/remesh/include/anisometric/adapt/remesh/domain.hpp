@@ -52,6 +52,9 @@ class Domain {
   // p in the closed domain: inside an outer loop and not strictly inside one of its holes,
   // boundary points (within 1e-12 of the bounding box's size) included. Files: the bounding box.
   bool contains(Vec2 p) const;
+  // The point of the closed domain nearest to p: p itself when contains(p), otherwise the
+  // nearest point of the boundary loops (files: p clamped to the bounding box).
+  Vec2 closest_point(Vec2 p) const;
   std::string describe() const;
 
  private:
