@@ -9,6 +9,7 @@
 #include <map>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "anisometric/expression.hpp"
 
@@ -19,13 +20,17 @@ namespace {
 constexpr double kMaxLog = 709.78;            // log(DBL_MAX): |e log|b|| beyond it over- or underflows
 constexpr double kMaxExactBits = 1048576.0;   // 2^20 bits (~315,000 digits): milliseconds for CLN
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
+const double kInf = std::numeric_limits<double>::infinity();
 
-// A subexpression: constant (no x, y) or not, its value in double when constant, and a bound
-// on the bits of the exact numbers GiNaC keeps in it (0 for decimals: GiNaC makes them floats).
+// A subexpression: constant (no x, y) or not, its value in double when constant, bounds
+// low <= |value| <= mag that hold whichever way its signs are grouped (GiNaC's reader and the
+// usual convention differ: "--2+3" is -1 for GiNaC), and a bound on the bits of the exact
+// numbers GiNaC keeps in it (0 for decimals: GiNaC makes them floats).
 struct Value {
   bool constant = false;
   double v = kNaN;
   double bits = 0;
+  double mag = kInf, low = 0;
 };
 
 struct Malformed {};  // GiNaC will report it (with its position); powers after it are never built
@@ -33,6 +38,37 @@ struct Malformed {};  // GiNaC will report it (with its position); powers after 
 double literal_bits(const std::string& number) {
   if (number.find_first_of(".eE") != std::string::npos) return 0;
   return static_cast<double>(number.size()) * 3.33 + 1;
+}
+
+double times(double a, double b) { return a == 0 || b == 0 ? 0 : a * b; }  // 0 * inf = 0 for bounds
+double over(double a, double b) { return a == 0 ? 0 : a / b; }             // b = 0: inf
+
+Value constant_value(double v, double bits) { return {true, v, bits, std::fabs(v), std::fabs(v)}; }
+
+Value sum_of(const Value& a, const Value& b, double v) {
+  return {a.constant && b.constant, v, a.bits + b.bits + 1, a.mag + b.mag,
+          std::max({0.0, a.low - b.mag, b.low - a.mag})};
+}
+Value product_of(const Value& a, const Value& b, double v) {
+  return {a.constant && b.constant, v, a.bits + b.bits + 1, times(a.mag, b.mag), times(a.low, b.low)};
+}
+Value quotient_of(const Value& a, const Value& b, double v) {
+  return {a.constant && b.constant, v, a.bits + b.bits + 1, over(a.mag, b.low), over(a.low, b.mag)};
+}
+
+// |f(a)| bounds of the functions, from those of a (conservative; inf where unbounded).
+std::pair<double, double> function_bounds(const std::string& name, const Value& a) {
+  constexpr double pi = std::numbers::pi;
+  if (name == "exp") return {std::exp(a.mag), std::exp(-a.mag)};
+  if (name == "sqrt") return {std::sqrt(a.mag), std::sqrt(a.low)};
+  if (name == "abs") return {a.mag, a.low};
+  if (name == "sin" || name == "cos" || name == "tanh") return {1, 0};
+  if (name == "atan") return {pi / 2, 0};
+  if (name == "atan2" || name == "asin" || name == "acos") return {pi, 0};
+  if (name == "sinh" || name == "cosh") return {std::cosh(a.mag), 0};
+  if (name == "asinh" || name == "acosh") return {std::asinh(a.mag), 0};
+  if (name == "log" || name == "ln") return {std::max(std::fabs(std::log(a.low)), std::fabs(std::log(a.mag))), 0};
+  return {kInf, 0};
 }
 
 double function_value(const std::string& name, double a, double b) {
@@ -49,10 +85,6 @@ double function_value(const std::string& name, double a, double b) {
   if (name == "atan2") return std::atan2(a, b);
   if (auto it = unary.find(name); it != unary.end()) return it->second(a);
   return kNaN;
-}
-
-Value combine(const Value& a, const Value& b, double v) {
-  return {a.constant && b.constant, v, a.bits + b.bits + 1};
 }
 
 // Recursive descent over GiNaC's grammar: sum of terms, term of powers, power = signs,
@@ -76,12 +108,13 @@ class PowerChecker {
     ++k_;
   }
 
-  Value sum() {
-    Value acc = term();
+  Value sum() { return sum_tail(term()); }
+
+  Value sum_tail(Value acc) {
     while (at_sign()) {
       const bool minus = t_[k_++].text == "-";
       const Value r = operand_after_binary(&PowerChecker::term);
-      acc = combine(acc, r, minus ? acc.v - r.v : acc.v + r.v);
+      acc = sum_of(acc, r, minus ? acc.v - r.v : acc.v + r.v);
     }
     return acc;
   }
@@ -91,7 +124,7 @@ class PowerChecker {
     while (at("*") || at("/")) {
       const bool divide = t_[k_++].text == "/";
       const Value r = operand_after_binary(&PowerChecker::power);
-      acc = combine(acc, r, divide ? acc.v / r.v : acc.v * r.v);
+      acc = divide ? quotient_of(acc, r, acc.v / r.v) : product_of(acc, r, acc.v * r.v);
     }
     return acc;
   }
@@ -102,11 +135,18 @@ class PowerChecker {
     return (this->*next)();
   }
 
+  // GiNaC's unary sign: s_1 ... s_k T R (T a term, R the rest of the sum) reads
+  // s_1 (0 s_2 (... (0 s_k T R))), i.e. s_1...s_(k-1) (s_k T + R).
   Value signed_rest() {
-    bool minus = false;
-    while (at_sign()) minus ^= t_[k_++].text == "-";
-    Value r = sum();
-    if (minus) r.v = -r.v;
+    bool outer = false, last = false;
+    while (at_sign()) {
+      outer ^= last;
+      last = t_[k_++].text == "-";
+    }
+    Value first = term();
+    if (last) first.v = -first.v;
+    Value r = sum_tail(first);
+    if (outer) r.v = -r.v;
     return r;
   }
 
@@ -147,20 +187,20 @@ class PowerChecker {
     }
     if (std::isdigit(static_cast<unsigned char>(s[0])) || s[0] == '.') {
       ++k_;
-      return {true, std::strtod(s.c_str(), nullptr), literal_bits(s)};
+      return constant_value(std::strtod(s.c_str(), nullptr), literal_bits(s));
     }
     if (!(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) throw Malformed{};
     ++k_;
-    if (s == "x" || s == "y") return {false, kNaN, 0};
-    if (s == "pi") return {true, std::numbers::pi, 2};
-    if (s == "e" && !at("(")) return {true, std::numbers::e, 2};
+    if (s == "x" || s == "y") return {};
+    if (s == "pi") return constant_value(std::numbers::pi, 2);
+    if (s == "e" && !at("(")) return constant_value(std::numbers::e, 2);
     return call(s);
   }
 
   Value call(const std::string& name) {
     const std::size_t begin = k_ - 1;
     expect("(");
-    Value a = sum(), b{true, 0, 0};
+    Value a = sum(), b = constant_value(0, 0);
     const bool two = at(",");
     if (two) {
       const std::size_t comma = k_++;
@@ -171,21 +211,23 @@ class PowerChecker {
       }
     }
     expect(")");
-    Value r = combine(a, b, function_value(name, a.v, b.v));
-    r.bits = a.bits + (two ? b.bits : 0) + 1;
-    return r;
+    const auto [mag, low] = function_bounds(name, a);
+    return {a.constant && b.constant, function_value(name, a.v, b.v), a.bits + b.bits + 1, mag, low};
   }
 
   // b^p: refused when both are constant and the value leaves double precision, or when
-  // GiNaC's exact power (bits(b) times the integer part of p) would be too large.
+  // GiNaC's exact power (bits(b) times the integer part of |p|, bounded whichever way the
+  // signs group) would be too large.
   Value bounded_power(const Value& b, const Value& p, std::size_t begin, std::size_t op) {
-    const double magnitude = p.constant ? std::max(1.0, std::ceil(std::fabs(p.v))) : 1.0;
-    Value r{b.constant && p.constant, std::pow(b.v, p.v), b.bits * magnitude + p.bits + 1};
+    const double e = p.constant ? std::max(1.0, std::ceil(p.mag)) : 1.0;
+    const double bits = (b.bits == 0 ? 0 : b.bits * e) + p.bits + 1;
+    const double up = std::max(b.mag, over(1, b.low)), down = std::min(b.low, over(1, b.mag));
+    Value r{b.constant && p.constant, std::pow(b.v, p.v), bits, std::pow(up, e), b.mag == 0 ? 0 : std::pow(down, e)};
     if (b.constant && p.constant && std::isfinite(b.v) && std::isfinite(p.v) && b.v != 0 &&
         std::fabs(p.v * std::log(std::fabs(b.v))) > kMaxLog)
       throw ExpressionError("the constant power \"" + text(begin) + "\" is out of the range of double precision",
                             t_[op].pos);
-    if (!(r.bits <= kMaxExactBits))
+    if (!(bits <= kMaxExactBits))
       throw ExpressionError("the power \"" + text(begin) +
                                 "\" has too large an exponent (its exact value would exceed 2^20 bits)",
                             t_[op].pos);

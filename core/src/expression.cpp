@@ -320,14 +320,24 @@ std::size_t factor_end(const std::vector<Token>& t, std::size_t i) {
   return i;
 }
 
-std::string with_signed_factors_grouped(const std::vector<Token>& t, std::size_t begin, std::size_t end) {
+// A sign that opens the text or a group ('(' or ',') is grouped with its factor too: GiNaC
+// reads "--2+3" as -(-2+3) = -1.
+std::string with_signed_factors_grouped(const std::vector<Token>& t, std::size_t begin, std::size_t end,
+                                        bool at_text_start = false) {
   std::string out;
-  for (std::size_t k = begin; k < end; ++k) {
+  const auto is_sign = [&t](std::size_t k) { return t[k].text == "+" || t[k].text == "-"; };
+  std::size_t first = begin;
+  if (at_text_start && begin < end && is_sign(begin)) {
+    first = std::min(factor_end(t, begin), end);
+    out += "( " + with_signed_factors_grouped(t, begin, first) + ") ";
+  }
+  for (std::size_t k = first; k < end; ++k) {
     out += t[k].text;
     out += ' ';
     const std::string& x = t[k].text;
+    const bool opens = x == "(" || x == ",";
     const bool binary = x == "*" || x == "/" || x == "^" || ((x == "+" || x == "-") && k > begin && is_operand_end(t, k - 1));
-    if (binary && k + 1 < end && (t[k + 1].text == "+" || t[k + 1].text == "-")) {
+    if ((binary || opens) && k + 1 < end && is_sign(k + 1)) {
       const std::size_t e = std::min(factor_end(t, k + 1), end);
       out += "( " + with_signed_factors_grouped(t, k + 1, e) + ") ";
       k = e - 1;
@@ -572,7 +582,7 @@ std::unique_ptr<SmoothFunction> parse_expression(const std::string& text) {
   bool parsed = false;
   try {
     GiNaC::parser parse(table, true, funcs);
-    e = parse(with_signed_factors_grouped(tokens, 0, tokens.size()));
+    e = parse(with_signed_factors_grouped(tokens, 0, tokens.size(), true));
     parsed = true;
   } catch (const GiNaC::pole_error& err) {
     throw ExpressionError(std::string("the expression is singular (") + err.what() + ")", 0);

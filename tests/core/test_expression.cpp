@@ -207,6 +207,11 @@ TEST_CASE("expression: constant powers are bounded before GiNaC evaluates them e
   CHECK(error_position("(2*x)^99999999", "too large an exponent") == 5);
   CHECK(error_position("(sqrt(2)*y)^99999999 + x", "too large an exponent") == 11);
   CHECK(error_position("((10^20+1)/10^20)^1000000*x", "too large an exponent") == 17);
+  // found by the expression fuzzer: a syntax error (the trailing '-') sends the text as typed to
+  // GiNaC to locate it, where "9^+- - 9^+---...-0---22-2..." is 9^(9^20): bounded whatever the
+  // signs' grouping
+  CHECK(error_position("(2)-(1------2+-22--22-----6-2--9^+- - 9^+----------------------------------0---22-2----+--6-----2)-",
+                       "out of the range") == 32);
   // a chain is refused by GiNaC before it evaluates anything: its own message stays
   CHECK(error_position("2^999999999^2", "chained power") == 11);
   // what stays accepted, with its value
@@ -217,4 +222,16 @@ TEST_CASE("expression: constant powers are bounded before GiNaC evaluates them e
   CHECK(parse_expression("x^99999999")->value(1, 0) == doctest::Approx(1.0));
   CHECK(parse_expression("1.0000001^1000000000*x")->value(1, 0) ==
         doctest::Approx(std::exp(1e9 * std::log1p(1e-7))).epsilon(1e-9));
+}
+
+TEST_CASE("expression: a sign opening the text or a group applies to the next factor (GiNaC: --2+3 = -1)") {
+  CHECK(parse_expression("--2+3+x")->value(0.5, 0) == doctest::Approx(5.5));
+  CHECK(parse_expression("(--2+3)*x")->value(0.5, 0) == doctest::Approx(2.5));
+  CHECK(parse_expression("-(--2+3)*x")->value(0.5, 0) == doctest::Approx(-2.5));
+  CHECK(parse_expression("--x^2+1")->value(0.5, 0) == doctest::Approx(1.25));
+  CHECK(parse_expression("- -2*3+x")->value(0.5, 0) == doctest::Approx(6.5));
+  CHECK(parse_expression("sin(--x+1)")->value(0.5, 0) == doctest::Approx(std::sin(1.5)));
+  CHECK(parse_expression("atan2(--1+x, -y)")->value(0.5, 0.25) == doctest::Approx(std::atan2(1.5, -0.25)));
+  CHECK(parse_expression("pow(x, --1+1)")->value(0.5, 0) == doctest::Approx(0.25));
+  CHECK(parse_expression("-x^2")->value(0.5, 0) == doctest::Approx(-0.25));
 }
