@@ -616,6 +616,10 @@ std::unique_ptr<SmoothFunction> parse_expression(const std::string& text) {
     program = compiler.finish(e);
   } catch (const GiNaC::pole_error& err) {
     throw ExpressionError(std::string("the expression is singular (") + err.what() + ")", 0);
+  } catch (const std::runtime_error& err) {
+    // CLN's floating-point exceptions (underflow, overflow) while GiNaC folds a constant, e.g.
+    // a tower of signed powers 2/23^-(3^-(23^...)) whose magnitude no double bound decides.
+    throw ExpressionError(std::string("a constant subexpression cannot be evaluated (") + err.what() + ")", 0);
   }
   return std::make_unique<ExpressionFunction>(text, std::move(program));
 }

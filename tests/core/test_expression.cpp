@@ -224,6 +224,19 @@ TEST_CASE("expression: constant powers are bounded before GiNaC evaluates them e
         doctest::Approx(std::exp(1e9 * std::log1p(1e-7))).epsilon(1e-9));
 }
 
+TEST_CASE("expression: a constant GiNaC cannot fold (CLN's floating-point underflow) is an ExpressionError") {
+  // found by the expression fuzzer: a tower of signed powers 2/23^-(3^-(23^...)); CLN throws
+  // "floating point underflow" while GiNaC folds it, which reached std::terminate in the fuzzer
+  const std::string tower =
+      "-----+2/--------23^ -------------3^ ---------------------------23^ -----------------------------"
+      "---23^ -------------3^ ---23^ ------------------------------23^ --------------------------46^ --"
+      "---------------23^ -----------------23^ --------------------------------23^ -------------3^ ----"
+      "23^ -----------------23^ --------------------------------23^ -------------1^ ---23^ ------------"
+      "------------------23^ --------------------------23^ -------2^ ------------------------------x--x"
+      "*-------------23^ -------------\ry";
+  CHECK_THROWS_WITH_AS(parse_expression(tower), doctest::Contains("cannot be evaluated"), ExpressionError);
+}
+
 TEST_CASE("expression: a sign opening the text or a group applies to the next factor (GiNaC: --2+3 = -1)") {
   CHECK(parse_expression("--2+3+x")->value(0.5, 0) == doctest::Approx(5.5));
   CHECK(parse_expression("(--2+3)*x")->value(0.5, 0) == doctest::Approx(2.5));
