@@ -280,4 +280,45 @@ RegularisationReport regularise_metric(const TriangleMesh& mesh, std::vector<Sym
   return total;
 }
 
+namespace {
+
+std::vector<double> largest_neighbour(const EdgeTable& edges, std::span<const double> density) {
+  std::vector<double> largest(density.size(), 0.0);
+  for (const auto& e : edges.edges) {
+    const auto i = static_cast<std::size_t>(e[0]), j = static_cast<std::size_t>(e[1]);
+    largest[i] = std::max(largest[i], density[j]);
+    largest[j] = std::max(largest[j], density[i]);
+  }
+  return largest;
+}
+
+void check_peak_input(const EdgeTable& edges, std::size_t n, double ratio) {
+  if (!(ratio >= 1) || !std::isfinite(ratio)) throw std::invalid_argument(fmt::format("peak ratio must be >= 1, got {}", ratio));
+  if (edges.vertex_on_boundary.size() != n) throw std::invalid_argument("isolated peaks: value count differs from vertex count");
+}
+
+}  // namespace
+
+std::vector<int> isolated_peaks(const EdgeTable& edges, std::span<const double> density, double ratio) {
+  check_peak_input(edges, density.size(), ratio);
+  const std::vector<double> largest = largest_neighbour(edges, density);
+  std::vector<int> peaks;
+  for (std::size_t v = 0; v < density.size(); ++v)
+    if (largest[v] > 0 && density[v] > ratio * largest[v]) peaks.push_back(static_cast<int>(v));
+  return peaks;
+}
+
+std::size_t limit_isolated_peaks(const EdgeTable& edges, std::vector<Sym2>& metric, double ratio) {
+  check_peak_input(edges, metric.size(), ratio);
+  std::vector<double> density(metric.size());
+  for (std::size_t v = 0; v < metric.size(); ++v) density[v] = std::sqrt(std::fmax(metric[v].det(), 0.0));
+  const std::vector<double> largest = largest_neighbour(edges, density);
+  const std::vector<int> peaks = isolated_peaks(edges, density, ratio);
+  for (int i : peaks) {
+    const auto v = static_cast<std::size_t>(i);
+    metric[v] = (ratio * largest[v] / density[v]) * metric[v];  // sqrt(det(s H)) = s sqrt(det H)
+  }
+  return peaks.size();
+}
+
 }  // namespace anisometric

@@ -117,6 +117,22 @@ constexpr double kFallbackAlpha = 1000;
 constexpr double kHoleRho = 20, kHoleShare = 0.5, kHoleDiameterFactor = 0.9;
 constexpr int kHoleRetries = 3;
 
+// Point singularities: a background vertex whose metric density sqrt(det h) exceeds
+// kPeakRatio times every neighbour's is an isolated peak (regularisation.hpp). Measured on
+// r^(2/3) at the L-shape's corner (H1-P1, 2000): BAMG realises a single vertex at 16x its
+// neighbours' density (edges 4x shorter) and aborts at 32x; 4 leaves a margin. The background
+// is refined around peaks at most kPeakLevels times (each halves the star: 2^-16 of the first
+// grid's spacing is below any size BAMG realises), then remaining peaks are limited.
+constexpr double kPeakRatio = 4;
+constexpr int kPeakLevels = 16;
+
+// BAMG (gmsh 4.x) aborts ("Meshing error: Bamg") when asked for edges shorter than about
+// 1.6e-5 at the corner of the [-1,1]^2 L-shape (diagonal 2.8), whatever the neighbouring
+// sizes (measured on the refined background of pass 2, r^(2/3), H1-P1 at 2000: sizes clamped
+// at 1.6e-5 abort, at 2e-5 mesh). The loop's metrics never ask below this fraction of the
+// domain's diagonal (a larger --hmin wins).
+constexpr double kSmallestRelativeSize = 1e-5;
+
 }  // namespace
 
 void AdaptOptions::validate() const {
@@ -221,6 +237,7 @@ class AdaptationRun {
     } else {
       current_ = initial_background(problem_.domain, target_, options_.loop.initial_resolution);
       data_ = derivatives_on(current_, problem_, options_);
+      resolve_peaks();
     }
     carried_.derivatives = since(t0);
   }
@@ -231,6 +248,8 @@ class AdaptationRun {
     pass.seconds = carried_;
     carried_ = {};
     metric_ = options_.metric;
+    const BoundingBox& box = problem_.domain.bounds();
+    metric_.hmin = std::max(metric_.hmin, kSmallestRelativeSize * std::hypot(box.width(), box.height()));
     if (retried_diameter_) cached_.reset(), retried_diameter_ = false;  // built with a shorter diameter
     if (capped_) metric_.spec.alpha = kFallbackAlpha, cached_.reset();
     return pass;
@@ -244,6 +263,7 @@ class AdaptationRun {
     MetricFieldResult field =
         attempt == 0 && cached_ ? std::move(*cached_) : build_metric_field(current_, data_.derivatives, metric_);
     cached_.reset();
+    limit_peaks(field);
     pass.seconds.metric += since(t0);
     if (options_.regularisation.enabled()) {
       // graded / quasi-acute (thesis Part III) on the background, then back to the request,
@@ -256,6 +276,36 @@ class AdaptationRun {
                      rep.sweeps, rep.updates, since(t0));
     }
     return field;
+  }
+
+  // Isolated density peaks (a background vertex on a point singularity) limited to kPeakRatio
+  // times their neighbours' density, then the field brought back to the request.
+  void limit_peaks(MetricFieldResult& field) const {
+    if (limit_isolated_peaks(build_edges(current_), field.metric, kPeakRatio) == 0) return;
+    rescale_to_target(current_, field.metric, metric_.target_triangles, metric_.hmin, metric_.hmax);
+    field.predicted_triangles = predicted_triangle_count(current_, field.metric);
+  }
+
+  // A background vertex next to a point singularity (r^(2/3) at the L-shape's re-entrant
+  // corner) has a metric density far above its neighbours': the background is refined around
+  // each such isolated peak (refine_stars, the unscaled density (det H)^(e + 1/2) of h = C
+  // (det H)^e H, eq. optMetric) and the function sampled again, up to kPeakLevels times, so
+  // that the metric is sampled where it varies and the count integrates it instead of one
+  // vertex value. Exact function, degree <= 2 (the P3 shape matrix is a numerical optimum).
+  void resolve_peaks() {
+    if (problem_.solve || !problem_.exact || spec_.degree > 2) return;
+    const double e = equidistribution_exponent(spec_);
+    for (int level = 0; level < kPeakLevels; ++level) {
+      std::vector<double> density(current_.num_vertices());
+      for (std::size_t v = 0; v < density.size(); ++v) {
+        const double det = shape_matrix(spec_, data_.derivatives.at(v)).det();
+        density[v] = det > 0 ? std::pow(det, e + 0.5) : 0;
+      }
+      const std::vector<int> peaks = isolated_peaks(build_edges(current_), density, kPeakRatio);
+      if (peaks.empty()) return;
+      current_ = refine_stars(current_, peaks);
+      data_ = derivatives_on(current_, problem_, options_);
+    }
   }
 
   // The remesher on `metric`; after its first failure the anisotropy is capped for the rest of
@@ -449,6 +499,7 @@ class AdaptationRun {
       const auto t0 = Clock::now();
       current_ = refine_uniformly(mesh, loop.background_refinement);
       data_ = derivatives_on(current_, problem_, options_);
+      resolve_peaks();
       cached_.reset();
       carried_.derivatives = since(t0);
     } else {

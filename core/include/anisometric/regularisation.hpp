@@ -41,6 +41,19 @@ double grading_violation(const TriangleMesh& mesh, const EdgeTable& edges, std::
 double size_variation_violation(const TriangleMesh& mesh, const EdgeTable& edges, std::span<const Sym2> metric,
                                 double lipschitz);
 
+// Isolated peaks of a metric's density sqrt(det H) on a mesh: the vertices whose density
+// exceeds `ratio` times the largest density of their edge neighbours (a vertex within a few
+// hundredths of its own size of a point singularity, e.g. the re-entrant corner of the
+// L-shape for r^(2/3), whose |d^2 f| ~ r^(-4/3) there is far above every neighbour's). No two
+// peaks share an edge (ratio >= 1). Throws std::invalid_argument on a size mismatch or ratio < 1.
+std::vector<int> isolated_peaks(const EdgeTable& edges, std::span<const double> density, double ratio);
+
+// Such a peak cannot be realised (BAMG aborts when one vertex asks for edges 6x shorter than
+// all its neighbours) and dominates the predicted count (sqrt(det H) interpolated linearly over
+// the vertex's star): each is scaled down to `ratio` times its neighbours' largest density
+// (one sweep on the input values; no other vertex changes). Returns the number limited.
+std::size_t limit_isolated_peaks(const EdgeTable& edges, std::vector<Sym2>& metric, double ratio);
+
 struct RegularisationOptions {
   double grading = 0;    // 0: off; else the grading strength (lambda of remark remHomog)
   double lipschitz = 0;  // 0: off; else the Lipschitz constant of H^(-1/2)
