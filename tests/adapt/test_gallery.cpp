@@ -5,8 +5,10 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -140,5 +142,28 @@ TEST_CASE("gallery: the thin straight layer line-thin, L2-P2 at 2000 in one pass
   const double at_2000 = e * std::pow(n / 2000, 1.5);  // the optimal rate N^(-m/2), m = 3
   MESSAGE("line-thin L2-P2: " << e << " at " << n << " triangles");
   CHECK(at_2000 < 1.5 * 7.4e-7);
+}
+TEST_CASE("gallery: the corner singularity in H1 with the defaults, P1 and P2 at 2000, completes within 1.25x / 0.6x the best peer") {
+  // r^(2/3) cos(2 omega/3) at the L-shape's re-entrant corner: a background vertex 1.4e-6 from
+  // the singularity took the point value |d^2 f| ~ r^(-4/3), its star carried 1719 of the 2000
+  // predicted triangles of pass 1 and on pass 2 it asked BAMG for edges 19x shorter than its
+  // neighbours': BAMG aborted (H1-P1 and H1-P2). The background is now refined around such
+  // peaks. Best peer at 2000 (FreeFem's adaptmesh loop, bench/gallery.py): H1-P1 2.48e-2,
+  // H1-P2 2.18e-3; ours measured 2.40e-2 and 8.1e-4.
+  const auto tmp = test::process_tmp("gallery-corner");
+  const std::pair<int, double> cells[] = {{1, 1.25 * 2.48e-2}, {2, 0.6 * 2.18e-3}};
+  for (const auto& [degree, bound] : cells) {
+    const std::string out = (tmp / ("out" + std::to_string(degree))).string();
+    const test::Run r = test::run_anisometric("adapt --case corner-lshape --norm H1 --degree " + std::to_string(degree) +
+                                              " --target 2000 --quiet --out " + out, tmp);
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    const nlohmann::json s = nlohmann::json::parse(test::slurp(std::filesystem::path(out) / "summary.json"));
+    const auto& last = s["passes"].back();
+    const double n = last["triangles"].get<double>();
+    const double e = last["errors"][degree == 1 ? "H1_P1" : "H1_P2"].get<double>();
+    MESSAGE("corner-lshape H1-P" << degree << ": " << e << " at " << n << " triangles");
+    CHECK(std::fabs(n / 2000 - 1) <= 0.03);
+    CHECK(e * std::pow(n / 2000, 0.5 * degree) < bound);  // the optimal rate N^(-(m-1)/2)
+  }
 }
 #endif

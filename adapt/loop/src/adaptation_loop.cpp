@@ -3,6 +3,7 @@
 #include "anisometric/adapt/loop/adaptation_loop.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -69,6 +70,32 @@ TriangleMesh initial_background(const Domain& domain, double target, int resolut
 }
 
 namespace {
+
+// The triangles of the first background that meet the domain (a vertex or the centroid in
+// it), the others dropped with their vertices: the rest of the bounding box (the L-shape's
+// removed quadrant) would otherwise count in the predicted triangle count triangles that BAMG
+// never makes (corner-lshape, H1-P1 at 2000: 26% of pass 1's prediction, pass 1 realised -30%).
+TriangleMesh clip_to_domain(const TriangleMesh& grid, const Domain& domain) {
+  std::vector<char> inside(grid.num_vertices());
+  for (std::size_t v = 0; v < inside.size(); ++v) inside[v] = domain.contains(grid.vertices[v]);
+  TriangleMesh out;
+  std::vector<int> index(grid.num_vertices(), -1);
+  for (const auto& t : grid.triangles) {
+    const Vec2 a = grid.vertices[static_cast<std::size_t>(t[0])], b = grid.vertices[static_cast<std::size_t>(t[1])],
+               c = grid.vertices[static_cast<std::size_t>(t[2])];
+    const bool meets = inside[static_cast<std::size_t>(t[0])] || inside[static_cast<std::size_t>(t[1])] ||
+                       inside[static_cast<std::size_t>(t[2])] || domain.contains({(a.x + b.x + c.x) / 3, (a.y + b.y + c.y) / 3});
+    if (!meets) continue;
+    std::array<int, 3> kept{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      int& i = index[static_cast<std::size_t>(t[k])];
+      if (i < 0) i = static_cast<int>(out.vertices.size()), out.vertices.push_back(grid.vertices[static_cast<std::size_t>(t[k])]);
+      kept[k] = i;
+    }
+    out.triangles.push_back(kept);
+  }
+  return out;
+}
 
 struct Sampled {
   std::vector<double> values;  // P1 nodal values (empty if unknown)
@@ -235,7 +262,7 @@ class AdaptationRun {
       data_.values = problem_.input_field;
       data_.derivatives = recover_derivatives_p1(current_, data_.values, spec_.order());
     } else {
-      current_ = initial_background(problem_.domain, target_, options_.loop.initial_resolution);
+      current_ = clip_to_domain(initial_background(problem_.domain, target_, options_.loop.initial_resolution), problem_.domain);
       data_ = derivatives_on(current_, problem_, options_);
       resolve_peaks();
     }
