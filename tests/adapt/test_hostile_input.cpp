@@ -17,13 +17,15 @@ namespace {
 const fs::path kData = fs::path(ANISOMETRIC_SOURCE_DIR) / "tests" / "adapt" / "data";
 }
 
-TEST_CASE("BAMG failure on tanh(1e6 x): the run goes on with the metric of --alpha 1000 and says so") {
+TEST_CASE("tanh(1e6 x): BAMG meshes it (sizes >= 1e-5 of the domain's diagonal), the run completes") {
+  // BAMG aborted here ("area of Triangle < 0"; then the run went on with the metric of --alpha
+  // 1000, test_loop.cpp checks that fallback); the loop's metrics no longer ask for edges
+  // below 1e-5 of the domain's diagonal, where BAMG fails.
   const fs::path tmp = process_tmp("hostile-bamg");
   fs::remove_all(tmp);
   const Run r = run_anisometric("adapt --function 'tanh(1e6*x)' --target 500 --iterations 2 --accept-count-miss --out " + (tmp / "out").string(), tmp);
-  CHECK(r.status == 0);  // (the count may miss 3% after the fallback: accepted) before: "terminate called after throwing ... std::string", SIGABRT
-  CHECK(r.out.find("warning: gmsh BAMG remeshing") != std::string::npos);
-  CHECK(r.out.find("--alpha 1000") != std::string::npos);
+  CHECK(r.status == 0);  // before: "terminate called after throwing ... std::string", SIGABRT
+  CHECK(r.out.find("warning: gmsh BAMG remeshing") == std::string::npos);
   CHECK(fs::exists(tmp / "out" / "final.msh"));
 }
 

@@ -9,6 +9,7 @@
 
 #include "anisometric/adapt/loop/adaptation_loop.hpp"
 #include "anisometric/adapt/loop/test_case.hpp"
+#include "anisometric/adapt/remesh/gmsh_session.hpp"
 #include "anisometric/interpolation_error.hpp"
 
 using namespace anisometric;
@@ -139,4 +140,35 @@ TEST_CASE("a remeshing that misses a thin layer (a hole) is remeshed with a shor
                                                 Norm::Lp, 2).total;
   MESSAGE("grid " << grid_error << ", kept " << pass.errors.L2_P1);
   CHECK(pass.errors.L2_P1 < 0.2 * grid_error);
+}
+
+namespace {
+// Fails on its first call as BAMG does ("Meshing error: Bamg"), then gives BAMG's meshes.
+class FailingFirstRemesher : public Remesher {
+ public:
+  std::string name() const override { return "failing-first"; }
+  TriangleMesh remesh(const Domain& domain, const TriangleMesh& background, std::span<const Sym2> metric) override {
+    if (calls_++ == 0) throw GmshError("gmsh BAMG remeshing: crashed (Aborted)");
+    return bamg_->remesh(domain, background, metric);
+  }
+  int calls() const { return calls_; }
+
+ private:
+  int calls_ = 0;
+  std::unique_ptr<Remesher> bamg_ = make_gmsh_bamg_remesher();
+};
+}  // namespace
+
+TEST_CASE("a remesher failure: the run goes on with the metric of --alpha 1000 and says so") {
+  FailingFirstRemesher remesher;
+  AdaptProblem problem{Domain::rectangle(-1, 1, -1, 1), test_cases().find("line-thick")->exact, {}, {}, {}};
+  AdaptOptions o = small_options(500, Norm::Lp, 1);
+  o.loop.iterations = 2;
+  const AdaptResult r = run_adaptation(problem, o, remesher);
+  REQUIRE(r.passes.size() == 2);
+  MESSAGE(r.passes.front().remesh_note);
+  CHECK(remesher.calls() >= 3);
+  CHECK(r.passes.front().remesh_note.find("crashed") != std::string::npos);
+  CHECK(r.passes.front().remesh_note.find("--alpha 1000") != std::string::npos);
+  CHECK(r.passes.back().triangles > 400);
 }
