@@ -10,5 +10,8 @@ cd "$(dirname "$0")/.."
 tools/install-deps.sh
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Release -DANISOMETRIC_SANITIZE=ON -DANISOMETRIC_WERROR=OFF \
   -DANISOMETRIC_BUILD_PLUGIN=OFF -DANISOMETRIC_BUILD_PYTHON=OFF
+# doctest lists the test cases by running each test binary at build time: CLN's static
+# initialisation keeps 26 bytes to exit, so leak checking is off for that step as well.
+export ASAN_OPTIONS=detect_leaks=0
 cmake --build build-asan -j "$(nproc)" --target test_core test_adapt anisometric
-ASAN_OPTIONS=detect_leaks=0 ctest --test-dir build-asan -L '^(core|adapt)$' --output-on-failure -j "$(nproc)"
+ctest --test-dir build-asan -L '^(core|adapt)$' --output-on-failure -j "$(nproc)"
