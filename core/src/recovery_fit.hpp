@@ -147,13 +147,18 @@ void qr_solve(const double* a, int n, const double (&diag)[P], const double (&vn
 
 // Rank-deficient fallback: the basic solution of Eigen's column-pivoted QR (undetermined
 // coefficients set to 0). Rare (degenerate patches); allocates.
-inline void basic_solution(const double* rows, const double* b, int n, int p, double tol, double* x) {
+inline Eigen::ColPivHouseholderQR<Eigen::MatrixXd> pivoted_qr(const double* rows, int n, int p, double tol) {
   Eigen::MatrixXd phi(n, p);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < p; ++j) phi(i, j) = rows[i * p + j];
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
   qr.setThreshold(tol);
   qr.compute(phi);
+  return qr;
+}
+
+inline void basic_solution(const double* rows, const double* b, int n, int p, double tol, double* x) {
+  const auto qr = pivoted_qr(rows, n, p, tol);
   const Eigen::VectorXd sol = qr.solve(Eigen::VectorXd::Map(b, n));
   for (int j = 0; j < p; ++j) x[j] = sol(j);
 }
@@ -182,12 +187,7 @@ void qr_operator_row(const double* a, int n, const double (&diag)[P], const doub
 
 // The operator of the basic solution above: column i is the solution for w_i e_i. Allocates.
 inline void basic_operator(const double* rows, const double* w, int n, int p, double tol, int m, double* op) {
-  Eigen::MatrixXd phi(n, p);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < p; ++j) phi(i, j) = rows[i * p + j];
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
-  qr.setThreshold(tol);
-  qr.compute(phi);
+  const auto qr = pivoted_qr(rows, n, p, tol);
   const Eigen::MatrixXd sol = qr.solve(Eigen::MatrixXd(Eigen::VectorXd::Map(w, n).asDiagonal()));
   for (int s = 0; s <= m; ++s)
     for (int i = 0; i < n; ++i) op[s * n + i] = kFactorial[m - s] * kFactorial[s] * sol(dim_poly(m - 1) + s, i);
