@@ -18,7 +18,8 @@ namespace anisometric::detail {
 namespace {
 
 constexpr double kMaxLog = 709.78;            // log(DBL_MAX): |e log|b|| beyond it over- or underflows
-constexpr double kMaxExactBits = 1048576.0;   // 2^20 bits (~315,000 digits): milliseconds for CLN
+constexpr double kMaxExactBits = 1048576.0;
+constexpr int kMaxTower = 4;                  // levels of powers inside an exponent   // 2^20 bits (~315,000 digits): milliseconds for CLN
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
@@ -157,9 +158,16 @@ class PowerChecker {
     Value r = primary();
     if (at("^")) {
       const std::size_t caret = k_++;
+      // a tower of exponents: CLN folds it in long floats whose integer parts it may try to
+      // allocate in full (a fuzzer-found 20-level tower asked for 2^59 bytes)
+      if (++tower_ > kMaxTower)
+        throw ExpressionError("powers nested too deep in an exponent (at most " + std::to_string(kMaxTower) +
+                                  " levels)",
+                              t_[caret].pos);
       Value p;
       if (at_sign()) p = grouping_ == SignGrouping::RestOfGroup ? signed_rest() : power();
       else p = primary();
+      --tower_;
       if (at("^")) return chain();
       r = bounded_power(r, p, begin, caret);
     }
@@ -243,6 +251,7 @@ class PowerChecker {
   const std::vector<ExpressionToken>& t_;
   SignGrouping grouping_;
   std::size_t k_ = 0;
+  int tower_ = 0;  // levels of exponents being parsed
 };
 
 }  // namespace

@@ -224,7 +224,7 @@ TEST_CASE("expression: constant powers are bounded before GiNaC evaluates them e
         doctest::Approx(std::exp(1e9 * std::log1p(1e-7))).epsilon(1e-9));
 }
 
-TEST_CASE("expression: a constant GiNaC cannot fold (CLN's floating-point underflow) is an ExpressionError") {
+TEST_CASE("expression: constants GiNaC cannot fold (CLN underflow, huge long-float integers) are ExpressionErrors") {
   // found by the expression fuzzer: a tower of signed powers 2/23^-(3^-(23^...)); CLN throws
   // "floating point underflow" while GiNaC folds it, which reached std::terminate in the fuzzer
   const std::string tower =
@@ -234,7 +234,10 @@ TEST_CASE("expression: a constant GiNaC cannot fold (CLN's floating-point underf
       "23^ -----------------23^ --------------------------------23^ -------------1^ ---23^ ------------"
       "------------------23^ --------------------------23^ -------2^ ------------------------------x--x"
       "*-------------23^ -------------\ry";
-  CHECK_THROWS_WITH_AS(parse_expression(tower), doctest::Contains("cannot be evaluated"), ExpressionError);
+  CHECK_THROWS_WITH_AS(parse_expression(tower), doctest::Contains("nested too deep in an exponent"), ExpressionError);
+  // a tower within the limit is still read, and the limit names the caret that exceeds it
+  CHECK(parse_expression("2^(1/2^(1/2^(1/2^x)))")->value(0, 0) == doctest::Approx(std::pow(2.0, 1 / std::sqrt(2.0))));
+  CHECK(error_position("2^(2^(2^(2^(2^x))))", "nested too deep") == 13);  // the fifth caret
 }
 
 TEST_CASE("expression: a sign opening the text or a group applies to the next factor (GiNaC: --2+3 = -1)") {
