@@ -60,7 +60,10 @@ std::string option_help(Program p, std::string_view name) {
                        study ? d::study_tolerance : d::tolerance);
   if (name == "retries")
     return fmt::format("extra remeshings of the last pass to meet the count (0..{}; default {})", d::max_retries, d::retries);
-  if (name == "hmin") return fmt::format("smallest edge length, > 0 (default {:g})", d::hmin);
+  if (name == "hmin")
+    return fmt::format("smallest edge length, > 0 (default {:g}; adapt raises it to {:g} of the domain's diagonal, the "
+                       "smallest edge BAMG realises, and says so)",
+                       d::hmin, d::smallest_relative_size);
   if (name == "hmax") return "largest edge length, > 0 (default: the domain's size)";
   if (name == "gradation")
     return fmt::format("BAMG gradation (gmsh Mesh.SmoothRatio, ffbamg -ratio), >= 0; < 1.1 disables (default {:g} = off; "

@@ -147,9 +147,28 @@ double default_sliverness_weight(const MetricSpec& s, Program program) {
 double Extent::size() const { return std::max(width, height); }
 double Extent::diameter() const { return std::hypot(width, height); }
 
+double smallest_remeshed_size(const Extent& extent) { return defaults::smallest_relative_size * extent.diameter(); }
+
+// adapt: hmin at least the smallest size BAMG realises; a smaller value the user gave is
+// raised, and the user is told.
+void floor_hmin(const RunRequest& r, RunSettings& s) {
+  if (r.program != Program::Adapt) return;
+  const double floor = smallest_remeshed_size(r.extent);
+  if (s.metric.hmin >= floor) return;
+  if (r.hmin)
+    s.notes.push_back(fmt::format("--hmin {:g} raised to {:.3g}: BAMG aborts on edges shorter than {:g} of the "
+                                  "domain's diagonal",
+                                  *r.hmin, floor, defaults::smallest_relative_size));
+  s.metric.hmin = floor;
+  if (!(s.metric.hmin < s.metric.hmax))
+    throw SettingsError(fmt::format("--hmax {:g} is below the smallest edge BAMG realises on this domain ({:.3g})",
+                                    s.metric.hmax, floor));
+}
+
 RunSettings resolve_settings(const RunRequest& request) {
   RunSettings s;
   s.metric = resolve_metric(request);
+  floor_hmin(request, s);
   resolve_regularisation(request, s);
   resolve_optimiser(request, s);
   resolve_loop(request, s);

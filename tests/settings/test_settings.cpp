@@ -41,7 +41,9 @@ TEST_CASE("adapt defaults: L2-P1 on a 2 x 1 box") {
   CHECK(s.metric.spec.p == 2);
   CHECK(s.metric.spec.alpha == 0);
   CHECK(s.metric.target_triangles == 2000);
-  CHECK(s.metric.hmin == 1e-6);
+  // the default 1e-6 is raised to the smallest edge BAMG realises, 1e-5 of the box's diagonal
+  CHECK(s.metric.hmin == doctest::Approx(1e-5 * std::sqrt(5.0)));
+  CHECK(s.notes.empty());  // not given by the user: nothing to say
   CHECK(s.metric.hmax == 2);  // the box's larger side
   CHECK(s.regularisation.grading == 1);
   CHECK(s.regularisation.lipschitz == 0);
@@ -57,6 +59,26 @@ TEST_CASE("adapt defaults: L2-P1 on a 2 x 1 box") {
   CHECK(s.loop.retries == 6);
   CHECK(s.loop.background_refinement == 1);
   CHECK(s.loop.quadrature_subdivisions == 4);
+}
+
+TEST_CASE("adapt: a --hmin below the smallest edge BAMG realises is raised, with a note; a larger one is kept") {
+  RunRequest r = request(Program::Adapt, "H1", 1);
+  r.hmin = 1e-7;
+  RunSettings s = resolve_settings(r);
+  CHECK(s.metric.hmin == doctest::Approx(1e-5 * std::sqrt(5.0)));
+  REQUIRE(s.notes.size() == 1);
+  CHECK(s.notes[0].find("--hmin 1e-07 raised to 2.24e-05") == 0);
+  r.hmin = 1e-3;
+  s = resolve_settings(r);
+  CHECK(s.metric.hmin == 1e-3);
+  CHECK(s.notes.empty());
+  r.hmin.reset();
+  r.hmax = 1e-5;  // below the floor: no mesh can satisfy both
+  CHECK(refusal(r).find("--hmax 1e-05 is below the smallest edge BAMG realises") == 0);
+  // the plugin does not remesh: its hmin is its own (1e-6 of the diameter)
+  RunRequest pr = request(Program::Plugin, "H1", 1);
+  pr.hmin = 1e-9;
+  CHECK(resolve_settings(pr).metric.hmin == 1e-9);
 }
 
 TEST_CASE("diameter: 0 turns the constraint off, negative or NaN is refused; study keeps the factor per target") {

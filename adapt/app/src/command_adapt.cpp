@@ -426,6 +426,7 @@ int run(const Settings& s, std::ostream& log) {
   RunRequest request = s.request;
   request.extent = {box.width(), box.height(), src.problem.domain.area()};
   const RunSettings rs = resolve_settings(request);
+  for (const std::string& note : rs.notes) std::cerr << "anisometric adapt: note: " << note << "\n";
   const AdaptOptions options = adapt_options(s, rs);
   check_function_on_domain(src.problem, options);
   const std::unique_ptr<Remesher> remesher = make_remesher(s, rs);

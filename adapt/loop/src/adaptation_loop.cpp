@@ -153,13 +153,6 @@ constexpr int kHoleRetries = 3;
 constexpr double kPeakRatio = 4;
 constexpr int kPeakLevels = 16;
 
-// BAMG (gmsh 4.x) aborts ("Meshing error: Bamg") when asked for edges shorter than about
-// 1.6e-5 at the corner of the [-1,1]^2 L-shape (diagonal 2.8), whatever the neighbouring
-// sizes (measured on the refined background of pass 2, r^(2/3), H1-P1 at 2000: sizes clamped
-// at 1.6e-5 abort, at 2e-5 mesh). The loop's metrics never ask below this fraction of the
-// domain's diagonal (a larger --hmin wins).
-constexpr double kSmallestRelativeSize = 1e-5;
-
 }  // namespace
 
 void AdaptOptions::validate() const {
@@ -275,8 +268,6 @@ class AdaptationRun {
     pass.seconds = carried_;
     carried_ = {};
     metric_ = options_.metric;
-    const BoundingBox& box = problem_.domain.bounds();
-    metric_.hmin = std::max(metric_.hmin, kSmallestRelativeSize * std::hypot(box.width(), box.height()));
     if (retried_diameter_) cached_.reset(), retried_diameter_ = false;  // built with a shorter diameter
     if (capped_) metric_.spec.alpha = kFallbackAlpha, cached_.reset();
     return pass;

@@ -64,7 +64,9 @@ AdaptOptions adapt_options_for(const StudyOptions& options, const Domain& domain
   AdaptOptions ao;
   ao.metric.spec = {options.norm, 2, options.degree, options.alpha};
   ao.metric.target_triangles = target;
-  ao.metric.hmax = study_hmax({box.width(), box.height(), domain.area()}, target, options.hmax_factor);
+  const Extent extent{box.width(), box.height(), domain.area()};
+  ao.metric.hmax = study_hmax(extent, target, options.hmax_factor);
+  ao.metric.hmin = std::max(ao.metric.hmin, smallest_remeshed_size(extent));
   if (options.diameter_factor > 0) ao.metric.max_diameter = diameter_bound(options.diameter_factor, area, target);
   ao.loop.iterations = options.iterations;
   ao.loop.target_tolerance = options.tolerance;

@@ -30,6 +30,12 @@ inline constexpr double target = 2000;            // adapt
 inline constexpr double plugin_target = 1000;     // anisoMetric(..., target=)
 inline constexpr double min_target = 10, max_target = 5e7, max_study_target = 5e6;
 inline constexpr double hmin = 1e-6;              // adapt, study; the plugin: 1e-6 * diameter
+// BAMG (gmsh 4.x) aborts ("Meshing error: Bamg") when asked for edges shorter than about
+// 1.6e-5 at the corner of the [-1,1]^2 L-shape (diagonal 2.8), whatever the neighbouring sizes
+// (measured on the refined background of pass 2, r^(2/3), H1-P1 at 2000: sizes clamped at
+// 1.6e-5 abort, at 2e-5 mesh). The programs that remesh never ask below this fraction of the
+// domain's diagonal: a smaller --hmin is raised to it, with a note.
+inline constexpr double smallest_relative_size = 1e-5;
 inline constexpr int iterations = 3, study_iterations = 4;
 inline constexpr int max_iterations = 100, max_study_iterations = 50;
 inline constexpr double tolerance = 0.03, study_tolerance = 0.05;
@@ -148,6 +154,7 @@ struct RunSettings {
   LoopSettings loop;
   double hmax_factor = 0;                   // study: see study_hmax
   double diameter_factor = 0;               // study: max_diameter per target (diameter_bound)
+  std::vector<std::string> notes;           // what the program must tell the user (a value raised)
 };
 
 // Every default decided and every value checked; throws SettingsError.
@@ -156,6 +163,10 @@ RunSettings resolve_settings(const RunRequest& request);
 // The study's largest edge for one target: min(extent size, factor * sqrt(area / target))
 // (the edge scale of a uniform mesh of `target` triangles; factor 0: the extent's size).
 double study_hmax(const Extent& extent, double target, double hmax_factor);
+
+// The smallest edge the remeshing programs ask for: defaults::smallest_relative_size times the
+// diagonal of the domain's bounding box.
+double smallest_remeshed_size(const Extent& extent);
 
 // A comma-separated list of finite numbers ("1000,2000,4000"); `option` names it in the
 // error message. Throws SettingsError on an empty list or an item that is not a number.
