@@ -2,9 +2,11 @@
 #include "constant_powers.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <map>
 #include <numbers>
@@ -23,13 +25,30 @@ constexpr int kMaxTower = 4;                  // levels of powers inside an expo
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
-// A subexpression: constant (no x, y) or not, its value in double when constant, bounds
+// The values of a subexpression at three points (x, y): GiNaC cancels terms while it reads, so
+// an exponent written with x can be an exact constant by the time the power is built
+// ("23^(8-x*8+8*x)" is 23^8). A subexpression whose three values agree is treated as the
+// constant it will become. The points avoid the special values of the supported functions.
+constexpr std::size_t kSamples = 3;
+using Samples = std::array<double, kSamples>;
+constexpr Samples kSampleX = {0.3137, -0.5419, 0.8903}, kSampleY = {-0.7071, 0.2718, 0.6180};
+
+Samples all(double v) { return {v, v, v}; }
+template <class F>
+Samples each(const Samples& a, const Samples& b, F f) {
+  Samples r;
+  for (std::size_t i = 0; i < kSamples; ++i) r[i] = f(a[i], b[i]);
+  return r;
+}
+Samples negated(const Samples& a) { return each(a, a, [](double t, double) { return -t; }); }
+
+// A subexpression: constant (no x, y) or not, its values at the sample points, bounds
 // low <= |value| <= mag that hold whichever way its signs are grouped (GiNaC's reader and the
 // usual convention differ: "--2+3" is -1 for GiNaC), and a bound on the bits of the exact
 // numbers GiNaC keeps in it (0 for decimals: GiNaC makes them floats).
 struct Value {
   bool constant = false;
-  double v = kNaN;
+  Samples v = all(kNaN);
   double bits = 0;
   double mag = kInf, low = 0;
 };
@@ -44,16 +63,24 @@ double literal_bits(const std::string& number) {
 double times(double a, double b) { return a == 0 || b == 0 ? 0 : a * b; }  // 0 * inf = 0 for bounds
 double over(double a, double b) { return a == 0 ? 0 : a / b; }             // b = 0: inf
 
-Value constant_value(double v, double bits) { return {true, v, bits, std::fabs(v), std::fabs(v)}; }
+Value constant_value(double v, double bits) { return {true, all(v), bits, std::fabs(v), std::fabs(v)}; }
 
-Value sum_of(const Value& a, const Value& b, double v) {
+// Constant as written, or as GiNaC will have made it: three finite values that agree.
+bool becomes_constant(const Value& a) {
+  if (a.constant) return true;
+  for (double t : a.v)
+    if (!std::isfinite(t) || std::fabs(t - a.v[0]) > 1e-9 * std::max(1.0, std::fabs(a.v[0]))) return false;
+  return true;
+}
+
+Value sum_of(const Value& a, const Value& b, const Samples& v) {
   return {a.constant && b.constant, v, a.bits + b.bits + 1, a.mag + b.mag,
           std::max({0.0, a.low - b.mag, b.low - a.mag})};
 }
-Value product_of(const Value& a, const Value& b, double v) {
+Value product_of(const Value& a, const Value& b, const Samples& v) {
   return {a.constant && b.constant, v, a.bits + b.bits + 1, times(a.mag, b.mag), times(a.low, b.low)};
 }
-Value quotient_of(const Value& a, const Value& b, double v) {
+Value quotient_of(const Value& a, const Value& b, const Samples& v) {
   return {a.constant && b.constant, v, a.bits + b.bits + 1, over(a.mag, b.low), over(a.low, b.mag)};
 }
 
@@ -115,7 +142,7 @@ class PowerChecker {
     while (at_sign()) {
       const bool minus = t_[k_++].text == "-";
       const Value r = operand_after_binary(&PowerChecker::term);
-      acc = sum_of(acc, r, minus ? acc.v - r.v : acc.v + r.v);
+      acc = sum_of(acc, r, each(acc.v, r.v, [minus](double a, double b) { return minus ? a - b : a + b; }));
     }
     return acc;
   }
@@ -125,7 +152,8 @@ class PowerChecker {
     while (at("*") || at("/")) {
       const bool divide = t_[k_++].text == "/";
       const Value r = operand_after_binary(&PowerChecker::power);
-      acc = divide ? quotient_of(acc, r, acc.v / r.v) : product_of(acc, r, acc.v * r.v);
+      acc = divide ? quotient_of(acc, r, each(acc.v, r.v, std::divides<double>()))
+                   : product_of(acc, r, each(acc.v, r.v, std::multiplies<double>()));
     }
     return acc;
   }
@@ -145,9 +173,9 @@ class PowerChecker {
       last = t_[k_++].text == "-";
     }
     Value first = term();
-    if (last) first.v = -first.v;
+    if (last) first.v = negated(first.v);
     Value r = sum_tail(first);
-    if (outer) r.v = -r.v;
+    if (outer) r.v = negated(r.v);
     return r;
   }
 
@@ -171,7 +199,7 @@ class PowerChecker {
       if (at("^")) return chain();
       r = bounded_power(r, p, begin, caret);
     }
-    if (minus) r.v = -r.v;
+    if (minus) r.v = negated(r.v);
     return r;
   }
 
@@ -199,7 +227,11 @@ class PowerChecker {
     }
     if (!(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) throw Malformed{};
     ++k_;
-    if (s == "x" || s == "y") return {};
+    if (s == "x" || s == "y") {
+      Value v;
+      v.v = s == "x" ? kSampleX : kSampleY;
+      return v;
+    }
     if (s == "pi") return constant_value(std::numbers::pi, 2);
     if (s == "e" && !at("(")) return constant_value(std::numbers::e, 2);
     return call(s);
@@ -220,19 +252,23 @@ class PowerChecker {
     }
     expect(")");
     const auto [mag, low] = function_bounds(name, a);
-    return {a.constant && b.constant, function_value(name, a.v, b.v), a.bits + b.bits + 1, mag, low};
+    const Samples v = each(a.v, b.v, [&name](double s, double t) { return function_value(name, s, t); });
+    return {a.constant && b.constant, v, a.bits + b.bits + 1, mag, low};
   }
 
-  // b^p: refused when both are constant and the value leaves double precision, or when
-  // GiNaC's exact power (bits(b) times the integer part of |p|, bounded whichever way the
-  // signs group) would be too large.
+  // b^p: refused when both are (or become) constant and the value leaves double precision,
+  // or when GiNaC's exact power (bits(b) times the integer part of |p|, bounded whichever way
+  // the signs group) would be too large.
   Value bounded_power(const Value& b, const Value& p, std::size_t begin, std::size_t op) {
-    const double e = p.constant ? std::max(1.0, std::ceil(p.mag)) : 1.0;
+    const bool constant_base = becomes_constant(b), constant_exponent = becomes_constant(p);
+    const double p_mag = p.constant ? p.mag : constant_exponent ? std::fabs(p.v[0]) : kInf;
+    const double e = constant_exponent ? std::max(1.0, std::ceil(p_mag)) : 1.0;
     const double bits = (b.bits == 0 ? 0 : b.bits * e) + p.bits + 1;
     const double up = std::max(b.mag, over(1, b.low)), down = std::min(b.low, over(1, b.mag));
-    Value r{b.constant && p.constant, std::pow(b.v, p.v), bits, std::pow(up, e), b.mag == 0 ? 0 : std::pow(down, e)};
-    if (b.constant && p.constant && std::isfinite(b.v) && std::isfinite(p.v) && b.v != 0 &&
-        std::fabs(p.v * std::log(std::fabs(b.v))) > kMaxLog)
+    const Samples v = each(b.v, p.v, [](double s, double t) { return std::pow(s, t); });
+    Value r{b.constant && p.constant, v, bits, std::pow(up, e), b.mag == 0 ? 0 : std::pow(down, e)};
+    const double b0 = b.v[0], p0 = p.v[0];
+    if (constant_base && constant_exponent && b0 != 0 && std::fabs(p0 * std::log(std::fabs(b0))) > kMaxLog)
       throw ExpressionError("the constant power \"" + text(begin) + "\" is out of the range of double precision",
                             t_[op].pos);
     if (!(bits <= kMaxExactBits))

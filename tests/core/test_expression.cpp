@@ -212,6 +212,14 @@ TEST_CASE("expression: constant powers are bounded before GiNaC evaluates them e
   // signs' grouping
   CHECK(error_position("(2)-(1------2+-22--22-----6-2--9^+- - 9^+----------------------------------0---22-2----+--6-----2)-",
                        "out of the range") == 32);
+  // found by the expression fuzzer: GiNaC cancels the x terms of an exponent while it reads, so
+  // "23^-x*8+--8-0---x*8" is the exact 23^8 and, with 80000 for 8, 3^(23^80000) (minutes in GMP):
+  // an exponent whose values agree at three points is bounded as the constant it becomes
+  CHECK(error_position("(20- ---3^ --------23^-exp(x)*00800000000+--080000-00---exp(x)*00800000000+080)-",
+                       "out of the range") == 21);
+  CHECK(error_position("2^(x - x + 5000)", "out of the range") == 1);
+  CHECK(parse_expression("2^(x - x + 10)*y")->value(0, 1) == doctest::Approx(1024.0));
+  CHECK(parse_expression("2^(1000*x)")->value(0.5, 0) == doctest::Approx(std::ldexp(1.0, 500)));  // not constant
   // a chain is refused by GiNaC before it evaluates anything: its own message stays
   CHECK(error_position("2^999999999^2", "chained power") == 11);
   // what stays accepted, with its value
