@@ -383,9 +383,10 @@ class AdaptationRun {
   struct Realised {
     Realisation r;
     double error = 0;
+    Sampled on;  // the derivatives on the mesh, which measure() reuses for the mesh kept
   };
   Realised realised(const TriangleMesh& mesh) {
-    const Sampled on = derivatives_on(mesh, problem_, options_);
+    Sampled on = derivatives_on(mesh, problem_, options_);
     const TriangleQuality q = triangle_quality(mesh, build_metric_field(mesh, on.derivatives, metric_).metric);
     const EdgeTable edges = build_edges(mesh);
     const FeFunction ih = interpolate(mesh, edges, *problem_.exact, spec_.degree);
@@ -397,7 +398,7 @@ class AdaptationRun {
     for (double& x : w) x = top > 0 ? std::pow(x / top, p) : 0;  // in [0, 1]: no overflow
     const int m = spec_.order();
     const double rate = spec_.norm == Norm::Lp ? 0.5 * m : 0.5 * (m - 1);
-    return {realisation(q.rho, w, kHoleRho), e.total * std::pow(mesh.num_triangles() / target_, rate)};
+    return {realisation(q.rho, w, kHoleRho), e.total * std::pow(mesh.num_triangles() / target_, rate), std::move(on)};
   }
 
   // A holed remeshing (kHoleShare) is done again with a shorter diameter constraint; the pass
@@ -407,8 +408,8 @@ class AdaptationRun {
     if (from_field_ || problem_.solve || !problem_.exact || !(metric_.max_diameter > 0)) return;
     auto t0 = Clock::now();
     Realised kept = realised(mesh);
-    Realised now = kept;
-    for (int retry = 0; retry < kHoleRetries && now.r.share > kHoleShare; ++retry) {
+    Realisation now = kept.r;  // of the latest remeshing
+    for (int retry = 0; retry < kHoleRetries && now.share > kHoleShare; ++retry) {
       const double d = metric_.max_diameter;
       metric_.max_diameter = d * kHoleDiameterFactor;
       cached_.reset();
@@ -416,16 +417,17 @@ class AdaptationRun {
       if (!pass.remesh_note.empty()) pass.remesh_note += "; ";
       pass.remesh_note += fmt::format("{} triangles not realised (rho > {:g}, up to {:.0f}) carry {:.0f}% of the error, "
                                       "remeshing with the diameter constraint x{:g} ({:.3g} -> {:.3g})",
-                                      now.r.unrealised, kHoleRho, now.r.worst_rho, 100 * now.r.share,
+                                      now.unrealised, kHoleRho, now.worst_rho, 100 * now.share,
                                       metric_.max_diameter / d, d, metric_.max_diameter);
       pass.seconds.errors += since(t0);
       const PassSummary before = pass;
       TriangleMesh again = remesh_to_count(pass, last);
       pass.remeshings += before.remeshings;
       t0 = Clock::now();
-      now = realised(again);
-      if (now.error < kept.error) {
-        kept = now;
+      Realised latest = realised(again);
+      now = latest.r;
+      if (latest.error < kept.error) {
+        kept = std::move(latest);
         mesh = std::move(again);
       } else {
         pass.requested = before.requested, pass.predicted_on_background = before.predicted_on_background;
@@ -433,6 +435,7 @@ class AdaptationRun {
     }
     if (retried_diameter_ && kept.r.share > kHoleShare)
       pass.remesh_note += fmt::format("; still {:.0f}% of the error in unrealised triangles", 100 * kept.r.share);
+    sampled_ = std::move(kept.on);
     pass.seconds.errors += since(t0);
   }
 
@@ -460,6 +463,7 @@ class AdaptationRun {
     }
     pass.edge_swaps = rep.swaps;
     pass.vertex_moves = rep.moves;
+    if (rep.swaps > 0 || rep.moves > 0) sampled_.reset();  // sampled on the mesh before
     pass.swap_seconds = since(t0);
     pass.seconds.remesh += pass.swap_seconds;
   }
@@ -475,7 +479,8 @@ class AdaptationRun {
       pass.derivatives.order = spec_.order();
       pass.derivatives.values = transfer_vertex_data(current_, data_.derivatives.values, spec_.order() + 1, mesh);
     } else {
-      Sampled next = derivatives_on(mesh, problem_, options_);
+      Sampled next = sampled_ ? std::move(*sampled_) : derivatives_on(mesh, problem_, options_);
+      sampled_.reset();
       pass.field = std::move(next.values);
       pass.derivatives = std::move(next.derivatives);
     }
@@ -546,6 +551,7 @@ class AdaptationRun {
   std::optional<MetricFieldResult> cached_;  // the metric on current_ built by measure()
   bool capped_ = false;    // the remesher failed once: the anisotropy is capped from then on
   bool retried_diameter_ = false;  // this pass remeshed a hole with a shorter diameter constraint
+  std::optional<Sampled> sampled_;  // the derivatives repair_holes sampled on the pass's mesh
 };
 
 }  // namespace
