@@ -17,18 +17,23 @@
 //     t = |(p, q)|); for fixed G the least admissible s is explicit:
 //        s(G) = max( N(G)^(1/n), r e^t ),   N(G) = max_{|w| = 1} |P(G^(-1/2) w)|,
 //     N(G) the maximum of a trigonometric polynomial of degree 2n, found by 32 samples and
-//     Newton refinement of every sampled local maximum (Bernstein's inequality bounds the
-//     sampling error, the refinement makes it exact to rounding);
-//  3. minimise s over (p, q): a scan of 12 rays (long axis every 15 degrees) and of rays along
-//     the near-roots of P at geometric t levels gives start points;
-//  4. from the best start points, Newton's method on the contact points of the ellipse
-//     (ellipse_contacts.hpp: three tangent contacts, or two conjugate ones, with the KKT
-//     multipliers of min det H >= 0), re-centred on each improvement, with a line search along
+//     Newton refinement from every sample that may neighbour the highest peak (Bernstein's
+//     inequality bounds the sampling error, the refinement makes it exact to rounding);
+//  3. start points, globally: the sampled relaxation (ellipse_hull.hpp) keeps the constraint on
+//     64 directions only; it is linear in H while det H is concave, so its minimum is at one of
+//     the vertices of the feasible polyhedron, the faces of the upper convex hull of the lifted
+//     samples: all of them are known, and the ones of least det (one per set of contacts) are
+//     the start points, least det first, as long as they are below the best optimum found;
+//  4. from each start, Newton's method on the contact points of the ellipse (ellipse_contacts.hpp:
+//     three tangent contacts, or two conjugate ones, with the KKT multipliers of min det H >= 0)
+//     from the vertex's own samples, then re-centred on each improvement, with a line search along
 //     the descent direction of the near-active contacts when no configuration converges. A point
-//     that meets the optimality conditions is final; otherwise (rare) Nelder-Mead finishes from
-//     there. A relative tie-break 1e-9 t prefers the roundest of (near-)equal ellipses, as Remark
-//     overfitting of the thesis advises (x^2 y^2 has a whole family of optimal ellipses: the disc
-//     is returned).
+//     that meets the optimality conditions (and whose exact least admissible multiple is itself)
+//     is final; otherwise (rare) Nelder-Mead finishes from there. When the optimum found is far
+//     above the relaxation's bound (an ellipse too elongated for 64 uniform directions), phases
+//     3-4 are repeated in its frame. A relative tie-break 1e-9 t prefers the roundest of
+//     (near-)equal ellipses, as Remark overfitting of the thesis advises (x^2 y^2 has a whole
+//     family of optimal ellipses: the disc is returned).
 // Degenerate forms (multiple roots: x^4, x^3 y, x^2 y^2) are handled by the same search: the
 // floor r > 0 bounds t by log(1/r), so the result is always finite, SPD and >= r Id. A quartic
 // with a root of multiplicity >= 3 up to rounding is first written in the frame of that root
@@ -44,13 +49,20 @@
 #include "anisometric/detail/even_form_ellipse.hpp"
 #include "anisometric/shape_matrix.hpp"
 #include "ellipse_contacts.hpp"
+#include "ellipse_hull.hpp"
 
 namespace anisometric {
 namespace detail {
 namespace {
 
 constexpr int kSamples = 32;     // samples of [0, pi) for the maximum on the circle
-constexpr int kRays = 6;        // directions of the long axis in the scan (every 30 degrees)
+constexpr int kRays = 6;        // directions of the long axis in the ray scan (every 30 degrees)
+constexpr int kHullStarts = 8;  // vertices of the sampled relaxation kept as start points
+// det of the optimum over the relaxation's least det beyond which the frame is refined
+constexpr double kRelaxationGap = 0.02;
+// vertices up to this much above the best optimum found are refined too (two optima closer than
+// the sampling, e.g. a contact on either of two close peaks of the sextic, may swap their order)
+constexpr double kPolishMargin = 0.0;
 constexpr double kTieBreak = 1e-9;
 constexpr double kPi = 3.14159265358979323846;
 
@@ -138,13 +150,15 @@ namespace {
 
 // Newton on T'(phi) = 0 from the sampled local maximum k of |T| (T = f on the circle), best
 // updated with every iterate (c, s, t0: the point phi and T there, reused by the next step).
+// Where |T| is not concave (a sample between two close peaks, or at the foot of a narrow one) a
+// quarter-spacing step up the slope of |T| replaces the Newton step.
 void refine_peak(const EvenForm& f, const EvenForm& d1, const EvenForm& d2, int k, CircleMax& best) {
   const SampleTable& tab = samples();
   double phi = kPi * k / kSamples, c = tab.cs[k], s = tab.sn[k], t0 = f(c, s);
-  for (int it = 0; it < 4; ++it) {
+  for (int it = 0; it < 6; ++it) {
     const double t1 = d1(c, s), t2 = d2(c, s);
-    if (!(t2 * t0 < 0)) break;  // not a maximum of |T| there
-    const double step = std::clamp(-t1 / t2, -kPi / kSamples, kPi / kSamples);
+    const double step = t2 * t0 < 0 ? std::clamp(-t1 / t2, -kPi / kSamples, kPi / kSamples)
+                                    : std::copysign(0.25 * kPi / kSamples, t1 * t0);
     phi += step;
     c = std::cos(phi), s = std::sin(phi), t0 = f(c, s);
     if (std::fabs(t0) > best.value) best = {std::fabs(t0), c, s};
@@ -154,11 +168,12 @@ void refine_peak(const EvenForm& f, const EvenForm& d1, const EvenForm& d2, int 
 
 }  // namespace
 
-// The highest sampled peak is refined first; another peak is refined only if it may exceed it:
+// The highest sample is refined first, then every sample near which a higher peak may lie:
 // T is a trigonometric polynomial of degree deg <= 6, |T''| <= deg^2 M (Bernstein), so a peak
-// within h = pi/32 of its sample k, nearer than h/2 to a sample <= v_k, is at most
-// v_k + deg^2 M h^2 / 8 <= v_k + 0.044 M, M <= 1.05 max_k v_k: peaks below
-// best - 0.1 max_k v_k cannot win.
+// is above its nearest sample k (|phi - phi_k| <= h/2, h = pi/32) by at most
+// deg^2 M h^2 / 8 <= 0.044 M, M <= 1.05 max_k v_k: samples below best - 0.05 max_k v_k cannot
+// be next to a winning peak. (Not only the sampled local maxima: two peaks closer than h, as
+// the contacts of an optimal ellipse can be, may show as one.)
 CircleMax max_abs_on_circle(const EvenForm& f) {
   const SampleTable& tab = samples();
   double v[kSamples];
@@ -171,11 +186,8 @@ CircleMax max_abs_on_circle(const EvenForm& f) {
   if (v[top] == 0) return best;
   const EvenForm d1 = angular_derivative(f), d2 = angular_derivative(d1);
   refine_peak(f, d1, d2, top, best);
-  for (int k = 0; k < kSamples; ++k) {
-    const double prev = v[(k + kSamples - 1) % kSamples], next = v[(k + 1) % kSamples];
-    if (k == top || !(v[k] >= prev && v[k] >= next) || v[k] == 0 || v[k] < best.value - 0.1 * v[top]) continue;
-    refine_peak(f, d1, d2, k, best);
-  }
+  for (int k = 0; k < kSamples; ++k)
+    if (k != top && v[k] > 0 && !(v[k] < best.value - 0.05 * v[top])) refine_peak(f, d1, d2, k, best);
   return best;
 }
 
@@ -421,6 +433,14 @@ bool parameters_of(const Sym2& h, double p, double q, Point& out) {
   return true;
 }
 
+// A certified candidate (optimality conditions met on the 64 directions of its frame) whose
+// exact least admissible multiple is larger than itself has a contact between those directions
+// (two close peaks of |F| seen as one): it is not a local optimum, the search goes on.
+bool exactly_admissible(const Point& pt, const Sym2& h) {
+  const double s = pt.f / (1 + kTieBreak * norm(pt.p, pt.q));
+  return s * s <= h.det() * (1 + 1e-9);
+}
+
 // When Newton finds no better configuration (the start is far from the optimum: contacts that
 // are not yet local maxima), a line search along the descent direction of the near-active
 // contacts: in the working frame, log(W_j / q_j) for G~ = exp(X~) decreases at the rate
@@ -462,7 +482,7 @@ Point refine_once(const Problem& pb, const Point& start) {
     Point pt;
     if (!parameters_of(cand[k], start.p, start.q, pt)) continue;
     pt.f = objective(pb, pt.p, pt.q);
-    pt.certified = k == certified;
+    pt.certified = k == certified && exactly_admissible(pt, cand[k]);
     if (pt.f < best.f || (pt.certified && pt.f <= best.f * (1 + 1e-12))) best = pt;
   }
   if (best.certified && best.f <= start.f * (1 + 1e-12)) return best;
@@ -480,6 +500,34 @@ Point refine(const Problem& pb, Point start) {
     start = nelder_mead(pb, start, std::fmax(0.1, 0.25 * norm(start.p, start.q)));
   }
   return start;
+}
+
+// Newton on the contacts in the working frame of cp (the start point (p0, q0)) from the three
+// samples on a vertex's plane (a sample is a floor contact where the floor is the larger
+// constraint), then refine from the best candidate met (or from the vertex itself).
+Point polish_vertex(const Problem& pb, const ContactProblem& cp, double p0, double q0, const HullVertex& v) {
+  ContactGuess g[3];
+  int ng = 0;
+  for (int i = 0; i < 3; ++i) {
+    const int k = v.at[i], next = v.at[(i + 1) % 3];  // at[] increasing: next is k + 1 or wraps
+    const bool pair = (next - k + kDirections) % kDirections == 1;
+    if (i > 0 && (k - v.at[i - 1]) == 1) continue;  // merged with the previous sample
+    if (i == 0 && (v.at[0] - v.at[2] + kDirections) % kDirections == 1) continue;  // with the last
+    g[ng++] = {kPi * (k + (pair ? 0.5 : 0.0)) / kDirections, cp.floor_quad[k] > root_n(cp.form_abs[k], pb.n), 1.0};
+  }
+  Sym2 cand[kMaxCandidates];
+  int certified = -1;
+  const int nc = contact_candidates(cp, g, ng, cand, certified);
+  Point best;
+  if (parameters_of(v.h, p0, q0, best)) best.f = objective(pb, best.p, best.q);
+  for (int k = 0; k < nc; ++k) {
+    Point pt;
+    if (!parameters_of(cand[k], p0, q0, pt)) continue;
+    pt.f = objective(pb, pt.p, pt.q);
+    pt.certified = k == certified && exactly_admissible(pt, cand[k]);
+    if (pt.f < best.f || (pt.certified && pt.f <= best.f * (1 + 1e-12))) best = pt;
+  }
+  return best.f < HUGE_VAL ? refine(pb, best) : best;
 }
 
 // Directions d where |P| has a sampled local minimum on the circle (the (near-)roots of P): an
@@ -511,9 +559,10 @@ int root_rays(const EvenForm& f, double* beta) {
   return n;
 }
 
-// Phases 3 and 4 of the method: ray scan (fixed rays and rays along the near-roots of P), then
-// Newton on the contacts.
-Point minimise(const Problem& pb) {
+// The local search of the first implementation, for the forms where the relaxation's vertices
+// are far out (see minimise): a ray scan (fixed rays and rays along the near-roots of P), then
+// Newton on the contacts from the best ray points.
+Point ray_search(const Problem& pb) {
   const double tmax = std::log(1 / pb.r);
   Point center{0, 0, objective(pb, 0, 0)};
   double betas[kRays + 6];
@@ -554,6 +603,58 @@ Point minimise(const Problem& pb) {
     }
   }
   return center.f <= best.f ? center : best;
+}
+
+// The objective at t loses about eps e^(n t) relative to rounding: a rounding-level coefficient
+// of P o R is multiplied by the stretch e^(n t) (n = deg / 2). A point replaces the best one only
+// when it is lower by more than that: for the families of equal optima (x^2 y^2, (x^2 - y^2)^2)
+// the rounding of a far member would otherwise beat the tie-break's preference for the roundest.
+double rounding_allowance(const Problem& pb, const Point& pt) {
+  return 1e-15 * std::exp(pb.n * norm(pt.p, pt.q));
+}
+
+// Phases 3 and 4 of the method: the global minimum of the sampled relaxation (ellipse_hull.hpp:
+// the least det over the vertices of the polyhedron {z_i^T H z_i >= W(z_i)} of the 64 directions
+// of a working frame), then Newton on the contacts from those vertices, the least det first; a
+// vertex whose det is not below the best optimum refined so far starts no refinement (the
+// relaxation only drops constraints: its vertices are not above the optima near them, up to
+// sampling). The first frame is the canonical one. An optimum too anisotropic for 64 uniform
+// directions shows as a gap between the relaxation's least det and the optimum found (or as no
+// certified optimum): the relaxation is then solved again in the frame of that optimum, where
+// the directions are uniform for its ellipse, at most twice.
+Point hull_search(const Problem& pb, bool& far) {
+  Point best{0, 0, objective(pb, 0, 0)};
+  double p0 = 0, q0 = 0;
+  for (int round = 0; round < 3; ++round) {
+    double cs, sn;
+    const ContactProblem cp = problem_at(pb, p0, q0, cs, sn);
+    double w[kDirections];
+    for (int i = 0; i < kDirections; ++i) w[i] = std::fmax(root_n(cp.form_abs[i], pb.n), cp.floor_quad[i]);
+    HullVertex v[kHullStarts];
+    // the floor is r Id in the canonical frame only (elsewhere it is kept by the samples alone)
+    const int nv = sampled_vertices(w, round == 0 ? pb.r : 0.0, v, kHullStarts);
+    for (int k = 0; k < nv && v[k].det < best.f * best.f * (1 + kPolishMargin); ++k) {
+      const Point r = polish_vertex(pb, cp, p0, q0, v[k]);
+      if (r.f < best.f * (1 - rounding_allowance(pb, r))) best = r;
+      else if (r.f < best.f) far = true;
+    }
+    const bool resolved = nv > 0 && best.certified && best.f * best.f <= v[0].det * (1 + kRelaxationGap);
+    if (resolved || (best.p == p0 && best.q == q0)) break;
+    p0 = best.p, q0 = best.q;
+  }
+  return best;
+}
+
+// The relaxation's optimum, completed by the ray search where it is not conclusive: no certified
+// optimum (the disc kept, a degenerate form), or a far candidate lower only by rounding.
+Point minimise(const Problem& pb) {
+  bool far = false;
+  Point best = hull_search(pb, far);
+  if (far || !best.certified) {
+    const Point ray = ray_search(pb);
+    if (ray.f < best.f) best = ray;
+  }
+  return best;
 }
 
 }  // namespace
