@@ -13,6 +13,7 @@
 #include "anisometric/detail/even_form_ellipse.hpp"
 #include "anisometric/shape_matrix.hpp"
 #include "ellipse_brute_force.hpp"
+#include "shape_p3_cases.hpp"
 
 using namespace anisometric;
 using detail::EvenForm;
@@ -122,6 +123,23 @@ TEST_CASE("shape_lp_p3 against a brute-force search: reference and random quarti
   for (const Quartic& pi : refs)
     for (double r : {0.5, 1e-2, 1e-4}) check_lp_against_brute(pi, r);
   for (int k = 0; k < 25; ++k) check_lp_against_brute(random_quartic(), std::pow(10.0, uniform(-4, -0.3)));
+}
+
+// Quartics with four real roots have up to four basins (one ellipse contact per bump of
+// |pi|^(1/2) between roots): a local search misses the global optimum there (the first
+// implementation was 2-20% above it on 1510, 1650, 1750, 1795, 2010, 2066, 2095 of
+// shape_p3_cases.hpp). Those seven and every eighth four-root case at ratios >= 1e-4.
+TEST_CASE("shape_lp_p3 is the global optimum on quartics with four real roots (brute force)") {
+  const auto cases = test::shape_p3_cases();
+  int checked = 0;
+  for (std::size_t i = 1500; i < 2100; ++i) {
+    const bool former_miss = i == 1510 || i == 1650 || i == 1750 || i == 1795 || i == 2010 || i == 2066 || i == 2095;
+    if (cases[i].ratio < 1e-4 || (!former_miss && i % 8 != 0)) continue;
+    CAPTURE(i);
+    check_lp_against_brute(cases[i].pi, cases[i].ratio);
+    ++checked;
+  }
+  CHECK(checked >= 50);
 }
 
 TEST_CASE("shape_lp_p3: rotation covariance and homogeneity") {
