@@ -11,11 +11,15 @@ namespace {
 constexpr int kN = kDirections;
 constexpr int kFaces = kN - 2;
 
+
 // (cos 2theta_i, sin 2theta_i): the lifted points' positions on the unit circle, counterclockwise.
 struct LiftTable {
   double x[kN], y[kN];
   LiftTable() {
-    for (int i = 0; i < kN; ++i) x[i] = std::cos(2 * 3.14159265358979323846 * i / kN), y[i] = std::sin(2 * 3.14159265358979323846 * i / kN);
+    for (int i = 0; i < kN; ++i) {
+      const double a = 2 * 3.14159265358979323846 * i / kN;
+      x[i] = std::cos(a), y[i] = std::sin(a);
+    }
   }
 };
 const LiftTable& lift() {
@@ -43,14 +47,14 @@ Sym2 plane_through(const LiftTable& t, const double* w, int i, int k, int j) {
 // the edge with no slope across it; the face's plane is the lowest one above every point, the
 // largest of s_k = (w_k - l(x_k)) / dist(x_k).
 int apex(const LiftTable& t, const double* w, int i, int j) {
-  const double ex = t.x[j] - t.x[i], ey = t.y[j] - t.y[i], inv = 1 / (ex * ex + ey * ey);
+  const double ex = t.x[j] - t.x[i], ey = t.y[j] - t.y[i], inv = 1 / (ex * ex + ey * ey), dw = w[j] - w[i];
   int best = i + 1;
-  double top = -HUGE_VAL;
+  double num_best = -HUGE_VAL, den_best = 1;  // s_k = num / den, den > 0: compared by cross products
   for (int k = i + 1; k < j; ++k) {
     const double vx = t.x[k] - t.x[i], vy = t.y[k] - t.y[i];
     const double along = (ex * vx + ey * vy) * inv, across = vx * ey - vy * ex;  // across > 0
-    const double s = (w[k] - w[i] - (w[j] - w[i]) * along) / across;
-    if (s > top) top = s, best = k;
+    const double num = w[k] - w[i] - dw * along;
+    if (num * den_best > num_best * across) num_best = num, den_best = across, best = k;
   }
   return best;
 }
@@ -109,10 +113,12 @@ int hull_faces(const double* w, double r, Face* faces) {
 int sampled_vertices(const double* w, double r, HullVertex* out, int max_out) {
   Face faces[kFaces];
   const int nf = hull_faces(w, r, faces);
-  int order[kFaces], n = 0;
-  for (int f = 0; f < nf; ++f) {  // the SPD vertices by increasing det (insertion sort)
-    if (!(faces[f].det < HUGE_VAL)) continue;
-    int at = n++;
+  // the kCandidates SPD faces of least det, by increasing det (insertion into a bounded list)
+  constexpr int kCandidates = 16;
+  int order[kCandidates], n = 0;
+  for (int f = 0; f < nf; ++f) {
+    if (!(faces[f].det < HUGE_VAL) || (n == kCandidates && !(faces[f].det < faces[order[n - 1]].det))) continue;
+    int at = n < kCandidates ? n++ : n - 1;
     for (; at > 0 && faces[order[at - 1]].det > faces[f].det; --at) order[at] = order[at - 1];
     order[at] = f;
   }

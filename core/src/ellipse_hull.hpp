@@ -26,7 +26,7 @@ namespace anisometric::detail {
 struct HullVertex {
   Sym2 h;
   double det = 0;
-  int at[3] = {0, 0, 0};  // the directions of the three samples on the vertex's plane
+  int at[3] = {0, 0, 0};  // the directions of the three samples on the vertex's plane, increasing
 };
 
 // Writes the (at most) max_out vertices of least det (one per set of contacts) to out and

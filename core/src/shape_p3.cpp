@@ -265,6 +265,7 @@ struct Problem {
   EvenForm P;  // canonical: max |P| on the unit circle = 1
   int n = 2;
   double r = 0;  // floor H >= r Id (canonical units), 0 < r <= 1
+  bool snapped = false;  // P has exact zero coefficients (a root of multiplicity >= 3 on an axis)
 };
 
 double root_n(double v, int n) { return n == 2 ? std::sqrt(v) : std::cbrt(v); }
@@ -509,9 +510,11 @@ Point polish_vertex(const Problem& pb, const ContactProblem& cp, double p0, doub
   ContactGuess g[3];
   int ng = 0;
   for (int i = 0; i < 3; ++i) {
-    const int k = v.at[i], next = v.at[(i + 1) % 3];  // at[] increasing: next is k + 1 or wraps
+    // at[] increasing: two neighbouring samples (next = k + 1, or wrapping) stand for one contact
+    // between them
+    const int k = v.at[i], next = v.at[(i + 1) % 3];
     const bool pair = (next - k + kDirections) % kDirections == 1;
-    if (i > 0 && (k - v.at[i - 1]) == 1) continue;  // merged with the previous sample
+    if (i > 0 && (k - v.at[i - 1]) == 1) continue;                                   // merged with the previous
     if (i == 0 && (v.at[0] - v.at[2] + kDirections) % kDirections == 1) continue;  // with the last
     g[ng++] = {kPi * (k + (pair ? 0.5 : 0.0)) / kDirections, cp.floor_quad[k] > root_n(cp.form_abs[k], pb.n), 1.0};
   }
@@ -635,8 +638,12 @@ Point hull_search(const Problem& pb, bool& far) {
     const int nv = sampled_vertices(w, round == 0 ? pb.r : 0.0, v, kHullStarts);
     for (int k = 0; k < nv && v[k].det < best.f * best.f * (1 + kPolishMargin); ++k) {
       const Point r = polish_vertex(pb, cp, p0, q0, v[k]);
-      if (r.f < best.f * (1 - rounding_allowance(pb, r))) best = r;
-      else if (r.f < best.f) far = true;
+      if (r.f < best.f * (1 - rounding_allowance(pb, r))) {
+        best = r;
+      } else if (r.f < best.f) {  // not conclusive: the ray search decides
+        far = true;
+        return best;
+      }
     }
     const bool resolved = nv > 0 && best.certified && best.f * best.f <= v[0].det * (1 + kRelaxationGap);
     if (resolved || (best.p == p0 && best.q == q0)) break;
@@ -646,8 +653,11 @@ Point hull_search(const Problem& pb, bool& far) {
 }
 
 // The relaxation's optimum, completed by the ray search where it is not conclusive: no certified
-// optimum (the disc kept, a degenerate form), or a far candidate lower only by rounding.
+// optimum (the disc kept, a degenerate form), or a far candidate lower only by rounding. A form
+// with a root of multiplicity >= 3 (snapped) has its optimum elongated along that root, out of
+// the relaxation's reach: the ray search alone (its rays along the near-roots of P).
 Point minimise(const Problem& pb) {
+  if (pb.snapped) return ray_search(pb);
   bool far = false;
   Point best = hull_search(pb, far);
   if (far || !best.certified) {
@@ -682,6 +692,7 @@ EllipseResult max_ellipse_in_sublevel(const EvenForm& P_in, int n, double ratio,
   // Below 1e-30 the floor is raised to 1e-30 (cond(H) <= 1e60): the result stays >= ratio mu Id
   // and the stretch factors e^(3t) of the search stay far from overflow.
   pb.r = std::fmax(ratio, 1e-30);
+  pb.snapped = !rotate_to_max;
   res.mu = root_n(big * m0.value, n);
   if (ratio >= 1) {
     res.h = Sym2::identity(res.mu);
