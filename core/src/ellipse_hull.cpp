@@ -11,7 +11,6 @@ namespace {
 constexpr int kN = kDirections;
 constexpr int kFaces = kN - 2;
 
-
 // (cos 2theta_i, sin 2theta_i): the lifted points' positions on the unit circle, counterclockwise.
 struct LiftTable {
   double x[kN], y[kN];
