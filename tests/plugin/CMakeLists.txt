@@ -90,5 +90,6 @@ if(PYTHON3_EXECUTABLE)
   # the issue's observation: the recovered third derivatives of (x^3/100 + y^3)/6 are exact
   anisometric_shipped_example(APk-MetricPk TIMEOUT 120 ARGS --exact-derivatives 1e-10)
   anisometric_shipped_example(APk-ExplicitPkTest TIMEOUT 300 ARGS --degree 4)
-  anisometric_shipped_example(APk-AdaptEpsDeltaPk TIMEOUT 900 ARGS --degree 3)
+  # the script asks for rDeg=1: ours <= 0.8x MetricPk in the H1 semi-norm at equal count
+  anisometric_shipped_example(APk-AdaptEpsDeltaPk TIMEOUT 900 ARGS --degree 3 --max-ratio 0.8 --check H1_P3)
 endif()

@@ -28,7 +28,9 @@ def parse_args():
     a.add_argument("--work", required=True, help="scratch folder (emptied)")
     a.add_argument("--degree", type=int, default=0, help="k: rates N^-k/2 (H1), N^-(k+1)/2 (L2) for equal count")
     a.add_argument("--max-ratio", type=float, default=0,
-                   help="fail unless ours/MetricPk <= this for every error at equal count (0 = no check)")
+                   help="fail unless ours/MetricPk <= this at equal count for the errors of --check (0 = no check)")
+    a.add_argument("--check", default="",
+                   help="comma list of the errors --max-ratio applies to, e.g. H1_P3 (default: every error)")
     a.add_argument("--exact-derivatives", type=float, default=0,
                    help="fail unless our max|D - d^m f| <= this (0 = no check)")
     return a.parse_args()
@@ -123,8 +125,9 @@ def main():
         return 1
     ratios = print_table(results["MetricPk"], results["anisoMetric"], args.degree)
     if args.max_ratio > 0:
-        bad = {n: r for n, r in ratios.items() if not r <= args.max_ratio}
-        if bad or not ratios:
+        checked = args.check.split(",") if args.check else list(ratios)
+        bad = {n: ratios.get(n, float("nan")) for n in checked if not ratios.get(n, float("nan")) <= args.max_ratio}
+        if bad or not checked:
             print(f"FAIL: ours/MetricPk at equal count above {args.max_ratio}: {bad}")
             return 1
     if args.exact_derivatives > 0:
