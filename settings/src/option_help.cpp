@@ -15,7 +15,9 @@ std::string alpha_help(Program p) {
   if (p == Program::Study)
     return fmt::format("{}; default {:g} for P1, none for P2: on more stretched P1 meshes the Galerkin L2 error "
                        "and the recovered Hessians of u_h degrade", what, d::study_alpha_p1);
-  if (p == Program::Plugin) return fmt::format("{}; default {:g} for L2/Lp-P2, else none", what, d::plugin_alpha_lp_p2);
+  if (p == Program::Plugin)
+    return fmt::format("{}; default {:g} for L2/Lp-P2, {:g} for P3, else none", what, d::plugin_alpha_lp_p2,
+                       d::plugin_alpha_p3);
   return fmt::format("{}; default none", what);
 }
 

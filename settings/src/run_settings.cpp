@@ -52,6 +52,7 @@ MetricSpec resolve_spec(const RunRequest& r) {
   double alpha = 0;
   if (r.program == Program::Study && spec.degree == 1) alpha = defaults::study_alpha_p1;
   if (r.program == Program::Plugin && spec.degree == 2 && spec.norm == Norm::Lp) alpha = defaults::plugin_alpha_lp_p2;
+  if (r.program == Program::Plugin && spec.degree == 3) alpha = defaults::plugin_alpha_p3;
   if (r.alpha) {
     alpha = *r.alpha;
     if (!(alpha == 0 || (alpha >= 1 && alpha <= defaults::max_alpha)))

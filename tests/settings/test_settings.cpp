@@ -156,6 +156,9 @@ TEST_CASE("study and plugin defaults") {
   CHECK(s.regularisation.grading == 0);
   CHECK(s.regularisation.lipschitz == 0);
   CHECK(resolve_settings(request(Program::Plugin, "H1", 2)).metric.spec.alpha == 0);
+  CHECK(resolve_settings(request(Program::Plugin, "H1", 3)).metric.spec.alpha == 20);  // P3: both norms
+  CHECK(resolve_settings(request(Program::Plugin, "L2", 3)).metric.spec.alpha == 20);
+  CHECK(resolve_settings(request(Program::Adapt, "H1", 3)).metric.spec.alpha == 0);  // the plugin's only
   RunRequest r = request(Program::Plugin, "Lp", 1);
   r.p = 1e300;
   CHECK(std::isinf(resolve_settings(r).metric.spec.p));

@@ -43,8 +43,13 @@ inline constexpr int retries = 6, max_retries = 100;
 // alpha: none for adapt; study P1: 10 (on more stretched P1 meshes the Galerkin L2 error and
 // the recovered Hessians of u_h degrade); the plugin's L2-P2: 1000 (the raw L^p-P2 shape of
 // Proposition propEllipseMax has no bounded optimum when disc(pi) = 0, the constrained family
-// h_{pi,alpha} of Proposition family3 is well posed).
-inline constexpr double study_alpha_p1 = 10, plugin_alpha_lp_p2 = 1000;
+// h_{pi,alpha} of Proposition family3 is well posed). The plugin's P3 (both norms): 20, the
+// middle of the flat range 15-25 on FreeFem's P3 convection-diffusion example
+// (APk-AdaptEpsDeltaPk.edp, kDeg=3, rDeg=1: H1 error at equal count 0.37x MetricPk's,
+// geometric mean of 5 requested counts, against 0.56x without a limit; the thesis' function,
+// H1-P3 at 2000 / 8000 triangles: 0.99x / 0.90x the error without a limit, L2-P3 0.97x):
+// the fourth derivatives of an exponential layer, x^4 up to small terms, are nearly rank one.
+inline constexpr double study_alpha_p1 = 10, plugin_alpha_lp_p2 = 1000, plugin_alpha_p3 = 20;
 // The largest anisotropy limit: the core's safety net cond <= 1e12 binds beyond.
 inline constexpr double max_alpha = 1e6;
 // Regularisation (thesis Part III): the quasi-acute bound (lipschitz 0.5, with BAMG gradation
