@@ -59,24 +59,8 @@ namespace {
 
 // The adapted row of study.csv, by column name.
 std::map<std::string, std::string> adapted_row(const fs::path& csv) {
-  std::stringstream in(test::slurp(csv));
-  auto split = [](const std::string& line) {
-    std::vector<std::string> v;
-    std::stringstream ss(line);
-    std::string item;
-    while (std::getline(ss, item, ',')) v.push_back(item);
-    if (!line.empty() && line.back() == ',') v.emplace_back();
-    return v;
-  };
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> head = split(line);
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = split(line);
-    std::map<std::string, std::string> row;
-    for (std::size_t i = 0; i < head.size() && i < cells.size(); ++i) row[head[i]] = cells[i];
-    if (row["mesh"] == "adapted") return row;
-  }
+  for (const auto& row : test::csv_rows(csv))
+    if (row.count("mesh") && row.at("mesh") == "adapted") return row;
   return {};
 }
 
