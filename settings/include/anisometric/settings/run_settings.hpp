@@ -46,7 +46,7 @@ inline constexpr int retries = 6, max_retries = 100;
 // h_{pi,alpha} of Proposition family3 is well posed). The plugin's P3 (both norms): 20, the
 // middle of the flat range 15-25 on FreeFem's P3 convection-diffusion example
 // (APk-AdaptEpsDeltaPk.edp, kDeg=3, rDeg=1: H1 error at equal count 0.37x MetricPk's,
-// geometric mean of 5 requested counts, against 0.56x without a limit; the thesis' function,
+// geometric mean of 5 requested counts, against 0.54-0.56x without a limit; the thesis' function,
 // H1-P3 at 2000 / 8000 triangles: 0.99x / 0.90x the error without a limit, L2-P3 0.97x):
 // the fourth derivatives of an exponential layer, x^4 up to small terms, are nearly rank one.
 inline constexpr double study_alpha_p1 = 10, plugin_alpha_lp_p2 = 1000, plugin_alpha_p3 = 20;
