@@ -33,8 +33,8 @@ double adapted_slope(const fs::path& csv, const std::string& column) {
 
 }  // namespace
 
-// Measured (one run each): H1 metric, interpolant -1.59, u_h -1.66; L2 metric, interpolant
-// -2.21, u_h -2.20. The bounds leave 0.1 for BAMG's scatter between runs of other versions.
+// Measured (one run each): H1 metric, interpolant -1.58, u_h -1.64; L2 metric, interpolant
+// -2.28, u_h -2.26. The bounds leave 0.1 for BAMG's scatter between runs of other versions.
 TEST_CASE("P3 on the interior layer: adapted errors at N^-1.5 (H1) and N^-2 (L2) or steeper") {
   const fs::path tmp = test::process_tmp("study-p3");
   const std::string base = "study --case interior_layer --degree 3 --targets 1000,2000,4000 -i 3 --no-uniform -q ";
