@@ -88,7 +88,7 @@ Sym2 shape_matrix(const MetricSpec& spec, std::span<const double> v, double floo
       const double f = std::fmax(std::fmax(l1, l2) / (alpha * alpha), floor);
       return from_eigen(std::fmax(l1, f), std::fmax(l2, f), e.cs, e.sn);
     }
-    const Sym2 m = floored(shape_w1p_p1(pi));
+    const Sym2 m = floored(spec.any_orientation ? shape_w1p_p1_any_orientation(pi) : shape_w1p_p1(pi));
     return alpha == 0 ? m : cap_anisotropy(m, alpha);
   }
   if (spec.degree == 3)  // no constrained family for quartics: the floor on the eigenvalues

@@ -18,6 +18,12 @@ Sym2 shape_lp_p1(const Quadratic& pi, double alpha) {
 // Eq. defMP1: M_2(pi) = 4 [pi]^2.
 Sym2 shape_w1p_p1(const Quadratic& pi) { return 4.0 * square(pi.matrix()); }
 
+// 4 ||[pi]|| |[pi]|: a unit triangle of it has a gradient error of order 1 in every orientation.
+Sym2 shape_w1p_p1_any_orientation(const Quadratic& pi) {
+  const Sym2 a = abs(pi.matrix());
+  return (4.0 * eigen(a).l1) * a;
+}
+
 // Eq. defMP2: M_3(pi) = sqrt([d_x pi]^2 + [d_y pi]^2)
 //           = 3 sqrt([[a^2+2b^2+c^2, ab+2bc+cd], [ab+2bc+cd, b^2+2c^2+d^2]]).
 Sym2 shape_w1p_p2(const Cubic& pi) {

@@ -78,6 +78,11 @@ std::string option_help(Program p, std::string_view name) {
     return fmt::format("on: each vertex's shape matrix is the intersection of those of its vertex patch, the m-th "
                        "derivative at the mesh's scale (thesis section secOptAniso3); off: its point value (default {})",
                        d::patch_supremum ? "on" : "off");
+  if (name == "any-orientation")
+    return fmt::format("--norm H1/W1p --degree 1: on: the shape 4|pi| |[pi]|, optimal for unit triangles of any "
+                       "orientation (the anisotropy of the L^p shape); off: the thesis' 4[pi]^2 (eq. defMP1), optimal "
+                       "only on triangles of bounded sliverness (default {}, chosen on the gallery, bench/gallery.py)",
+                       d::any_orientation ? "on" : "off");
   if (name == "initial-resolution")
     return fmt::format("squares per side of the first background grid (0: auto; at most {})", d::max_initial_resolution);
   if (name == "background-refinement")

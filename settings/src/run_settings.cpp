@@ -58,6 +58,7 @@ MetricSpec resolve_spec(const RunRequest& r) {
       refuse(r.program, "alpha", "0 (no anisotropy limit) or in [1, 1e6] (beyond, the safety net cond <= 1e12 binds)", alpha);
   }
   spec.alpha = alpha;
+  spec.any_orientation = r.any_orientation.value_or(r.program != Program::Study && defaults::any_orientation);
   return spec;
 }
 

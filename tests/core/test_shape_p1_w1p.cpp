@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "anisometric/shape_matrix.hpp"
 
@@ -155,5 +156,75 @@ TEST_CASE("largest inscribed disc mu_pi = (max_{|z|=1} |pi|)^(2/3)") {
       brute = std::fmax(brute, std::fabs(pi(std::cos(t), std::sin(t))));
     }
     CHECK(largest_inscribed_disc(pi) == doctest::Approx(std::cbrt(brute * brute)).epsilon(1e-9));
+  }
+}
+
+namespace {
+
+// |grad(pi - I pi)|^2 integrated over T (exact: the integrand is quadratic, the edge-midpoint
+// rule), divided by |T|, for the P1 interpolant I on the triangle z0 z1 z2.
+double gradient_error_density(const Quadratic& pi, const Vec2 z[3]) {
+  const auto value = [&](Vec2 z) { return pi.a * z.x * z.x + 2 * pi.b * z.x * z.y + pi.c * z.y * z.y; };
+  const Vec2 e1{z[1].x - z[0].x, z[1].y - z[0].y}, e2{z[2].x - z[0].x, z[2].y - z[0].y};
+  const double det = e1.x * e2.y - e1.y * e2.x, d1 = value(z[1]) - value(z[0]), d2 = value(z[2]) - value(z[0]);
+  const double gx = (d1 * e2.y - d2 * e1.y) / det, gy = (e1.x * d2 - e2.x * d1) / det;  // grad I pi
+  double sum = 0;
+  for (int i = 0; i < 3; ++i) {
+    const Vec2 m{0.5 * (z[i].x + z[(i + 1) % 3].x), 0.5 * (z[i].y + z[(i + 1) % 3].y)};
+    const double ex = 2 * (pi.a * m.x + pi.b * m.y) - gx, ey = 2 * (pi.b * m.x + pi.c * m.y) - gy;
+    sum += (ex * ex + ey * ey) / 3;
+  }
+  return sum;
+}
+
+// The least and the largest error density over the orientations of the unit equilateral
+// triangle of the metric m (T = m^-1/2 R_theta T_eq), every 0.5 degree.
+std::pair<double, double> error_over_orientations(const Quadratic& pi, const Sym2& m) {
+  const Sym2 root = spectral_map(m, [](double l) { return 1 / std::sqrt(l); });  // m^-1/2
+  double lo = INFINITY, hi = 0;
+  for (int k = 0; k < 360; ++k) {
+    Vec2 z[3];
+    for (int i = 0; i < 3; ++i) {
+      const double t = M_PI * k / 360 + 2 * M_PI * i / 3, x = std::cos(t), y = std::sin(t);
+      z[i] = {root.a * x + root.b * y, root.b * x + root.c * y};
+    }
+    const double e = gradient_error_density(pi, z);
+    lo = std::fmin(lo, e), hi = std::fmax(hi, e);
+  }
+  return {lo, hi};
+}
+
+}  // namespace
+
+TEST_CASE("W^{1,p} P1 for any orientation: 4 ||pi|| |[pi]|, the least worst-orientation gradient error") {
+  // closed form: pi = 3x^2 - y^2 -> |[pi]| = diag(3, 1), times 4 * 3
+  check_close(shape_w1p_p1_any_orientation(Quadratic{3, 0, -1}), Sym2{36, 0, 12}, 1e-15);
+  check_close(shape_w1p_p1_any_orientation(Quadratic{0, 0, 0}), Sym2{0, 0, 0}, 0);
+  for (int i = 0; i < 100; ++i) {
+    const Mat2 u = Mat2::rotation(uniform(0, 2 * M_PI));
+    const Quadratic q = random_quadratic();
+    const Sym2 m = shape_w1p_p1_any_orientation(q), thesis = shape_w1p_p1(q);
+    check_close(shape_w1p_p1_any_orientation(compose(q, u)), congruence(m, u), 1e-12);
+    const Eigen2 e = eigen(m), t = eigen(thesis), a = eigen(abs(q.matrix()));
+    CHECK(e.l1 == doctest::Approx(t.l1).epsilon(1e-12));       // the same strong direction
+    CHECK(e.l2 >= t.l2 * (1 - 1e-12));                          // >= 4 [pi]^2
+    CHECK(e.l2 * a.l1 == doctest::Approx(e.l1 * a.l2).epsilon(1e-9));  // cond = cond |[pi]|
+  }
+  // isotropic pi: both shapes agree
+  check_close(shape_w1p_p1_any_orientation(Quadratic{-2, 0, -2}), shape_w1p_p1(Quadratic{-2, 0, -2}), 1e-15);
+  // At the same det (the same number of triangles), over the orientations of a unit
+  // triangle: 4 [pi]^2 has the least best-case error (the thesis' optimum, a well-oriented
+  // triangle), 4 ||pi|| |[pi]| the least worst case, by a factor growing like cond [pi]
+  // (12 at cond 10, 485 at cond 100).
+  for (double c : {0.1, 0.01}) {
+    const Quadratic pi{1, 0, c};
+    const Sym2 any = shape_w1p_p1_any_orientation(pi);
+    const Sym2 thesis = std::sqrt(any.det() / shape_w1p_p1(pi).det()) * shape_w1p_p1(pi);
+    const auto [any_lo, any_hi] = error_over_orientations(pi, any);
+    const auto [th_lo, th_hi] = error_over_orientations(pi, thesis);
+    CHECK(th_lo < any_lo);
+    CHECK(any_hi < th_hi);
+    CHECK(th_hi / any_hi > 0.5 / c);
+    CHECK(any_hi == doctest::Approx(any_lo).epsilon(1e-9));  // definite pi: the same in every orientation
   }
 }

@@ -104,6 +104,19 @@ TEST_CASE("patch: the patch supremum of the shape matrices on request, for adapt
   }
 }
 
+TEST_CASE("any orientation: the W^{1,p} P1 shape for unit triangles of any orientation in adapt and the plugin") {
+  for (Program pr : {Program::Adapt, Program::Plugin}) {
+    RunRequest r = request(pr, "H1", 1);
+    CHECK(resolve_settings(r).metric.spec.any_orientation);
+    r.any_orientation = false;
+    CHECK(!resolve_settings(r).metric.spec.any_orientation);
+  }
+  CHECK(!resolve_settings(request(Program::Study, "H1", 1)).metric.spec.any_orientation);  // the thesis' 4 [pi]^2
+  RunRequest r = request(Program::Study, "H1", 1);
+  r.any_orientation = true;
+  CHECK(resolve_settings(r).metric.spec.any_orientation);
+}
+
 TEST_CASE("adapt: lipschitz > 0 turns BAMG's gradation and gmsh's smoothing off unless given") {
   RunRequest r = request(Program::Adapt, "H1", 1);
   r.alpha = 100;

@@ -66,7 +66,7 @@ struct Settings {
 struct TypedValues {
   double p = 0, alpha = 0, target = 0, hmin = 0, hmax = 0, tolerance = 0, gradation = 0, sliverness_weight = 0;
   double diameter = 0;
-  bool patch = false;
+  bool patch = false, any_orientation = false;
   double grading = 0, lipschitz = 0;
   int iterations = 0, retries = 0, smoothing = 0, initial_resolution = 0, background_refinement = 0, quadrature = 0;
 };
@@ -459,6 +459,7 @@ void add_setting_options(CLI::App& app, TypedValues& v, RunRequest& r) {
   app.add_option("--hmax", v.hmax, help("hmax"));
   app.add_option("--diameter", v.diameter, help("diameter"));
   app.add_option("--patch", v.patch, help("patch"));
+  app.add_option("--any-orientation", v.any_orientation, help("any-orientation"));
   app.add_option("--tolerance", v.tolerance, help("tolerance"));
   app.add_option("--retries", v.retries, help("retries"));
   app.add_option("--gradation", v.gradation, help("gradation"));
@@ -479,6 +480,7 @@ void read_setting_options(const CLI::App& app, const TypedValues& v, RunRequest&
   r.p = given("--p", v.p), r.alpha = given("--alpha", v.alpha), r.target = given("--target", v.target);
   r.hmin = given("--hmin", v.hmin), r.hmax = given("--hmax", v.hmax), r.tolerance = given("--tolerance", v.tolerance);
   r.diameter = given("--diameter", v.diameter), r.patch = given("--patch", v.patch);
+  r.any_orientation = given("--any-orientation", v.any_orientation);
   r.gradation = given("--gradation", v.gradation), r.smoothing = given("--smoothing", v.smoothing);
   r.sliverness_weight = given("--sliverness-weight", v.sliverness_weight);
   r.grading = given("--grading", v.grading), r.lipschitz = given("--lipschitz", v.lipschitz);

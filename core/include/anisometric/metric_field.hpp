@@ -21,6 +21,10 @@ struct MetricSpec {
   double p = 2;      // 1 <= p <= infinity (std::numeric_limits<double>::infinity())
   int degree = 1;    // Lagrange degree k; derivative order m = k + 1
   double alpha = 0;  // anisotropy limit (cond(h) <= alpha^2); 0 = the generator's raw form
+  // W^{1,p} P1 only: the shape for unit triangles of any orientation, 4 ||[pi]|| |[pi]|
+  // (shape_w1p_p1_any_orientation), instead of the thesis' 4 [pi]^2 (eq. defMP1), which is
+  // optimal only on triangles of bounded sliverness, an orientation a mesher does not choose.
+  bool any_orientation = false;
 
   int order() const { return degree + 1; }
   // Throws std::invalid_argument when p < 1, degree not in {1,2,3}, alpha neither 0 nor in [1, 1e6].

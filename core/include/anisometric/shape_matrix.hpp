@@ -53,6 +53,13 @@ double largest_inscribed_disc(const Quartic& pi);
 // ---- W^{1,p}, P1 and P2 -----------------------------------------------------------------
 // M_2(pi) = 4 [pi]^2 (eq. defMP1): |grad pi(z)|^2 = z^T M_2 z.
 Sym2 shape_w1p_p1(const Quadratic& pi);
+// The W^{1,p} P1 shape for triangles of any orientation: 4 ||[pi]|| |[pi]| (eigenvalues
+// 4 l1 l1, 4 l1 l2 for |lambda| = l1 >= l2), the anisotropy of the L^p shape |[pi]|.
+// 4 [pi]^2 is optimal for unit triangles of bounded sliverness (Proposition propSTan); a unit
+// triangle of M in an arbitrary orientation has |grad(pi - I pi)| ~ sqrt(||M||) ||M^-1/2 [pi]
+// M^-1/2||, whose least value at a given det M is reached at M proportional to |[pi]|, and
+// M = ||[pi]|| |[pi]| makes it 1. Equal to 4 [pi]^2 when [pi] is isotropic, >= it always.
+Sym2 shape_w1p_p1_any_orientation(const Quadratic& pi);
 // M_3(pi) = sqrt([d_x pi]^2 + [d_y pi]^2) (eq. defMP2).
 Sym2 shape_w1p_p2(const Cubic& pi);
 // P3: the optimal element of A'_pi (eq. defA' with m = 4): min det M s.t.

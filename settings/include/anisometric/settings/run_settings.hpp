@@ -100,6 +100,15 @@ inline constexpr double hmax_factor = 10;         // study: hmax = factor * sqrt
 // of continuity over the element). Off by default: on line-thick L2-P1 (D = 4) it changed the
 // error within the run-to-run scatter (8.7e-5 off, 9.2e-5 on); adapt and the plugin only.
 inline constexpr bool patch_supremum = false;
+// The W^{1,p} P1 shape for triangles of any orientation, 4 ||[pi]|| |[pi]| (MetricSpec::
+// any_orientation), for adapt and the plugin: BAMG places unit triangles of the metric in no
+// chosen orientation, and under the thesis' 4 [pi]^2 (cond = cond([pi])^2) most of them are
+// slivers whose gradient error grows with the anisotropy (boundary-layer H1-P1 at 2000, before
+// the optimiser: 2.2, adaptmesh's final mesh 0.144). Measured on the gallery's H1-P1 column
+// (bench/gallery.py, 2000 triangles, ours / best of MetricPk and adaptmesh): geometric mean
+// 1.05 -> 0.89, boundary-layer 2.12 -> 0.80, layer-quadratic 1.41 -> 0.80, line-x3 1.29 -> 0.83.
+// The study (recovered derivatives, true FE errors) keeps the thesis' form: not measured there.
+inline constexpr bool any_orientation = true;
 }  // namespace defaults
 
 // The per-metric regularisation (grading, lipschitz) and sliverness weight (both programs).
@@ -129,6 +138,7 @@ struct RunRequest {
   std::optional<double> tolerance, hmax_factor;
   std::optional<double> diameter;            // in edges of the uniform mesh; 0 = off
   std::optional<bool> patch;                 // the patch supremum of the shape matrices
+  std::optional<bool> any_orientation;       // W^{1,p} P1: the shape for any orientation
 };
 
 struct RemeshSettings {
