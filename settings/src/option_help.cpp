@@ -92,11 +92,13 @@ std::string option_help(Program p, std::string_view name) {
     return study ? fmt::format("error quadrature: sub-triangles per side (1..{}; default {})", d::max_quadrature, d::quadrature)
                  : fmt::format("error quadrature: sub-triangles per side (1..{}; default {}; {} from {:g} triangles)",
                                d::max_quadrature, d::quadrature, d::quadrature_large, d::quadrature_large_from);
-  if (name == "sliverness-weight")
-    return fmt::format("optimiser objective per triangle: error + W * (mean error per triangle) * S(T)^2, S the sliverness "
-                       "(0: the error alone; default {:g} for --norm H1/W1p --degree 1, {:g} for --norm H1/W1p --degree 2{})",
-                       d::sliverness_w1p_p1, d::sliverness_other,
-                       study ? std::string(" and for L2/Lp") : fmt::format(", {:g} for L2/Lp", d::sliverness_lp_adapt));
+  if (name == "sliverness-weight") {
+    const char* what = "optimiser objective per triangle: error + W * (mean error per triangle) * S(T)^2, S the sliverness";
+    return study ? fmt::format("{} (0: the error alone; default {:g} for --norm H1/W1p --degree 1, {:g} for --norm H1/W1p "
+                               "--degree 2 and for L2/Lp)", what, d::sliverness_w1p_p1, d::sliverness_other)
+                 : fmt::format("{} (default {:g}: the error alone, for every metric; chosen on the gallery, "
+                               "bench/gallery.py)", what, d::sliverness_adapt);
+  }
   if (name == "hmax-factor")
     return fmt::format("largest edge = factor * sqrt(area / N), the uniform edge scale (0: domain size; default {:g})",
                        d::hmax_factor);

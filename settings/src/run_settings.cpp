@@ -141,7 +141,7 @@ RegularisationOptions default_regularisation(const MetricSpec& s) {
 }
 
 double default_sliverness_weight(const MetricSpec& s, Program program) {
-  if (s.norm == Norm::Lp && program == Program::Adapt) return defaults::sliverness_lp_adapt;
+  if (program == Program::Adapt) return defaults::sliverness_adapt;
   return s.norm == Norm::W1p && s.degree == 1 ? defaults::sliverness_w1p_p1 : defaults::sliverness_other;
 }
 

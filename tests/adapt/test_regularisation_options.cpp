@@ -94,7 +94,7 @@ TEST_CASE("adapt --grading/--lipschitz: recorded in summary.json with a 'regular
   fs::remove_all(tmp_root);
 }
 
-TEST_CASE("adapt --sliverness-weight: per-metric default recorded in summary.json, explicit value kept, negative refused") {
+TEST_CASE("adapt --sliverness-weight: the default (the error alone) recorded in summary.json, explicit value kept, negative refused") {
   std::string err;
   const auto weight_of = [&](const std::string& args) {
     const fs::path d = tmp_root / "sw";
@@ -103,9 +103,10 @@ TEST_CASE("adapt --sliverness-weight: per-metric default recorded in summary.jso
     std::ifstream in(d / "summary.json");
     return nlohmann::json::parse(in)["sliverness_weight"].get<double>();
   };
-  CHECK(weight_of("--norm H1 --degree 1 --alpha 100") == 0.01);
-  CHECK(weight_of("--norm L2 --degree 2") == 0.0);  // L^p: the error alone
-  CHECK(weight_of("--norm H1 --degree 2") == 0.003);
+  CHECK(weight_of("--norm H1 --degree 1 --alpha 100") == 0.0);  // the exact W^{1,p} error pays for its slivers
+  CHECK(weight_of("--norm L2 --degree 2") == 0.0);
+  CHECK(weight_of("--norm H1 --degree 2") == 0.0);
+  CHECK(weight_of("--norm H1 --degree 1 --sliverness-weight 0.01") == 0.01);
   CHECK(weight_of("--norm L2 --degree 1 --sliverness-weight 0.5") == 0.5);
   CHECK(weight_of("--norm L2 --degree 1 --optimize off") == 0.0);  // no optimiser, no penalty
   for (const std::string bad : {"--sliverness-weight -1", "--sliverness-weight nan"}) {

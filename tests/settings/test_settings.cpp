@@ -53,7 +53,7 @@ TEST_CASE("adapt defaults: L2-P1 on a 2 x 1 box") {
   CHECK(s.metric.max_diameter == doctest::Approx(4 * std::sqrt(4 * 2.0 / (std::sqrt(3.0) * 2000))));
   CHECK(!s.metric.patch_supremum);  // the point value of the derivatives
   CHECK(s.optimize);
-  CHECK(s.sliverness_weight == 0);  // adapt, L^p: the error alone (S matters for W^{1,p} only)
+  CHECK(s.sliverness_weight == 0);  // adapt: the error alone
   CHECK(s.loop.iterations == 3);
   CHECK(s.loop.tolerance == 0.03);
   CHECK(s.loop.retries == 6);
@@ -125,7 +125,9 @@ TEST_CASE("adapt: lipschitz > 0 turns BAMG's gradation and gmsh's smoothing off 
   CHECK(s.regularisation.grading == 0);
   CHECK(s.remesh.gradation == 0);
   CHECK(s.remesh.smoothing == 0);
-  CHECK(s.sliverness_weight == 0.01);
+  CHECK(s.sliverness_weight == 0);  // adapt: the error alone, W^{1,p} too
+  RunRequest st = request(Program::Study, "H1", 1);
+  CHECK(resolve_settings(st).sliverness_weight == 0.01);  // the study keeps the penalty
   r.gradation = 1.8;
   r.smoothing = 1;
   s = resolve_settings(r);
@@ -232,8 +234,9 @@ TEST_CASE("target lists: numbers, in range, distinct") {
 }
 
 TEST_CASE("help texts carry the defaults they describe") {
-  CHECK(option_help(Program::Adapt, "sliverness-weight").find("default 0.01") != std::string::npos);
-  CHECK(option_help(Program::Adapt, "sliverness-weight").find("0 for L2/Lp") != std::string::npos);
+  CHECK(option_help(Program::Adapt, "sliverness-weight").find("default 0: the error alone, for every metric") !=
+        std::string::npos);
+  CHECK(option_help(Program::Study, "sliverness-weight").find("default 0.01") != std::string::npos);
   CHECK(option_help(Program::Study, "sliverness-weight").find("0.003 for --norm H1/W1p --degree 2 and for L2/Lp") !=
         std::string::npos);
   CHECK(option_help(Program::Study, "alpha").find("default 10 for P1") != std::string::npos);

@@ -52,17 +52,23 @@ inline constexpr double max_alpha = 1e6;
 // alpha=100 1.79 -> 1.35, S 6.5 -> 5.0), where BAMG otherwise makes obtuse slivers; it makes
 // the other metrics worse (too isotropic), and alpha = 10 too. Grading 1 for every other metric.
 inline constexpr double lipschitz_stretched = 0.5, stretched_alpha_from = 30, grading = 1;
-// The optimiser's sliverness weight: the error alone makes slivers (S 9.7 for H1-P1
-// alpha=100); 0.01 keeps the H1-P1 error (1.06 -> 1.10) with S 2.5 (W^{1,p} needs bounded S,
-// Proposition propSTan); 0.003 leaves the other three errors within the scatter, S <= 3.3.
-// `anisometric adapt` with an L^p metric: 0, the error alone (the L^p interpolation error needs
-// no bound on S; W^{1,p} does). Measured at 2000 triangles (0.003 -> 0, final L2 error of the own
-// metric): within +-0.7% on the reference (L2-P1 0.716 -> 0.710, L2-P2 2.377 -> 2.356), arc-thick,
-// ridge, radial-xy2, layer-quadratic, bump, but 6-13x lower on the straight layers, where the
-// penalty on S kept the optimiser from aligning edges with the level lines (line-thin L2-P1
-// 7.5e-5 -> 7.2e-6, L2-P2 5.4e-7 -> 4.2e-8; line-thick 8.7e-5 -> 1.3e-5, 5.7e-7 -> 6.5e-8). The
-// study (recovered derivatives' local models, not the exact function) keeps 0.003.
-inline constexpr double sliverness_w1p_p1 = 0.01, sliverness_other = 0.003, sliverness_lp_adapt = 0;
+// The optimiser's sliverness weight, the study (recovered derivatives' local models, not the
+// exact function): the error alone makes slivers (S 9.7 for H1-P1 alpha=100); 0.01 keeps the
+// H1-P1 error (1.06 -> 1.10) with S 2.5 (W^{1,p} needs bounded S, Proposition propSTan); 0.003
+// leaves the other three errors within the scatter, S <= 3.3.
+// `anisometric adapt` (the exact error of the exact function, whose W^{1,p} part already pays for
+// the slivers that raise it): 0, the error alone, for every metric. The penalty on S kept the
+// optimiser from aligning edges with the level lines. L^p, measured at 2000 triangles (0.003 ->
+// 0, final error of the own metric): within +-0.7% on the reference (L2-P1 0.716 -> 0.710, L2-P2
+// 2.377 -> 2.356), arc-thick, ridge, radial-xy2, layer-quadratic, bump, but 6-13x lower on the
+// straight layers (line-thin L2-P1 7.5e-5 -> 7.2e-6, L2-P2 5.4e-7 -> 4.2e-8; line-thick 8.7e-5 ->
+// 1.3e-5, 5.7e-7 -> 6.5e-8). W^{1,p} (0.01 / 0.003 -> 0, the gallery at 2000, ours / best of
+// MetricPk and adaptmesh, with the any-orientation shape): H1-P1 line-thick 1.21 -> 0.31,
+// line-thin 1.15 -> 0.18, boundary-layer 0.80 -> 0.73, geometric mean of the 13 functions 0.893
+// -> 0.678; H1-P2 line-thick 0.36 -> 0.06, line-thin 0.52 -> 0.05, boundary-layer 1.19 -> 0.84,
+// bump, ridge, arc-thick within the scatter; the reference H1-P1 (alpha 100) 1.106 -> 1.077
+// (S 2.4 -> 15.5), H1-P2 0.897 -> 0.893 (S 3.3 -> 4.4).
+inline constexpr double sliverness_w1p_p1 = 0.01, sliverness_other = 0.003, sliverness_adapt = 0;
 // `--optimize auto`: on up to this many triangles (its cost grows faster than BAMG's).
 inline constexpr double optimize_auto_max = 10000;
 // Exact derivatives: one uniform split of the next background below this count; above, the
