@@ -39,6 +39,7 @@ struct MetricRequest {
   double p = 2, alpha = 0, floor = 0;
   int degree = 0;
   bool p_given = false, floor_given = false;
+  bool any_orientation = defaults::any_orientation;  // W^{1,p} P1: as `adapt` and the plugin
 };
 
 void add_metric_options(CLI::App& app, MetricRequest& r, CLI::Option*& p_opt, CLI::Option*& floor_opt) {
@@ -55,6 +56,7 @@ void add_metric_options(CLI::App& app, MetricRequest& r, CLI::Option*& p_opt, CL
                  "W1p uses M^(alpha) (eq. defMAlpha); Lp uses the diameter-constrained matrix with floor\n"
                  "lambda_max/alpha^2 (P1) or mu_pi/alpha^2 (P2, P3), then the same cap")
       ->capture_default_str();
+  app.add_option("--any-orientation", r.any_orientation, option_help(Program::Adapt, "any-orientation"));
   floor_opt = app.add_option("--floor", r.floor,
                              "Lp only: the thesis' absolute diameter constraint h >= floor*Id, i.e. eq. family2 (P1)\n"
                              "or h_{pi,floor} of Proposition family3 (P2, and its numerical analogue for P3);\n"
@@ -80,6 +82,7 @@ int print_shape(MetricRequest r) {
     r.p = fixed_p;
   }
   MetricSpec spec{norm, r.p, r.degree, r.alpha};
+  spec.any_orientation = r.any_orientation;
   spec.validate();
   const std::vector<double> v = parse_number_list(r.derivatives_text, "--derivatives");
   if (v.size() != static_cast<std::size_t>(r.degree + 2))
