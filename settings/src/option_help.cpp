@@ -80,6 +80,11 @@ std::string option_help(Program p, std::string_view name) {
     return fmt::format("on: each vertex's shape matrix is the intersection of those of its vertex patch, the m-th "
                        "derivative at the mesh's scale (thesis section secOptAniso3); off: its point value (default {})",
                        d::patch_supremum ? "on" : "off");
+  if (name == "any-orientation")
+    return fmt::format("--norm H1/W1p --degree 1: on: the shape 4|pi| |[pi]|, optimal for unit triangles of any "
+                       "orientation (the anisotropy of the L^p shape); off: the thesis' 4[pi]^2 (eq. defMP1), optimal "
+                       "only on triangles of bounded sliverness (default {}, chosen on the gallery, bench/gallery.py)",
+                       d::any_orientation ? "on" : "off");
   if (name == "initial-resolution")
     return fmt::format("squares per side of the first background grid (0: auto; at most {})", d::max_initial_resolution);
   if (name == "background-refinement")
@@ -89,11 +94,13 @@ std::string option_help(Program p, std::string_view name) {
     return study ? fmt::format("error quadrature: sub-triangles per side (1..{}; default {})", d::max_quadrature, d::quadrature)
                  : fmt::format("error quadrature: sub-triangles per side (1..{}; default {}; {} from {:g} triangles)",
                                d::max_quadrature, d::quadrature, d::quadrature_large, d::quadrature_large_from);
-  if (name == "sliverness-weight")
-    return fmt::format("optimiser objective per triangle: error + W * (mean error per triangle) * S(T)^2, S the sliverness "
-                       "(0: the error alone; default {:g} for --norm H1/W1p --degree 1, {:g} for --norm H1/W1p --degree 2{})",
-                       d::sliverness_w1p_p1, d::sliverness_other,
-                       study ? std::string(" and for L2/Lp") : fmt::format(", {:g} for L2/Lp", d::sliverness_lp_adapt));
+  if (name == "sliverness-weight") {
+    const char* what = "optimiser objective per triangle: error + W * (mean error per triangle) * S(T)^2, S the sliverness";
+    return study ? fmt::format("{} (0: the error alone; default {:g} for --norm H1/W1p --degree 1, {:g} for --norm H1/W1p "
+                               "--degree 2 and for L2/Lp)", what, d::sliverness_w1p_p1, d::sliverness_other)
+                 : fmt::format("{} (default {:g}: the error alone, for every metric; chosen on the gallery, "
+                               "bench/gallery.py)", what, d::sliverness_adapt);
+  }
   if (name == "hmax-factor")
     return fmt::format("largest edge = factor * sqrt(area / N), the uniform edge scale (0: domain size; default {:g})",
                        d::hmax_factor);

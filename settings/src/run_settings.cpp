@@ -59,6 +59,7 @@ MetricSpec resolve_spec(const RunRequest& r) {
       refuse(r.program, "alpha", "0 (no anisotropy limit) or in [1, 1e6] (beyond, the safety net cond <= 1e12 binds)", alpha);
   }
   spec.alpha = alpha;
+  spec.any_orientation = r.any_orientation.value_or(r.program != Program::Study && defaults::any_orientation);
   return spec;
 }
 
@@ -141,7 +142,7 @@ RegularisationOptions default_regularisation(const MetricSpec& s) {
 }
 
 double default_sliverness_weight(const MetricSpec& s, Program program) {
-  if (s.norm == Norm::Lp && program == Program::Adapt) return defaults::sliverness_lp_adapt;
+  if (program == Program::Adapt) return defaults::sliverness_adapt;
   return s.norm == Norm::W1p && s.degree == 1 ? defaults::sliverness_w1p_p1 : defaults::sliverness_other;
 }
 

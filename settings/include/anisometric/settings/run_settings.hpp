@@ -57,17 +57,23 @@ inline constexpr double max_alpha = 1e6;
 // alpha=100 1.79 -> 1.35, S 6.5 -> 5.0), where BAMG otherwise makes obtuse slivers; it makes
 // the other metrics worse (too isotropic), and alpha = 10 too. Grading 1 for every other metric.
 inline constexpr double lipschitz_stretched = 0.5, stretched_alpha_from = 30, grading = 1;
-// The optimiser's sliverness weight: the error alone makes slivers (S 9.7 for H1-P1
-// alpha=100); 0.01 keeps the H1-P1 error (1.06 -> 1.10) with S 2.5 (W^{1,p} needs bounded S,
-// Proposition propSTan); 0.003 leaves the other three errors within the scatter, S <= 3.3.
-// `anisometric adapt` with an L^p metric: 0, the error alone (the L^p interpolation error needs
-// no bound on S; W^{1,p} does). Measured at 2000 triangles (0.003 -> 0, final L2 error of the own
-// metric): within +-0.7% on the reference (L2-P1 0.716 -> 0.710, L2-P2 2.377 -> 2.356), arc-thick,
-// ridge, radial-xy2, layer-quadratic, bump, but 6-13x lower on the straight layers, where the
-// penalty on S kept the optimiser from aligning edges with the level lines (line-thin L2-P1
-// 7.5e-5 -> 7.2e-6, L2-P2 5.4e-7 -> 4.2e-8; line-thick 8.7e-5 -> 1.3e-5, 5.7e-7 -> 6.5e-8). The
-// study (recovered derivatives' local models, not the exact function) keeps 0.003.
-inline constexpr double sliverness_w1p_p1 = 0.01, sliverness_other = 0.003, sliverness_lp_adapt = 0;
+// The optimiser's sliverness weight, the study (recovered derivatives' local models, not the
+// exact function): the error alone makes slivers (S 9.7 for H1-P1 alpha=100); 0.01 keeps the
+// H1-P1 error (1.06 -> 1.10) with S 2.5 (W^{1,p} needs bounded S, Proposition propSTan); 0.003
+// leaves the other three errors within the scatter, S <= 3.3.
+// `anisometric adapt` (the exact error of the exact function, whose W^{1,p} part already pays for
+// the slivers that raise it): 0, the error alone, for every metric. The penalty on S kept the
+// optimiser from aligning edges with the level lines. L^p, measured at 2000 triangles (0.003 ->
+// 0, final error of the own metric): within +-0.7% on the reference (L2-P1 0.716 -> 0.710, L2-P2
+// 2.377 -> 2.356), arc-thick, ridge, radial-xy2, layer-quadratic, bump, but 6-13x lower on the
+// straight layers (line-thin L2-P1 7.5e-5 -> 7.2e-6, L2-P2 5.4e-7 -> 4.2e-8; line-thick 8.7e-5 ->
+// 1.3e-5, 5.7e-7 -> 6.5e-8). W^{1,p} (0.01 / 0.003 -> 0, the gallery at 2000, ours / best of
+// MetricPk and adaptmesh, with the any-orientation shape): H1-P1 line-thick 1.21 -> 0.31,
+// line-thin 1.15 -> 0.18, boundary-layer 0.80 -> 0.73, geometric mean of the 13 functions 0.893
+// -> 0.678; H1-P2 line-thick 0.36 -> 0.06, line-thin 0.52 -> 0.05, boundary-layer 1.19 -> 0.84,
+// bump, ridge, arc-thick within the scatter; the reference H1-P1 (alpha 100) 1.106 -> 1.077
+// (S 2.4 -> 15.5), H1-P2 0.897 -> 0.893 (S 3.3 -> 4.4).
+inline constexpr double sliverness_w1p_p1 = 0.01, sliverness_other = 0.003, sliverness_adapt = 0;
 // `--optimize auto`: on up to this many triangles (its cost grows faster than BAMG's).
 inline constexpr double optimize_auto_max = 10000;
 // Exact derivatives: one uniform split of the next background below this count; above, the
@@ -105,6 +111,15 @@ inline constexpr double hmax_factor = 10;         // study: hmax = factor * sqrt
 // of continuity over the element). Off by default: on line-thick L2-P1 (D = 4) it changed the
 // error within the run-to-run scatter (8.7e-5 off, 9.2e-5 on); adapt and the plugin only.
 inline constexpr bool patch_supremum = false;
+// The W^{1,p} P1 shape for triangles of any orientation, 4 ||[pi]|| |[pi]| (MetricSpec::
+// any_orientation), for adapt and the plugin: BAMG places unit triangles of the metric in no
+// chosen orientation, and under the thesis' 4 [pi]^2 (cond = cond([pi])^2) most of them are
+// slivers whose gradient error grows with the anisotropy (boundary-layer H1-P1 at 2000, before
+// the optimiser: 2.2, adaptmesh's final mesh 0.144). Measured on the gallery's H1-P1 column
+// (bench/gallery.py, 2000 triangles, ours / best of MetricPk and adaptmesh): geometric mean
+// 1.05 -> 0.89, boundary-layer 2.12 -> 0.80, layer-quadratic 1.41 -> 0.80, line-x3 1.29 -> 0.83.
+// The study (recovered derivatives, true FE errors) keeps the thesis' form: not measured there.
+inline constexpr bool any_orientation = true;
 }  // namespace defaults
 
 // The per-metric regularisation (grading, lipschitz) and sliverness weight (both programs).
@@ -134,6 +149,7 @@ struct RunRequest {
   std::optional<double> tolerance, hmax_factor;
   std::optional<double> diameter;            // in edges of the uniform mesh; 0 = off
   std::optional<bool> patch;                 // the patch supremum of the shape matrices
+  std::optional<bool> any_orientation;       // W^{1,p} P1: the shape for any orientation
 };
 
 struct RemeshSettings {
