@@ -4,8 +4,10 @@
 // A = C^(-1/2) and the m-th derivatives dg of the fitted polynomial in whitened coordinates,
 // pulled back by pull_back() (d^m f = d^m g o A).
 // Fixed-size linear algebra on the stack (no allocation, loops unrolled per fit degree):
-// column-pivoted Householder QR of the weighted Vandermonde matrix Phi (rank test
-// |R_jj| > tol |R_00|, as Eigen's ColPivHouseholderQR), Q^T b and a back substitution.
+// the normal equations from the patch's moments when they are safe (moment_fit,
+// normal_equations.hpp), else column-pivoted Householder QR of the weighted Vandermonde
+// matrix Phi (rank test |R_jj| > tol |R_00|, as Eigen's ColPivHouseholderQR), Q^T b and a
+// back substitution.
 // The rank-deficient fallback (basic least-squares solution) uses Eigen's column-pivoted QR.
 // The same factorisation gives the fit as a linear operator on the values (the rows of the
 // pseudo-inverse for the m-th derivatives), which depends on the patch geometry only.
@@ -16,7 +18,9 @@
 #include <array>
 #include <cmath>
 #include <span>
+#include <utility>
 
+#include "anisometric/detail/normal_equations.hpp"
 #include "anisometric/sym2.hpp"
 
 namespace anisometric::detail {
@@ -27,6 +31,28 @@ constexpr int dim_poly(int q) { return (q + 1) * (q + 2) / 2; }
 constexpr int kMaxCoefficients = dim_poly(kMaxFitDegree);
 constexpr int kMaxPatchNodes = 512;
 constexpr double kFactorial[6] = {1, 1, 2, 6, 24, 120};
+
+// The monomials zx^a zy^b by degree, then by the power of zy: index dim(P_{a+b-1}) + b.
+constexpr int monomial_index(int a, int b) { return dim_poly(a + b - 1) + b; }
+constexpr int kMaxMomentDegree = 2 * kMaxFitDegree;
+struct MonomialTable {
+  int x[dim_poly(kMaxMomentDegree)], y[dim_poly(kMaxMomentDegree)];
+  constexpr MonomialTable() : x(), y() {
+    for (int deg = 0, k = 0; deg <= kMaxMomentDegree; ++deg)
+      for (int j = 0; j <= deg; ++j, ++k) x[k] = deg - j, y[k] = j;
+  }
+};
+constexpr MonomialTable kMonomials;
+constexpr const int (&kMonomialX)[dim_poly(kMaxMomentDegree)] = kMonomials.x;
+constexpr const int (&kMonomialY)[dim_poly(kMaxMomentDegree)] = kMonomials.y;
+
+// mono[k] = px[x_k] py[y_k] for the first Count monomials, unrolled (constant indices).
+template <int Count>
+inline void monomials_of(const double* px, const double* py, double* mono) {
+  [&]<int... k>(std::integer_sequence<int, k...>) {
+    ((mono[k] = px[kMonomialX[k]] * py[kMonomialY[k]]), ...);
+  }(std::make_integer_sequence<int, Count>{});
+}
 
 struct FitOffsets {
   const double* x;  // offsets from the centre vertex, n of each
@@ -69,6 +95,56 @@ void weighted_rows(const FitOffsets& d, const Sym2& a, bool weighted, double* ro
       for (int j = 0; j <= deg; ++j) rows[i * P + (col++)] = px[deg - j] * py[j];
     w[i] = wi;
   }
+}
+
+// The fast path of fit() below: the weighted least-squares fit of degree Q by the normal
+// equations (normal_equations.hpp: accepted only when well conditioned, else false and the
+// caller's pivoted QR decides). The Gram matrix of the weighted monomials is a matrix of
+// moments, G_{jk} = sum_i w_i^2 zeta_i^(alpha_j + alpha_k), so per node only the dim(P_2Q)
+// moments M_ab = sum_i w_i^2 zx_i^a zy_i^b are accumulated (28 for Q = 3 instead of the 55
+// entries of G), then one step of iterative refinement on the residual.
+template <int Q>
+bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double* f, double tol,
+                double (&x)[dim_poly(Q)]) {
+  constexpr int P = dim_poly(Q), D = 2 * Q, M = dim_poly(D);
+  if (d.n < P) return false;
+  double moment[M] = {}, rhs[P] = {}, mono[M];
+  // the first `count` monomials mono[dim(P_{deg-1}) + j] = zx^(deg-j) zy^j, and w_i^2
+  auto monomials = [&](int i, int count) {
+    const double zx = a.a * d.x[i] + a.b * d.y[i], zy = a.b * d.x[i] + a.c * d.y[i];
+    const double w = weighted ? 1.0 / (1.0 + 0.5 * (zx * zx + zy * zy)) : 1.0;
+    double px[D + 1], py[D + 1];
+    px[0] = py[0] = 1;
+    for (int k = 1; k <= D; ++k) px[k] = px[k - 1] * zx, py[k] = py[k - 1] * zy;
+    if (count == M)
+      monomials_of<M>(px, py, mono);
+    else
+      monomials_of<P>(px, py, mono);
+    return w * w;
+  };
+  for (int i = 0; i < d.n; ++i) {
+    const double w2 = monomials(i, M), wf = w2 * f[i];
+    for (int k = 0; k < M; ++k) moment[k] += w2 * mono[k];
+    for (int k = 0; k < P; ++k) rhs[k] += wf * mono[k];
+  }
+  double g[P][P];
+  for (int r = 0; r < P; ++r)
+    for (int c = r; c < P; ++c) g[r][c] = moment[monomial_index(kMonomialX[r] + kMonomialX[c], kMonomialY[r] + kMonomialY[c])];
+  ScaledCholesky<P> chol;
+  if (!scaled_cholesky<P>(g, tol, chol)) return false;
+  chol.solve(rhs, x);
+  double correction[P] = {}, dx[P];
+  for (int i = 0; i < d.n; ++i) {  // Phi^T W (f - Phi x): the residual in double precision
+    const double w2 = monomials(i, P);
+    double p0 = 0, p1 = 0;
+    for (int k = 0; k + 1 < P; k += 2) p0 += x[k] * mono[k], p1 += x[k + 1] * mono[k + 1];
+    if (P % 2) p0 += x[P - 1] * mono[P - 1];
+    const double wr = w2 * (f[i] - (p0 + p1));
+    for (int k = 0; k < P; ++k) correction[k] += wr * mono[k];
+  }
+  chol.solve(correction, dx);
+  for (int k = 0; k < P; ++k) x[k] += dx[k];
+  return true;
 }
 
 // Column-pivoted Householder QR of the n x P matrix a (row-major, a[i * P + j]) in place: R
@@ -204,14 +280,19 @@ FitResult fit(const FitOffsets& d, const double* f, int m, bool weighted, double
               double* b, double* dg, double* op = nullptr) {
   constexpr int P = dim_poly(Q);
   FitResult out;
+  double diag[P], vnorm2[P], x[P];
+  int perm[P];
   if (!op) std::fill(dg, dg + m + 1, 0.0);
   if (op) std::fill(op, op + (m + 1) * d.n, 0.0);
   if (d.n == 0 || !whitening_of(d, out.whitening)) return out;
+  if (!op && moment_fit<Q>(d, out.whitening, weighted, f, tol, x)) {  // the fast path, else the QR
+    out.full_rank = true;
+    for (int s = 0; s <= m; ++s) dg[s] = kFactorial[m - s] * kFactorial[s] * x[dim_poly(m - 1) + s];
+    return out;
+  }
   weighted_rows<Q>(d, out.whitening, weighted, rows, b);  // b = weights
   if (!op)
     for (int i = 0; i < d.n; ++i) b[i] *= f[i];
-  double diag[P], vnorm2[P], x[P];
-  int perm[P];
   out.full_rank = d.n >= P && pivoted_qr<P>(rows, d.n, tol, diag, vnorm2, perm) == P;
   if (out.full_rank && op) {
     for (int k = 0; k < P; ++k) {

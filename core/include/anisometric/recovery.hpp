@@ -15,12 +15,16 @@
 //     thin triangles is as well conditioned as an isotropic one) and scale-free.
 //  3. A polynomial of degree q = order + extra_degree (default: one degree above the
 //     derivative order, so the m-th derivatives converge like h^2 instead of h) is fitted
-//     by column-pivoted Householder QR to the values, with weights 1/(1 + |zeta|^2/2)
-//     that favour the nearest nodes (fixed-size, on the stack, one instantiation per q).
+//     to the values by weighted least squares, with weights 1/(1 + |zeta|^2/2) that favour
+//     the nearest nodes (fixed-size, on the stack, one instantiation per q): by the normal
+//     equations (the Gram matrix is a matrix of dim(P_2q) weighted moments of the patch;
+//     Jacobi-scaled Cholesky, one step of iterative refinement) when a guaranteed bound on
+//     their condition number shows them safe and shows that the QR below would pass its
+//     rank test (detail/normal_equations.hpp), else by column-pivoted Householder QR.
 //  4. The patch grows (next ring) until it holds at least points_ratio * dim(P_q) nodes
 //     (boundary_points_ratio, larger, at boundary vertices whose patches are one-sided) and
-//     the QR passes a rank test |R_jj| >= rank_tolerance |R_00|. If no patch up to
-//     max_rings passes, the fit degree drops to q = order; if that fails too (collinear
+//     the fit passes the QR's rank test |R_jj| >= rank_tolerance |R_00|. If no patch up
+//     to max_rings passes, the fit degree drops to q = order; if that fails too (collinear
 //     or too few nodes) the basic least-squares solution of the rank-deficient system is
 //     used, which sets undetermined derivatives to 0: finite, never NaN.
 //  5. The m-th derivatives of the fitted polynomial at v are pulled back by A
