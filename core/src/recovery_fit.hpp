@@ -46,6 +46,19 @@ constexpr MonomialTable kMonomials;
 constexpr const int (&kMonomialX)[dim_poly(kMaxMomentDegree)] = kMonomials.x;
 constexpr const int (&kMonomialY)[dim_poly(kMaxMomentDegree)] = kMonomials.y;
 
+// The moment of entry (r, c) of the Gram matrix of the monomials of degree <= Q.
+template <int Q>
+struct GramMoments {
+  int index[dim_poly(Q)][dim_poly(Q)];
+  constexpr GramMoments() : index() {
+    for (int r = 0; r < dim_poly(Q); ++r)
+      for (int c = 0; c < dim_poly(Q); ++c)
+        index[r][c] = monomial_index(kMonomialX[r] + kMonomialX[c], kMonomialY[r] + kMonomialY[c]);
+  }
+};
+template <int Q>
+constexpr GramMoments<Q> kGramMoments;
+
 // mono[k] = px[x_k] py[y_k] for the first Count monomials, unrolled (constant indices).
 template <int Count>
 inline void monomials_of(const double* px, const double* py, double* mono) {
@@ -124,15 +137,18 @@ bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double*
   };
   for (int i = 0; i < d.n; ++i) {
     const double w2 = monomials(i, M), wf = w2 * f[i];
+#pragma omp simd
     for (int k = 0; k < M; ++k) moment[k] += w2 * mono[k];
+#pragma omp simd
     for (int k = 0; k < P; ++k) rhs[k] += wf * mono[k];
   }
   double g[P][P];
   for (int r = 0; r < P; ++r)
-    for (int c = r; c < P; ++c) g[r][c] = moment[monomial_index(kMonomialX[r] + kMonomialX[c], kMonomialY[r] + kMonomialY[c])];
+    for (int c = r; c < P; ++c) g[r][c] = moment[kGramMoments<Q>.index[r][c]];
   ScaledCholesky<P> chol;
   if (!scaled_cholesky<P>(g, tol, chol)) return false;
   chol.solve(rhs, x);
+  if (chol.kappa <= kRefineAbove) return true;
   double correction[P] = {}, dx[P];
   for (int i = 0; i < d.n; ++i) {  // Phi^T W (f - Phi x): the residual in double precision
     const double w2 = monomials(i, P);
@@ -140,6 +156,7 @@ bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double*
     for (int k = 0; k + 1 < P; k += 2) p0 += x[k] * mono[k], p1 += x[k + 1] * mono[k + 1];
     if (P % 2) p0 += x[P - 1] * mono[P - 1];
     const double wr = w2 * (f[i] - (p0 + p1));
+#pragma omp simd
     for (int k = 0; k < P; ++k) correction[k] += wr * mono[k];
   }
   chol.solve(correction, dx);

@@ -11,7 +11,8 @@
 // The normal equations are accepted only if
 //   - kappa <= kMaxScaledCondition (1e8): the rounding error of the solution, ~ kappa eps, is
 //     then reduced to the level of a QR solution by one step of iterative refinement
-//     (x += G^-1 Phi^T (b - Phi x), the residual in double precision); and
+//     (x += G^-1 Phi^T (b - Phi x), the residual in double precision), which the caller
+//     skips when kappa <= kRefineAbove (1e3: an error ~ 1e-13 already); and
 //   - the bound on cond(Phi) is below rank_margin / rank_tolerance (rank_margin = 0.1): then a
 //     column-pivoted QR of Phi passes the rank test |R_kk| > rank_tolerance |R_00| of the
 //     caller (in exact arithmetic |R_kk| >= sigma_min(Phi) and |R_00| <= sigma_max(Phi)), so
@@ -26,6 +27,7 @@ namespace anisometric::detail {
 
 inline constexpr double kMaxScaledCondition = 1e8;
 inline constexpr double kRankMargin = 0.1;
+inline constexpr double kRefineAbove = 1e3;
 
 // The loops of these small fixed-size factorisations are unrolled whole (their triangular bounds
 // become constants).
@@ -38,6 +40,7 @@ template <int P>
 struct ScaledCholesky {
   double scale[P];
   double v[P][P];
+  double kappa = 0;  // the bound P |V|_F^2 >= cond(G_s)
 
   // x = G^-1 y (G unscaled): x = S V V^T S y.
   void solve(const double (&y)[P], double (&x)[P]) const {
@@ -105,9 +108,9 @@ bool scaled_cholesky(double (&g)[P][P], double rank_tolerance, ScaledCholesky<P>
       frob2 += out.v[i][j] * out.v[i][j];
     }
   }
-  const double kappa = P * frob2;
+  out.kappa = P * frob2;
   const double rank_limit = kRankMargin / rank_tolerance;
-  return kappa <= kMaxScaledCondition && kappa * (gmax / gmin) <= rank_limit * rank_limit;
+  return out.kappa <= kMaxScaledCondition && out.kappa * (gmax / gmin) <= rank_limit * rank_limit;
 }
 
 #undef ANISOMETRIC_UNROLL
