@@ -117,30 +117,24 @@ void weighted_rows(const FitOffsets& d, const Sym2& a, bool weighted, double* ro
 // moments M_ab = sum_i w_i^2 zx_i^a zy_i^b are accumulated (28 for Q = 3 instead of the 55
 // entries of G), then one step of iterative refinement on the residual.
 template <int Q>
-bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double* f, double tol,
-                double (&x)[dim_poly(Q)]) {
+bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double* f, double tol, double* rows,
+                double* w2, double (&x)[dim_poly(Q)]) {
   constexpr int P = dim_poly(Q), D = 2 * Q, M = dim_poly(D);
   if (d.n < P) return false;
   double moment[M] = {}, rhs[P] = {}, mono[M];
-  // the first `count` monomials mono[dim(P_{deg-1}) + j] = zx^(deg-j) zy^j, and w_i^2
-  auto monomials = [&](int i, int count) {
+  for (int i = 0; i < d.n; ++i) {  // mono[dim(P_{deg-1}) + j] = zx^(deg-j) zy^j, deg <= 2Q
     const double zx = a.a * d.x[i] + a.b * d.y[i], zy = a.b * d.x[i] + a.c * d.y[i];
     const double w = weighted ? 1.0 / (1.0 + 0.5 * (zx * zx + zy * zy)) : 1.0;
     double px[D + 1], py[D + 1];
     px[0] = py[0] = 1;
     for (int k = 1; k <= D; ++k) px[k] = px[k - 1] * zx, py[k] = py[k - 1] * zy;
-    if (count == M)
-      monomials_of<M>(px, py, mono);
-    else
-      monomials_of<P>(px, py, mono);
-    return w * w;
-  };
-  for (int i = 0; i < d.n; ++i) {
-    const double w2 = monomials(i, M), wf = w2 * f[i];
+    monomials_of<M>(px, py, mono);
+    w2[i] = w * w;
+    const double wf = w2[i] * f[i];
 #pragma omp simd
-    for (int k = 0; k < M; ++k) moment[k] += w2 * mono[k];
+    for (int k = 0; k < M; ++k) moment[k] += w2[i] * mono[k];
 #pragma omp simd
-    for (int k = 0; k < P; ++k) rhs[k] += wf * mono[k];
+    for (int k = 0; k < P; ++k) rhs[k] += wf * mono[k], rows[i * P + k] = mono[k];  // kept for the refinement
   }
   double g[P][P];
   for (int r = 0; r < P; ++r)
@@ -151,13 +145,13 @@ bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double*
   if (chol.kappa <= kRefineAbove) return true;
   double correction[P] = {}, dx[P];
   for (int i = 0; i < d.n; ++i) {  // Phi^T W (f - Phi x): the residual in double precision
-    const double w2 = monomials(i, P);
+    const double* r = rows + i * P;
     double p0 = 0, p1 = 0;
-    for (int k = 0; k + 1 < P; k += 2) p0 += x[k] * mono[k], p1 += x[k + 1] * mono[k + 1];
-    if (P % 2) p0 += x[P - 1] * mono[P - 1];
-    const double wr = w2 * (f[i] - (p0 + p1));
+    for (int k = 0; k + 1 < P; k += 2) p0 += x[k] * r[k], p1 += x[k + 1] * r[k + 1];
+    if (P % 2) p0 += x[P - 1] * r[P - 1];
+    const double wr = w2[i] * (f[i] - (p0 + p1));
 #pragma omp simd
-    for (int k = 0; k < P; ++k) correction[k] += wr * mono[k];
+    for (int k = 0; k < P; ++k) correction[k] += wr * r[k];
   }
   chol.solve(correction, dx);
   for (int k = 0; k < P; ++k) x[k] += dx[k];
@@ -302,7 +296,7 @@ FitResult fit(const FitOffsets& d, const double* f, int m, bool weighted, double
   if (!op) std::fill(dg, dg + m + 1, 0.0);
   if (op) std::fill(op, op + (m + 1) * d.n, 0.0);
   if (d.n == 0 || !whitening_of(d, out.whitening)) return out;
-  if (!op && moment_fit<Q>(d, out.whitening, weighted, f, tol, x)) {  // the fast path, else the QR
+  if (!op && moment_fit<Q>(d, out.whitening, weighted, f, tol, rows, b, x)) {  // the fast path, else the QR
     out.full_rank = true;
     for (int s = 0; s <= m; ++s) dg[s] = kFactorial[m - s] * kFactorial[s] * x[dim_poly(m - 1) + s];
     return out;
