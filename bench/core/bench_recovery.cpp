@@ -1,5 +1,9 @@
 // Derivative recovery and expression evaluation: convergence orders, accuracy, throughput.
 //   bench_recovery [max_cells_per_side=256]
+//   bench_recovery N throughput                    the throughput table only
+//   bench_recovery N once <data degree 1|2> <order>  one direct recovery, for instruction
+//     counts: valgrind --tool=callgrind bench_recovery 100 once 1 2, then callgrind_annotate
+//     --inclusive=yes and the line of recover_derivatives_p1 / _p2
 #include <ctime>
 #include <cmath>
 #include <cstdio>
@@ -333,6 +337,24 @@ void throughput(int n) {
   std::printf("; degenerate %zu\n", rep.degenerate);
 }
 
+// One direct recovery (P1 or P2 data of the reference function on the perturbed N x N mesh).
+void once(int n, int data_degree, int order) {
+  const AnalyticFunction fun(reference);
+  const TriangleMesh mesh = testing::perturbed_rectangle(-1, 1, -1, 1, n, n, 0.25, 77u);
+  const EdgeTable edges = build_edges(mesh);
+  std::vector<double> vv(mesh.num_vertices()), ev(edges.edges.size());
+  for (std::size_t v = 0; v < vv.size(); ++v) vv[v] = fun.value(mesh.vertices[v].x, mesh.vertices[v].y);
+  for (std::size_t e = 0; e < ev.size(); ++e) {
+    const Vec2 a = mesh.vertices[edges.edges[e][0]], b = mesh.vertices[edges.edges[e][1]];
+    ev[e] = fun.value(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
+  }
+  const DerivativeField d = data_degree == 1 ? recover_derivatives_p1(mesh, vv, order)
+                                             : recover_derivatives_p2(mesh, edges, vv, ev, order);
+  double sum = 0;
+  for (double x : d.values) sum += std::fabs(x);
+  std::printf("P%d data, order %d, %zu vertices: sum |d^m f| = %.15g\n", data_degree, order, mesh.num_vertices(), sum);
+}
+
 void expression_speed() {
   const auto parsed = parse_expression("tanh((2*x - sin(5*y))/0.1) + x^3 + x*y^2");
   const AnalyticFunction native(reference);
@@ -414,6 +436,10 @@ int main(int argc, char** argv) {
   const int max_n = argc > 1 ? std::atoi(argv[1]) : 256;
   if (argc > 2 && std::string(argv[2]) == "throughput") {  // bench_recovery N throughput: that table only
     throughput(max_n);
+    return 0;
+  }
+  if (argc > 4 && std::string(argv[2]) == "once") {
+    once(max_n, std::atoi(argv[3]), std::atoi(argv[4]));
     return 0;
   }
   expression_accuracy();

@@ -60,8 +60,8 @@ template <int Q>
 constexpr GramMoments<Q> kGramMoments;
 
 // mono[k] = px[x_k] py[y_k] for the first Count monomials, unrolled (constant indices).
-template <int Count>
-inline void monomials_of(const double* px, const double* py, double* mono) {
+template <int Count, class T>
+inline void monomials_of(const T* px, const T* py, T* mono) {
   [&]<int... k>(std::integer_sequence<int, k...>) {
     ((mono[k] = px[kMonomialX[k]] * py[kMonomialY[k]]), ...);
   }(std::make_integer_sequence<int, Count>{});
@@ -121,21 +121,32 @@ bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double*
                 double* w2, double (&x)[dim_poly(Q)]) {
   constexpr int P = dim_poly(Q), D = 2 * Q, M = dim_poly(D);
   if (d.n < P) return false;
-  double moment[M] = {}, rhs[P] = {}, mono[M];
-  for (int i = 0; i < d.n; ++i) {  // mono[dim(P_{deg-1}) + j] = zx^(deg-j) zy^j, deg <= 2Q
-    const double zx = a.a * d.x[i] + a.b * d.y[i], zy = a.b * d.x[i] + a.c * d.y[i];
-    const double w = weighted ? 1.0 / (1.0 + 0.5 * (zx * zx + zy * zy)) : 1.0;
-    double px[D + 1], py[D + 1];
-    px[0] = py[0] = 1;
+  // two nodes per step, one in each lane (a missing second node has weight 0); the lanes are
+  // added at the end: a fixed order, the same bits on any thread
+  using Pair = double __attribute__((vector_size(16)));
+  Pair moment2[M] = {}, rhs2[P] = {}, mono[M];
+  for (int i = 0; i < d.n; i += 2) {  // mono[dim(P_{deg-1}) + j] = zx^(deg-j) zy^j, deg <= 2Q
+    const bool pair = i + 1 < d.n;
+    const Pair dx = {d.x[i], pair ? d.x[i + 1] : 0.0}, dy = {d.y[i], pair ? d.y[i + 1] : 0.0};
+    const Pair zx = a.a * dx + a.b * dy, zy = a.b * dx + a.c * dy;
+    const Pair w = weighted ? 1.0 / (1.0 + 0.5 * (zx * zx + zy * zy)) : Pair{1.0, 1.0};
+    Pair px[D + 1], py[D + 1];
+    px[0] = py[0] = Pair{1.0, 1.0};
     for (int k = 1; k <= D; ++k) px[k] = px[k - 1] * zx, py[k] = py[k - 1] * zy;
     monomials_of<M>(px, py, mono);
-    w2[i] = w * w;
-    const double wf = w2[i] * f[i];
-#pragma omp simd
-    for (int k = 0; k < M; ++k) moment[k] += w2[i] * mono[k];
-#pragma omp simd
-    for (int k = 0; k < P; ++k) rhs[k] += wf * mono[k], rows[i * P + k] = mono[k];  // kept for the refinement
+    const Pair weight2 = w * w * Pair{1.0, pair ? 1.0 : 0.0};
+    const Pair wf = weight2 * Pair{f[i], pair ? f[i + 1] : 0.0};
+    for (int k = 0; k < M; ++k) moment2[k] += weight2 * mono[k];
+    for (int k = 0; k < P; ++k) rhs2[k] += wf * mono[k];
+    w2[i] = weight2[0];
+    for (int k = 0; k < P; ++k) rows[i * P + k] = mono[k][0];  // kept for the refinement
+    if (!pair) break;
+    w2[i + 1] = weight2[1];
+    for (int k = 0; k < P; ++k) rows[(i + 1) * P + k] = mono[k][1];
   }
+  double moment[M], rhs[P];
+  for (int k = 0; k < M; ++k) moment[k] = moment2[k][0] + moment2[k][1];
+  for (int k = 0; k < P; ++k) rhs[k] = rhs2[k][0] + rhs2[k][1];
   double g[P][P];
   for (int r = 0; r < P; ++r)
     for (int c = r; c < P; ++c) g[r][c] = moment[kGramMoments<Q>.index[r][c]];
