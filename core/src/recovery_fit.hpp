@@ -115,7 +115,9 @@ void weighted_rows(const FitOffsets& d, const Sym2& a, bool weighted, double* ro
 // caller's pivoted QR decides). The Gram matrix of the weighted monomials is a matrix of
 // moments, G_{jk} = sum_i w_i^2 zeta_i^(alpha_j + alpha_k), so per node only the dim(P_2Q)
 // moments M_ab = sum_i w_i^2 zx_i^a zy_i^b are accumulated (28 for Q = 3 instead of the 55
-// entries of G), then one step of iterative refinement on the residual.
+// entries of G), two nodes per step, then one step of iterative refinement on the residual
+// when the condition bound exceeds kRefineAbove. Scratch (overwritten): `rows` (n dim(P_Q):
+// the monomials, for the refinement), `w2` (n: the squared weights).
 template <int Q>
 bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double* f, double tol, double* rows,
                 double* w2, double (&x)[dim_poly(Q)]) {

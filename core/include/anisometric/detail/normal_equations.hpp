@@ -1,10 +1,10 @@
 #pragma once
-// The fast path of the recovery's least-squares fits: min |Phi x - b| for a small n x P matrix
-// Phi (row-major, rows[i * P + j], P fixed at compile time) through the normal equations
-// Phi^T Phi x = Phi^T b, on the stack, with a decision whether they may be used at all.
+// The fast path of the recovery's least-squares fits min |Phi x - b| (Phi: n x P, P fixed at
+// compile time, the weighted monomials of a patch): the normal equations G x = Phi^T b with
+// G = Phi^T Phi, on the stack, and the decision whether they may be used at all.
 //
-// Method: G = Phi^T Phi, Jacobi-scaled (G_s = S G S, S = diag(G_jj)^-1/2, unit diagonal),
-// Cholesky G_s = L L^T, and the explicit inverse L^-1 (P^3/6 flops, less than forming G
+// Method: G is Jacobi-scaled (G_s = S G S, S = diag(G_jj)^-1/2, unit diagonal), factorised
+// G_s = L L^T (Cholesky), and L^-1 is formed explicitly (P^3/6 flops, less than forming G
 // for the patches of the recovery). L^-1 gives a guaranteed bound on the condition number:
 // lambda_max(G_s) <= trace(G_s) = P and 1/lambda_min(G_s) <= trace(G_s^-1) = |L^-1|_F^2, so
 //   cond(G_s) <= kappa = P |L^-1|_F^2   and   cond(Phi)^2 <= kappa max_j G_jj / min_j G_jj.
@@ -17,10 +17,10 @@
 //     column-pivoted QR of Phi passes the rank test |R_kk| > rank_tolerance |R_00| of the
 //     caller (in exact arithmetic |R_kk| >= sigma_min(Phi) and |R_00| <= sigma_max(Phi)), so
 //     the normal equations never accept a patch the QR would reject.
-// Otherwise (a zero or dependent column, a non-positive pivot, an ill-conditioned patch) it
-// returns false and the caller uses its pivoted QR, which also decides the rank.
-// Inputs: the rows, the right-hand side b (length n <= 512), the caller's rank tolerance.
-// Throws nothing.
+// Otherwise (a zero or dependent column, a non-positive pivot, an ill-conditioned patch)
+// scaled_cholesky returns false and the caller uses its pivoted QR, which decides the rank.
+// Inputs: G (formed by the caller; the recovery sums it from the patch's moments), the
+// caller's rank tolerance. Throws nothing.
 #include <cmath>
 
 namespace anisometric::detail {
@@ -34,8 +34,7 @@ inline constexpr double kRefineAbove = 1e3;
 #define ANISOMETRIC_UNROLL _Pragma("GCC unroll 32")
 
 // The factorisation G_s = U^T U (U = L^T upper triangular), kept as S and V = U^-1 (upper
-// triangular, v[i][j] for j >= i; |L^-1|_F = |V|_F). Every loop runs along rows (independent
-// updates the compiler vectorises).
+// triangular, v[i][j] for j >= i; |L^-1|_F = |V|_F). The loops run along rows.
 template <int P>
 struct ScaledCholesky {
   double scale[P];
