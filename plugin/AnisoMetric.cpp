@@ -319,7 +319,7 @@ am::FeFunction read_dofs(Stack stack, Expression expfe, const Mesh& Th, const am
 // pseudo-inverse rows, 0.5-1.5 kB per vertex each) of the last mesh seen. A call on a mesh with
 // the same vertices and triangles (compared exactly, not by a checksum) reuses them; any other
 // mesh replaces them, so a changed mesh is never served stale. Preparing a recovery costs
-// 2.5-3x a direct one, so the first call of a (data layout, order) on a mesh recovers
+// 2-3x a direct one, so the first call of a (data layout, order) on a mesh recovers
 // directly (an adaptation loop, a new mesh per call, pays nothing more) and the second one
 // prepares it for the next.
 struct PreparedMesh {

@@ -110,21 +110,19 @@ void weighted_rows(const FitOffsets& d, const Sym2& a, bool weighted, double* ro
   }
 }
 
-// The fast path of fit() below: the weighted least-squares fit of degree Q by the normal
-// equations (normal_equations.hpp: accepted only when well conditioned, else false and the
-// caller's pivoted QR decides). The Gram matrix of the weighted monomials is a matrix of
-// moments, G_{jk} = sum_i w_i^2 zeta_i^(alpha_j + alpha_k), so per node only the dim(P_2Q)
-// moments M_ab = sum_i w_i^2 zx_i^a zy_i^b are accumulated (28 for Q = 3 instead of the 55
-// entries of G), two nodes per step, then one step of iterative refinement on the residual
-// when the condition bound exceeds kRefineAbove. Scratch (overwritten): `rows` (n dim(P_Q):
-// the monomials, for the refinement), `w2` (n: the squared weights).
+// The normal equations of the weighted least-squares fit of degree Q (the fast path of fit()
+// below; normal_equations.hpp decides whether they are safe, else the caller's pivoted QR
+// decides). The Gram matrix of the weighted monomials is a matrix of moments,
+// G_{jk} = sum_i w_i^2 zeta_i^(alpha_j + alpha_k), so per node only the dim(P_2Q) moments
+// M_ab = sum_i w_i^2 zx_i^a zy_i^b are accumulated (28 for Q = 3 instead of the 55 entries of
+// G), two nodes per step (one per lane; a missing second node has weight 0; the lanes are
+// added at the end, a fixed order: the same bits on any thread). Writes G (upper triangle),
+// Phi^T W f (with values f, else 0), and as scratch `rows` (n dim(P_Q): the monomials) and
+// `w2` (n: the squared weights).
 template <int Q>
-bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double* f, double tol, double* rows,
-                double* w2, double (&x)[dim_poly(Q)]) {
+void moment_gram(const FitOffsets& d, const Sym2& a, bool weighted, const double* f, double* rows, double* w2,
+                 double (&g)[dim_poly(Q)][dim_poly(Q)], double (&rhs)[dim_poly(Q)]) {
   constexpr int P = dim_poly(Q), D = 2 * Q, M = dim_poly(D);
-  if (d.n < P) return false;
-  // two nodes per step, one in each lane (a missing second node has weight 0); the lanes are
-  // added at the end: a fixed order, the same bits on any thread
   using Pair = double __attribute__((vector_size(16)));
   Pair moment2[M] = {}, rhs2[P] = {}, mono[M];
   for (int i = 0; i < d.n; i += 2) {  // mono[dim(P_{deg-1}) + j] = zx^(deg-j) zy^j, deg <= 2Q
@@ -137,21 +135,32 @@ bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double*
     for (int k = 1; k <= D; ++k) px[k] = px[k - 1] * zx, py[k] = py[k - 1] * zy;
     monomials_of<M>(px, py, mono);
     const Pair weight2 = w * w * Pair{1.0, pair ? 1.0 : 0.0};
-    const Pair wf = weight2 * Pair{f[i], pair ? f[i + 1] : 0.0};
+    const Pair wf = f ? weight2 * Pair{f[i], pair ? f[i + 1] : 0.0} : Pair{0.0, 0.0};
     for (int k = 0; k < M; ++k) moment2[k] += weight2 * mono[k];
     for (int k = 0; k < P; ++k) rhs2[k] += wf * mono[k];
     w2[i] = weight2[0];
-    for (int k = 0; k < P; ++k) rows[i * P + k] = mono[k][0];  // kept for the refinement
+    for (int k = 0; k < P; ++k) rows[i * P + k] = mono[k][0];
     if (!pair) break;
     w2[i + 1] = weight2[1];
     for (int k = 0; k < P; ++k) rows[(i + 1) * P + k] = mono[k][1];
   }
-  double moment[M], rhs[P];
+  double moment[M];
   for (int k = 0; k < M; ++k) moment[k] = moment2[k][0] + moment2[k][1];
   for (int k = 0; k < P; ++k) rhs[k] = rhs2[k][0] + rhs2[k][1];
-  double g[P][P];
   for (int r = 0; r < P; ++r)
     for (int c = r; c < P; ++c) g[r][c] = moment[kGramMoments<Q>.index[r][c]];
+}
+
+// The fit's coefficients x by the normal equations, with one step of iterative refinement on
+// the residual when the condition bound exceeds kRefineAbove; false if they are not safe.
+// Scratch as moment_gram.
+template <int Q>
+bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double* f, double tol, double* rows,
+                double* w2, double (&x)[dim_poly(Q)]) {
+  constexpr int P = dim_poly(Q);
+  if (d.n < P) return false;
+  double g[P][P], rhs[P];
+  moment_gram<Q>(d, a, weighted, f, rows, w2, g, rhs);
   ScaledCholesky<P> chol;
   if (!scaled_cholesky<P>(g, tol, chol)) return false;
   chol.solve(rhs, x);
@@ -168,6 +177,37 @@ bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double*
   }
   chol.solve(correction, dx);
   for (int k = 0; k < P; ++k) x[k] += dx[k];
+  return true;
+}
+
+// The operator form (a stored fit has no refinement step, so only patches with a condition
+// bound <= 1e5 take it: a rounding error ~ 1e-11): op[s n + i] = (m-s)! s! w_i^2
+// (G^-1 mono(zeta_i))_{j_s}, j_s the column of zx^(m-s) zy^s, with G^-1 = S V V^T S.
+inline constexpr double kOperatorMaxCondition = 1e5;
+template <int Q>
+bool moment_operator(const FitOffsets& d, const Sym2& a, bool weighted, int m, double tol, double* rows, double* w2,
+                     double* op) {
+  constexpr int P = dim_poly(Q);
+  if (d.n < P) return false;
+  double g[P][P], rhs[P];
+  moment_gram<Q>(d, a, weighted, nullptr, rows, w2, g, rhs);
+  ScaledCholesky<P> chol;
+  if (!scaled_cholesky<P>(g, tol, chol) || chol.kappa > kOperatorMaxCondition) return false;
+  for (int s = 0; s <= m; ++s) {
+    const int j = dim_poly(m - 1) + s;
+    double ginv[P];  // row j of G^-1
+    for (int l = 0; l < P; ++l) {
+      double sum = 0;
+      for (int k = std::max(j, l); k < P; ++k) sum += chol.v[j][k] * chol.v[l][k];
+      ginv[l] = chol.scale[j] * chol.scale[l] * sum;
+    }
+    const double factor = kFactorial[m - s] * kFactorial[s];
+    for (int i = 0; i < d.n; ++i) {
+      double sum = 0;
+      for (int l = 0; l < P; ++l) sum += ginv[l] * rows[i * P + l];
+      op[s * d.n + i] = factor * w2[i] * sum;
+    }
+  }
   return true;
 }
 
@@ -312,6 +352,10 @@ FitResult fit(const FitOffsets& d, const double* f, int m, bool weighted, double
   if (!op && moment_fit<Q>(d, out.whitening, weighted, f, tol, rows, b, x)) {  // the fast path, else the QR
     out.full_rank = true;
     for (int s = 0; s <= m; ++s) dg[s] = kFactorial[m - s] * kFactorial[s] * x[dim_poly(m - 1) + s];
+    return out;
+  }
+  if (op && moment_operator<Q>(d, out.whitening, weighted, m, tol, rows, b, op)) {
+    out.full_rank = true;
     return out;
   }
   weighted_rows<Q>(d, out.whitening, weighted, rows, b);  // b = weights
