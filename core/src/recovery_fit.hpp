@@ -9,8 +9,9 @@
 // matrix Phi (rank test |R_jj| > tol |R_00|, as Eigen's ColPivHouseholderQR), Q^T b and a
 // back substitution.
 // The rank-deficient fallback (basic least-squares solution) uses Eigen's column-pivoted QR.
-// The same factorisation gives the fit as a linear operator on the values (the rows of the
-// pseudo-inverse for the m-th derivatives), which depends on the patch geometry only.
+// Either factorisation gives the fit as a linear operator on the values (the rows of the
+// pseudo-inverse for the m-th derivatives: moment_operator, qr_operator_row), which depends
+// on the patch geometry only.
 // Throws nothing; degenerate patches give zero derivatives.
 #include <Eigen/Dense>
 
