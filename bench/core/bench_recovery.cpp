@@ -285,16 +285,32 @@ void noisy(int max_n) {
   std::printf("   (hypot of the interior and boundary rms)\n");
 }
 
-void throughput(int n) {
+// The reference function on the perturbed N x N mesh: its values at the vertices and at the
+// edge midpoints (the P2 nodes).
+struct SampledMesh {
+  TriangleMesh mesh;
+  EdgeTable edges;
+  std::vector<double> vv, ev;
+};
+SampledMesh sampled_mesh(int n) {
   const AnalyticFunction fun(reference);
-  const TriangleMesh mesh = testing::perturbed_rectangle(-1, 1, -1, 1, n, n, 0.25, 77u);
-  const EdgeTable edges = build_edges(mesh);
-  std::vector<double> vv(mesh.num_vertices()), ev(edges.edges.size());
-  for (std::size_t v = 0; v < vv.size(); ++v) vv[v] = fun.value(mesh.vertices[v].x, mesh.vertices[v].y);
-  for (std::size_t e = 0; e < ev.size(); ++e) {
-    const Vec2 a = mesh.vertices[edges.edges[e][0]], b = mesh.vertices[edges.edges[e][1]];
-    ev[e] = fun.value(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
+  SampledMesh s;
+  s.mesh = testing::perturbed_rectangle(-1, 1, -1, 1, n, n, 0.25, 77u);
+  s.edges = build_edges(s.mesh);
+  s.vv.resize(s.mesh.num_vertices()), s.ev.resize(s.edges.edges.size());
+  for (std::size_t v = 0; v < s.vv.size(); ++v) s.vv[v] = fun.value(s.mesh.vertices[v].x, s.mesh.vertices[v].y);
+  for (std::size_t e = 0; e < s.ev.size(); ++e) {
+    const Vec2 a = s.mesh.vertices[s.edges.edges[e][0]], b = s.mesh.vertices[s.edges.edges[e][1]];
+    s.ev[e] = fun.value(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
   }
+  return s;
+}
+
+void throughput(int n) {
+  const SampledMesh sampled = sampled_mesh(n);
+  const TriangleMesh& mesh = sampled.mesh;
+  const EdgeTable& edges = sampled.edges;
+  const std::vector<double>&vv = sampled.vv, &ev = sampled.ev;
   std::printf("\n== throughput, single thread (CPU time), %zu vertices (%dx%d perturbed mesh)\n", mesh.num_vertices(), n, n);
   auto run = [&](const char* name, auto&& job) {
     job();  // warm-up
@@ -328,6 +344,7 @@ void throughput(int n) {
               double(p1h.memory_bytes()) / double(mesh.num_vertices()), double(p2t.memory_bytes()) / double(mesh.num_vertices()));
   run("P1 Hessian, Green + 3 Jacobi (MetricPk-style)", [&] { return green_jacobi(mesh, edges, vv, ev, 2); });
   run("P2 d3f, Green + 3 Jacobi (MetricPk-style)", [&] { return green_jacobi(mesh, edges, vv, ev, 3); });
+  const AnalyticFunction fun(reference);
   run("sample_derivatives, AnalyticFunction, order 3", [&] { return sample_derivatives(mesh, fun, 3); });
   const auto parsed = parse_expression("tanh((2*x - sin(5*y))/0.1) + x^3 + x*y^2");
   run("sample_derivatives, parsed expression, ord 3", [&] { return sample_derivatives(mesh, *parsed, 3); });
@@ -339,15 +356,10 @@ void throughput(int n) {
 
 // One direct recovery (P1 or P2 data of the reference function on the perturbed N x N mesh).
 void once(int n, int data_degree, int order) {
-  const AnalyticFunction fun(reference);
-  const TriangleMesh mesh = testing::perturbed_rectangle(-1, 1, -1, 1, n, n, 0.25, 77u);
-  const EdgeTable edges = build_edges(mesh);
-  std::vector<double> vv(mesh.num_vertices()), ev(edges.edges.size());
-  for (std::size_t v = 0; v < vv.size(); ++v) vv[v] = fun.value(mesh.vertices[v].x, mesh.vertices[v].y);
-  for (std::size_t e = 0; e < ev.size(); ++e) {
-    const Vec2 a = mesh.vertices[edges.edges[e][0]], b = mesh.vertices[edges.edges[e][1]];
-    ev[e] = fun.value(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
-  }
+  const SampledMesh sampled = sampled_mesh(n);
+  const TriangleMesh& mesh = sampled.mesh;
+  const EdgeTable& edges = sampled.edges;
+  const std::vector<double>&vv = sampled.vv, &ev = sampled.ev;
   const DerivativeField d = data_degree == 1 ? recover_derivatives_p1(mesh, vv, order)
                                              : recover_derivatives_p2(mesh, edges, vv, ev, order);
   double sum = 0;
