@@ -333,11 +333,11 @@ double diameter_floor(const Eigen2& g, double l1, double scale, double d2, doubl
   return 1 / (scale * factor * d2);
 }
 
-// What the rounds of one vertex start from: its unconstrained shape (floor 0), metric and
-// shape eigenvalues. A floor at most the shape's smallest eigenvalue leaves it unchanged (the
-// unconstrained optimum satisfies the constraint: eq. family2, Proposition family3), except for
-// L^p P2 without alpha, whose constrained family has an absolute floor instead of the relative
-// one of the unconstrained shape (then every floor is computed).
+// What the rounds of one vertex start from when the constrained shape floors the eigenvalues:
+// its unconstrained metric and the logs of its shape's eigenvalues. A floor at most the shape's
+// smallest eigenvalue leaves it unchanged (the unconstrained optimum satisfies the constraint:
+// eq. family2, Proposition family3). L^p P2 without alpha has an absolute floor instead of the
+// relative one of the unconstrained shape: there every floor is computed (vertex_rounds).
 // `eigenvalue_floor`: the constrained shape is the unconstrained one with its eigenvalues
 // floored, max(l_i, delta) in its frame, for every generator but L^p P2 without alpha: L^p P1
 // (eigenvalues max(|lambda_i|, lambda_max / alpha^2, delta), eq. family2); the others floor the
@@ -346,7 +346,6 @@ double diameter_floor(const Eigen2& g, double l1, double scale, double d2, doubl
 // rounds run on log l_i (ln[0] >= ln[1]) without building any matrix.
 struct Unconstrained {
   std::vector<Eigen2> g;
-  std::vector<double> l1, lmin;  // lmin (no eigenvalue floor): the floor below which the shape is unchanged (-1: none)
   bool eigenvalue_floor = false;
   std::vector<std::array<double, 2>> ln;  // log of the shape's eigenvalues (-inf for <= 0)
 };
@@ -355,21 +354,16 @@ bool floors_eigenvalues(const MetricSpec& spec) {
   return !(spec.norm == Norm::Lp && spec.degree == 2 && spec.alpha == 0);
 }
 
-Unconstrained unconstrained(const std::vector<Sym2>& shapes, const MetricSpec& spec, const std::vector<Eigen2>& g,
-                            const std::vector<double>& l1) {
-  Unconstrained u{g, l1, {}, floors_eigenvalues(spec), {}};
-  if (u.eigenvalue_floor) {
-    u.ln.resize(shapes.size());
-  } else {
-    u.lmin.assign(shapes.size(), -1.0);
-    if (spec.norm == Norm::Lp && spec.degree == 2 && spec.alpha == 0) return u;
-  }
+Unconstrained unconstrained(const std::vector<Sym2>& shapes, const MetricSpec& spec, const std::vector<Eigen2>& g) {
+  Unconstrained u{{}, floors_eigenvalues(spec), {}};
+  if (!u.eigenvalue_floor) return u;
+  u.g = g;
+  u.ln.resize(shapes.size());
   auto log_of = [](double l) { return l > 0 ? std::log(l) : -kInf; };
   for_each_chunk(shapes.size(), [&](std::size_t b, std::size_t end) {
     for (std::size_t v = b; v < end; ++v) {
       const Eigen2 eig = eigen(shapes[v]);
-      if (u.eigenvalue_floor) u.ln[v] = {log_of(eig.l1), log_of(eig.l2)};
-      else u.lmin[v] = eig.l2;
+      u.ln[v] = {log_of(eig.l1), log_of(eig.l2)};
     }
   });
   return u;
@@ -406,16 +400,11 @@ void vertex_rounds_in_logs(std::size_t v, double e, double ln_cd2, double ln_net
 }
 
 // The inner rounds of one vertex at the scale C (no patch supremum: vertices are independent):
-// floor, constrained shape, metric, three times, stopping where the floor is inactive.
+// floor, constrained shape, metric, three times.
 void vertex_rounds(std::size_t v, const DerivativeField& derivatives, const MetricOptions& options, double e,
-                   double scale, double d2, const std::vector<Sym2>& p3, const Unconstrained& u, Eigen2& g,
-                   double& l1) {
+                   double scale, double d2, const std::vector<Sym2>& p3, Eigen2& g, double& l1) {
   for (int inner = 0; inner < 3; ++inner) {
     const double delta = diameter_floor(g, l1, scale, d2, e);
-    if (delta <= u.lmin[v]) {
-      g = u.g[v], l1 = u.l1[v];
-      return;
-    }
     Sym2 shape;
     try {
       shape = p3.empty() ? shape_matrix(options.spec, derivatives.at(v), delta) : floored_p3(options.spec, p3[v], delta);
@@ -439,7 +428,7 @@ ScaleSolution constrain_diameter(const std::vector<double>& weight, const Deriva
                                  const std::vector<Sym2>& p3, std::vector<Sym2> shapes, std::vector<Eigen2>& g,
                                  std::vector<double>& l1, ScaleSolution sol) {
   const double d2 = options.max_diameter * options.max_diameter;
-  const Unconstrained u = patches ? Unconstrained{} : unconstrained(shapes, options.spec, g, l1);
+  const Unconstrained u = patches ? Unconstrained{} : unconstrained(shapes, options.spec, g);
   std::vector<Sym2>().swap(shapes);
   std::vector<double> delta(patches ? g.size() : 0, 0.0);
   const double ln_net = 2 * std::log(kMaxAnisotropy);
@@ -456,7 +445,7 @@ ScaleSolution constrain_diameter(const std::vector<double>& weight, const Deriva
       });
     } else if (!patches) {
       for_each_chunk(g.size(), [&](std::size_t b, std::size_t end) {
-        for (std::size_t v = b; v < end; ++v) vertex_rounds(v, derivatives, options, e, sol.scale, d2, p3, u, g[v], l1[v]);
+        for (std::size_t v = b; v < end; ++v) vertex_rounds(v, derivatives, options, e, sol.scale, d2, p3, g[v], l1[v]);
       });
     } else {
       for (int inner = 0; inner < 3; ++inner) {
