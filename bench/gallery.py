@@ -34,6 +34,10 @@ Examples:
   bench/gallery.py --quick                      # CI smoke: one function, one metric, 2000
   bench/gallery.py --targets 2000 --cached-only # the tables of what the cache holds
   bench/gallery.py --functions ridge,radial-xy2 --metrics L2-P2 --ours-flags="--alpha 30"
+  bench/gallery.py --held-out --out bench/results/gallery/held-out   # the functions outside
+
+--held-out measures, the same way, the functions of bench/gallery/held_out.txt instead of the
+gallery: functions no default was chosen on (ours runs `anisometric adapt --function E --domain D`).
 """
 import argparse
 import concurrent.futures as cf
@@ -51,6 +55,7 @@ import threading
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
+HELD_OUT = os.path.join(HERE, "gallery", "held_out.txt")
 METRICS = {"L2-P1": ("L2", 1), "L2-P2": ("L2", 2), "H1-P1": ("H1", 1), "H1-P2": ("H1", 2)}
 KEY = {"L2-P1": "L2_P1", "L2-P2": "L2_P2", "H1-P1": "H1_P1", "H1-P2": "H1_P2"}
 PEERS = ("metricpk", "adaptmesh")
@@ -77,6 +82,17 @@ def gallery(exe):
         m = re.match(r"\s*(\S+)\s+.*; f = (.*) on (\S+)$", line)
         if m:
             cases[m.group(1)] = (m.group(2), m.group(3))
+    return cases
+
+
+def held_out(path):
+    """name -> (expression, domain) from `name | expression | domain | description` lines."""
+    cases = {}
+    with open(path) as f:
+        for line in f:
+            if line.strip() and not line.lstrip().startswith("#"):
+                name, expr, domain, _ = [x.strip() for x in line.split("|")]
+                cases[name] = (expr, domain)
     return cases
 
 
@@ -119,7 +135,7 @@ def ff_msh_to_gmsh(src, dst):
 class Bench:
     def __init__(self, a):
         self.a = a
-        self.cases = gallery(a.exe)
+        self.cases = held_out(HELD_OUT) if a.held_out else gallery(a.exe)
         self.so = os.path.join(a.plugin_dir, "AnisoMetric.so")
         self.so_hash = sha(self.so) if os.path.exists(self.so) else "none"
         self.exe_hash = sha(a.exe)
@@ -144,8 +160,14 @@ class Bench:
         os.replace(path + ".tmp", path)
         return r
 
+    def source(self, case):
+        """The program's options naming the function: its case, or its expression and domain."""
+        if self.a.held_out:
+            return ["--function", self.cases[case][0], "--domain", self.cases[case][1]]
+        return ["--case", case]
+
     def measure(self, case, mesh):
-        out = subprocess.run(["nice", self.a.exe, "measure", "--mesh", mesh, "--case", case],
+        out = subprocess.run(["nice", self.a.exe, "measure", "--mesh", mesh] + self.source(case),
                              capture_output=True, text=True)
         if out.returncode != 0:
             raise RuntimeError(f"measure {case} {mesh}: {out.stderr.strip()}")
@@ -220,7 +242,7 @@ class Bench:
 
         def compute():
             with tempfile.TemporaryDirectory(prefix="gallery-ours-") as d:
-                cmd = ["nice", self.a.exe, "adapt", "--case", case, "--norm", norm, "--degree", str(k),
+                cmd = ["nice", self.a.exe, "adapt"] + self.source(case) + ["--norm", norm, "--degree", str(k),
                        "--target", str(target), "--out", d, "--quiet"] + flags
                 r = subprocess.run(cmd, capture_output=True, text=True)
                 if r.returncode != 0:
@@ -361,6 +383,8 @@ def main():
     p.add_argument("--quick", action="store_true", help="CI smoke: ridge, L2-P1, 2000; exit 1 unless ours < best peer")
     p.add_argument("--no-cache", action="store_true", help="recompute everything")
     p.add_argument("--cached-only", action="store_true", help="tables from the cache only (nothing is run; partial tables)")
+    p.add_argument("--held-out", action="store_true",
+                   help="the functions of bench/gallery/held_out.txt (outside the gallery) instead of the gallery's")
     p.add_argument("--keep-meshes", action="store_true", help="copy FreeFem's final meshes to <out>/meshes")
     a = p.parse_args()
     a.cache = a.cache or os.path.join(a.out, "cache")
