@@ -41,21 +41,84 @@ Sym2 plane_through(const LiftTable& t, const double* w, int i, int k, int j) {
   return {m + d, b, m - d};
 }
 
-// The third vertex of the upper-hull face on the edge (i, j) among the points i < k < j (they lie
-// on one side of the chord): planes through the edge are z = l(x) + s dist(x), l the plane through
-// the edge with no slope across it; the face's plane is the lowest one above every point, the
-// largest of s_k = (w_k - l(x_k)) / dist(x_k).
-int apex(const LiftTable& t, const double* w, int i, int j) {
-  const double ex = t.x[j] - t.x[i], ey = t.y[j] - t.y[i], inv = 1 / (ex * ex + ey * ey), dw = w[j] - w[i];
-  int best = i + 1;
-  double num_best = -HUGE_VAL, den_best = 1;  // s_k = num / den, den > 0: compared by cross products
-  for (int k = i + 1; k < j; ++k) {
-    const double vx = t.x[k] - t.x[i], vy = t.y[k] - t.y[i];
-    const double along = (ex * vx + ey * vy) * inv, across = vx * ey - vy * ex;  // across > 0
-    const double num = w[k] - w[i] - dw * along;
-    if (num * den_best > num_best * across) num_best = num, den_best = across, best = k;
+// Whether the lifted point k lies above the plane of the face (i, a, j), listed counterclockwise: the 3x3 determinant of the differences to point i
+// is the height of k above the plane times twice the (positive) area of the projected triangle.
+bool above(const LiftTable& t, const double* w, int i, int a, int j, int k) {
+  const double ax = t.x[a] - t.x[i], ay = t.y[a] - t.y[i], aw = w[a] - w[i];
+  const double jx = t.x[j] - t.x[i], jy = t.y[j] - t.y[i], jw = w[j] - w[i];
+  const double kx = t.x[k] - t.x[i], ky = t.y[k] - t.y[i], kw = w[k] - w[i];
+  return ax * (jy * kw - jw * ky) - ay * (jx * kw - jw * kx) + aw * (jx * ky - jy * kx) > 0;
+}
+
+// The order in which triangulate inserts the points: 0, kN - 1, then a fixed pseudo-random
+// permutation of the others, each with its two neighbours among the points inserted before it.
+struct InsertionOrder {
+  int point[kN], prev[kN], next[kN];
+  InsertionOrder() {
+    for (int i = 0; i < kN; ++i) point[i] = i;
+    point[1] = kN - 1, point[kN - 1] = 1;
+    unsigned state = 12345;  // Fisher-Yates on point[2..kN-1] with a fixed linear congruential sequence
+    for (int i = kN - 1; i > 2; --i) {
+      state = state * 1103515245u + 12345u;
+      const int j = 2 + static_cast<int>((state >> 16) % static_cast<unsigned>(i - 1));
+      const int tmp = point[i];
+      point[i] = point[j], point[j] = tmp;
+    }
+    bool in[kN] = {};
+    in[0] = in[kN - 1] = true;
+    for (int s = 2; s < kN; ++s) {
+      const int k = point[s];
+      int l = k - 1, r = k + 1;
+      while (!in[l]) --l;
+      while (!in[r]) ++r;
+      prev[s] = l, next[s] = r, in[k] = true;
+    }
   }
-  return best;
+};
+const InsertionOrder& insertion_order() {
+  static const InsertionOrder order;
+  return order;
+}
+
+// The triangulation of the polygon by the upper hull, as the apex of every directed edge:
+// apex[u][v] = c for each face (u, v, c) listed counterclockwise (and its rotations), -1 where
+// no face lies on the left of u -> v. Built by inserting the points in a fixed random order
+// (Bowyer-Watson on the convex polygon): point k, outside the polygon of the points before it,
+// sees the boundary edge (prev, next) of its neighbours; the faces below it form a connected
+// region behind that edge (the faces of a convex hull visible from a point outside it), removed
+// by a walk from the edge, and k is joined to the chain of the region's boundary. In random
+// order a point creates less than 3 faces on average (its expected degree): O(kN) tests in all
+// (in the polygon's order, or by the apex search of every chord among the points under it, the
+// work is quadratic in the fans around the highest samples).
+using ApexTable = signed char[kN][kN];
+void triangulate(const LiftTable& t, const double* w, ApexTable& apex) {
+  const InsertionOrder& order = insertion_order();
+  for (auto& row : apex)
+    for (signed char& a : row) a = -1;
+  auto face = [&](int u, int v, int c) {
+    apex[u][v] = static_cast<signed char>(c), apex[v][c] = static_cast<signed char>(u), apex[c][u] = static_cast<signed char>(v);
+  };
+  face(0, order.point[2], kN - 1);
+  struct Edge {
+    int u, v;  // the face on the left of u -> v is the one tested, the new point is on its right
+  };
+  Edge stack[kN], chain[kN];
+  for (int s = 3; s < kN; ++s) {
+    const int k = order.point[s];
+    int top = 0, m = 0;
+    stack[top++] = {order.prev[s], order.next[s]};
+    while (top > 0) {  // in order along the boundary: (u, c) before (c, v)
+      const Edge e = stack[--top];
+      const int c = apex[e.u][e.v];
+      if (c < 0 || !above(t, w, e.u, e.v, c, k)) {
+        chain[m++] = e;  // a boundary edge of the region: its face stays
+        continue;
+      }
+      stack[top++] = {c, e.v};
+      stack[top++] = {e.u, c};
+    }
+    for (int l = 0; l < m; ++l) face(chain[l].v, chain[l].u, k);
+  }
 }
 
 // The vertex's matrix with the floor: H + max(0, r - lambda_min) Id; det +inf when not SPD.
@@ -83,9 +146,12 @@ bool same_contacts(const int* a, const int* b) {
   return true;
 }
 
-// All faces of the upper hull (an explicit stack of the edges still to be closed).
+// All faces of the upper hull, read from the triangulation by the recursion on the chords from
+// (0, kN - 1) (an explicit stack of the chords still to be closed).
 int hull_faces(const double* w, double r, Face* faces) {
   const LiftTable& t = lift();
+  ApexTable apex;
+  triangulate(t, w, apex);
   struct Edge {
     int i, j;
   };
@@ -95,7 +161,7 @@ int hull_faces(const double* w, double r, Face* faces) {
   while (top > 0) {
     const Edge e = stack[--top];
     if (e.j - e.i < 2) continue;
-    const int k = apex(t, w, e.i, e.j);
+    const int k = apex[e.j][e.i];  // the face (i, k, j), i < k < j
     Face& f = faces[nf];
     f.at[0] = e.i, f.at[1] = k, f.at[2] = e.j;
     f.h = plane_through(t, w, e.i, k, e.j);

@@ -9,8 +9,8 @@
 // vertex (a concave function on a polyhedron is no lower inside than at some vertex). The
 // vertices are the planes of the faces of the upper convex hull of the lifted points
 // (cos 2theta_i, sin 2theta_i, W_i); these lie on a cylinder, so the faces triangulate the
-// polygon of the directions (kDirections - 2 triangles, every boundary edge a hull edge) and are
-// found by recursion on the edges. The floor H >= r Id is applied to each vertex by adding the
+// polygon of the directions (kDirections - 2 triangles, every boundary edge a hull edge), built
+// by inserting the lifted points in a fixed random order (O(kDirections) expected work). The floor H >= r Id is applied to each vertex by adding the
 // multiple of Id that lifts its least eigenvalue to r (the matrix stays above the samples).
 // Returned: the vertices of least det, by increasing det, one for each set of contacts (a vertex
 // whose samples all neighbour those of a lower one is skipped: they stand for the same optimum of
