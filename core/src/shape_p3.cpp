@@ -667,6 +667,29 @@ Point minimise(const Problem& pb) {
   return best;
 }
 
+// The closed form for a square (L^p): P = +-Q^2 with Q(z) = z^T S z a quadratic form. Then
+// |P|^(1/2) = |Q| and the optimum is H = |S| (the matrix absolute value). For S definite the
+// constraint is H >= S. For S indefinite, with eigenvalues s1 > 0 > -s2, Q = 2 a b in the
+// coordinates a, b = (s1^(1/2) x' -+ s2^(1/2) y') / 2^(1/2) of S's eigenbasis; there
+// alpha a^2 + 2 beta a b + gamma b^2 >= 2 |a b| needs (alpha gamma)^(1/2) >= 1 + |beta|, so
+// det H >= 1 with equality exactly on the family diag(s, 1/s) (x^2 y^2: Remark overfitting's
+// whole family of optimal ellipses), whose roundest member s = 1 is diag(s1, s2) = |S|.
+// Recognised to rounding (the canonical coefficients are O(1), |q0| = max |P| = 1), S not near
+// singular (a quadruple root), and only where |S| meets the floor; otherwise false.
+bool square_of_quadratic(const Problem& pb, Sym2& hc) {
+  if (pb.n != 2 || pb.snapped) return false;
+  const double* q = pb.P.q;
+  const double sign = q[0] > 0 ? 1.0 : -1.0, a = std::sqrt(std::fabs(q[0]));
+  // Q = a x^2 + b xy + c y^2: Q^2 = a^2 x^4 + 2ab x^3 y + (b^2 + 2ac) x^2 y^2 + 2bc x y^3 + c^2 y^4
+  const double b = sign * q[1] / (2 * a), c = (sign * q[2] - b * b) / (2 * a);
+  constexpr double kRounding = 1e-13;
+  if (!(std::fabs(sign * q[3] - 2 * b * c) <= kRounding && std::fabs(sign * q[4] - c * c) <= kRounding)) return false;
+  const Sym2 S{a, 0.5 * b, c};
+  if (!(std::fabs(S.det()) > 1e-6)) return false;
+  hc = abs(S);
+  return eigen(hc).l2 >= pb.r;
+}
+
 }  // namespace
 
 EllipseResult max_ellipse_in_sublevel(const EvenForm& P_in, int n, double ratio, bool rotate_to_max) {
@@ -698,14 +721,19 @@ EllipseResult max_ellipse_in_sublevel(const EvenForm& P_in, int n, double ratio,
     res.h = Sym2::identity(res.mu);
     return res;
   }
-  const Point opt = minimise(pb);
-  const double t = norm(opt.p, opt.q);
-  const double s = scale_of(pb, opt.p, opt.q);
-  double cs, sn;
-  axis_of(opt.p, opt.q, t, cs, sn);
-  const Sym2 Hc = from_eigen(s * std::exp(t), s * std::exp(-t), cs, sn);
+  Sym2 Hc;
+  if (square_of_quadratic(pb, Hc)) {
+    const Eigen2 e = eigen(Hc);
+    res.t = 0.5 * std::log(e.l1 / e.l2);
+  } else {
+    const Point opt = minimise(pb);
+    res.t = norm(opt.p, opt.q);
+    const double s = scale_of(pb, opt.p, opt.q);
+    double cs, sn;
+    axis_of(opt.p, opt.q, res.t, cs, sn);
+    Hc = from_eigen(s * std::exp(res.t), s * std::exp(-res.t), cs, sn);
+  }
   res.h = res.mu * congruence(Hc, R.transpose());  // H = R Hc R^T
-  res.t = t;
   return res;
 }
 

@@ -117,6 +117,25 @@ TEST_CASE("shape_lp_p3: closed forms on x^4, x^2 y^2, (x^2 - y^2)^2 and Remark o
   }
 }
 
+// pi = +-Q^2, Q(z) = z^T S z: the optimum is |S| (S definite: H >= S; S indefinite: a family
+// of equal det, x^2 y^2's, whose roundest member is |S|), checked against the brute force and,
+// for S indefinite, against the family's det (every member z^T H z >= |Q(z)| has det >= |det S|).
+TEST_CASE("shape_lp_p3: squares of quadratic forms give |S|, the roundest optimum") {
+  for (int k = 0; k < 40; ++k) {
+    const double a = uniform(-2, 2), b = uniform(-2, 2), c = uniform(-2, 2), sign = k % 2 ? -1.0 : 1.0;
+    const Sym2 S{a, b, c};
+    if (std::fabs(S.det()) < 0.05) continue;
+    // (a x^2 + 2 b x y + c y^2)^2 in the binomial coefficients of Quartic
+    const Quartic pi{sign * a * a, sign * a * b, sign * (4 * b * b + 2 * a * c) / 6, sign * b * c, sign * c * c};
+    const double mu = largest_inscribed_disc(pi), ratio = 1e-3;
+    const Sym2 h = shape_lp_p3_relative(pi, ratio);
+    if (lambda_min(abs(S)) < ratio * mu) continue;  // the floor binds: not this closed form
+    CHECK(rel_diff(h, abs(S)) < 1e-9);
+    CHECK(h.det() == doctest::Approx(std::fabs(S.det())).epsilon(1e-9));
+    check_lp_against_brute(pi, ratio);
+  }
+}
+
 TEST_CASE("shape_lp_p3 against a brute-force search: reference and random quartics") {
   const Quartic refs[] = {{1, 0, 0, 0, 0},        {1, 0, 0, 0, 1},  {0, 0, 1.0 / 6, 0, 0}, {1, 0, -1.0 / 3, 0, 1},
                           {0, 0.25, 0, 0, 0},     {1, 0, 1.0 / 3, 0, 1}, {0, 0, 1.0 / 6, 0, -0.3}};
