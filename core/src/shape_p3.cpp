@@ -148,13 +148,13 @@ EvenForm EvenForm::compose(const Mat2& m) const {
 
 namespace {
 
-// Newton on T'(phi) = 0 from the sampled local maximum k of |T| (T = f on the circle), best
-// updated with every iterate (c, s, t0: the point phi and T there, reused by the next step).
-// Where |T| is not concave (a sample between two close peaks, or at the foot of a narrow one) a
-// quarter-spacing step up the slope of |T| replaces the Newton step.
-void refine_peak(const EvenForm& f, const EvenForm& d1, const EvenForm& d2, int k, CircleMax& best) {
-  const SampleTable& tab = samples();
-  double phi = kPi * k / kSamples, c = tab.cs[k], s = tab.sn[k], t0 = f(c, s);
+// Newton on T'(phi) = 0 from phi (T = f on the circle), best updated with every iterate (c, s,
+// t0: the point phi and T there, reused by the next step). Where |T| is not concave (a start
+// between two close peaks, or at the foot of a narrow one) a quarter-spacing step up the slope
+// of |T| replaces the Newton step.
+void refine_peak(const EvenForm& f, const EvenForm& d1, const EvenForm& d2, double phi, CircleMax& best) {
+  double c = std::cos(phi), s = std::sin(phi), t0 = f(c, s);
+  if (std::fabs(t0) > best.value) best = {std::fabs(t0), c, s};
   for (int it = 0; it < 6; ++it) {
     const double t1 = d1(c, s), t2 = d2(c, s);
     const double step = t2 * t0 < 0 ? std::clamp(-t1 / t2, -kPi / kSamples, kPi / kSamples)
@@ -166,28 +166,68 @@ void refine_peak(const EvenForm& f, const EvenForm& d1, const EvenForm& d2, int 
   }
 }
 
+// The largest |p| on [0, h] of the cubic Hermite interpolant p of the values v0, v1 and the
+// slopes g0, g1 at the ends, and where it is reached (value, position in [0, h]).
+struct HermiteMax {
+  double value, at;
+};
+HermiteMax hermite_max_abs(double v0, double v1, double g0, double g1, double h) {
+  const double delta = (v1 - v0) / h, c2 = (3 * delta - 2 * g0 - g1) / h, c3 = (g0 + g1 - 2 * delta) / (h * h);
+  HermiteMax best = std::fabs(v0) >= std::fabs(v1) ? HermiteMax{std::fabs(v0), 0} : HermiteMax{std::fabs(v1), h};
+  auto consider = [&](double x) {
+    if (!(x > 0 && x < h)) return;
+    const double p = std::fabs(v0 + x * (g0 + x * (c2 + x * c3)));
+    if (p > best.value) best = {p, x};
+  };
+  // p'(x) = g0 + 2 c2 x + 3 c3 x^2 = 0
+  const double qa = 3 * c3, qb = 2 * c2, disc = qb * qb - 4 * qa * g0;
+  if (qa == 0) {
+    if (qb != 0) consider(-g0 / qb);
+  } else if (disc >= 0) {
+    const double r = -0.5 * (qb + std::copysign(std::sqrt(disc), qb));  // no cancellation
+    if (r != 0) consider(r / qa), consider(g0 / r);
+  }
+  return best;
+}
+
 }  // namespace
 
-// The highest sample is refined first, then every sample near which a higher peak may lie:
-// T is a trigonometric polynomial of degree deg <= 6, |T''| <= deg^2 M (Bernstein), so a peak
-// is above its nearest sample k (|phi - phi_k| <= h/2, h = pi/32) by at most
-// deg^2 M h^2 / 8 <= 0.044 M, M <= 1.05 max_k v_k: samples below best - 0.05 max_k v_k cannot
-// be next to a winning peak. (Not only the sampled local maxima: two peaks closer than h, as
-// the contacts of an optimal ellipse can be, may show as one.)
+// T is a trigonometric polynomial of degree deg <= 6 and period pi, |T''| <= deg^2 M and
+// |T''''| <= deg^4 M (Bernstein, M = max |T|). On each interval between samples (h = pi/32) the
+// cubic Hermite interpolant of T and T' is within deg^4 M h^4 / 384 of T, so an interval whose
+// interpolant stays below best - deg^4 M h^4 / 384 holds no higher peak (M <= max_k |v_k| /
+// (1 - deg^2 h^2 / 8) by the bound on T''). The interval of the highest interpolant is refined
+// first (Newton from the interpolant's maximum), then every interval that may hold a higher
+// peak. (Intervals, not only the sampled local maxima: two peaks closer than h, as the contacts
+// of an optimal ellipse can be, may show as one.)
 CircleMax max_abs_on_circle(const EvenForm& f) {
   const SampleTable& tab = samples();
-  double v[kSamples];
+  const EvenForm d1 = angular_derivative(f), d2 = angular_derivative(d1);
+  double v[kSamples + 1], g[kSamples + 1];
   int top = 0;
   for (int k = 0; k < kSamples; ++k) {
-    v[k] = std::fabs(f(tab.cs[k], tab.sn[k]));
-    if (v[k] > v[top]) top = k;
+    v[k] = f(tab.cs[k], tab.sn[k]), g[k] = d1(tab.cs[k], tab.sn[k]);
+    if (std::fabs(v[k]) > std::fabs(v[top])) top = k;
   }
-  CircleMax best{v[top], tab.cs[top], tab.sn[top]};
+  v[kSamples] = v[0], g[kSamples] = g[0];  // T(phi + pi) = T(phi): the even degree
+  CircleMax best{std::fabs(v[top]), tab.cs[top], tab.sn[top]};
   if (v[top] == 0) return best;
-  const EvenForm d1 = angular_derivative(f), d2 = angular_derivative(d1);
-  refine_peak(f, d1, d2, top, best);
+  const double h = kPi / kSamples, d2h2 = f.deg * f.deg * h * h;
+  const double error = d2h2 * d2h2 / 384 * best.value / (1 - d2h2 / 8);
+  // by the bound on T'' first (an interval's maximum is within deg^2 M h^2 / 8 of its higher
+  // end): the interpolant only where that leaves room for a peak above the highest sample
+  const double coarse = d2h2 / 8 * best.value / (1 - d2h2 / 8);
+  HermiteMax in[kSamples];
+  int first = top;  // the interval after the highest sample is never skipped
+  for (int k = 0; k < kSamples; ++k) {
+    const bool skip = std::fmax(std::fabs(v[k]), std::fabs(v[k + 1])) + coarse < best.value;
+    in[k] = skip ? HermiteMax{-1, 0} : hermite_max_abs(v[k], v[k + 1], g[k], g[k + 1], h);
+  }
   for (int k = 0; k < kSamples; ++k)
-    if (k != top && v[k] > 0 && !(v[k] < best.value - 0.05 * v[top])) refine_peak(f, d1, d2, k, best);
+    if (in[k].value > in[first].value) first = k;
+  refine_peak(f, d1, d2, h * first + in[first].at, best);
+  for (int k = 0; k < kSamples; ++k)
+    if (k != first && !(in[k].value + error <= best.value)) refine_peak(f, d1, d2, h * k + in[k].at, best);
   return best;
 }
 

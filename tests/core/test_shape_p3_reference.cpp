@@ -14,7 +14,11 @@
 // Seven W^{1,p} reference ellipses of the first implementation cross the sublevel set (by 5e-5
 // to 2e-4: its circle maximum of the sextic refined only the sampled local maxima, and missed one
 // of two peaks closer than the sampling); for those the reference is the det of their admissible
-// multiple (kAdmissibleW1p, det times margin^(-2/3) on 20000 directions).
+// multiple (kAdmissibleW1p, det times margin^(-2/3) on 20000 directions). An eighth, 1699 (ratio
+// 1e-12, cond H ~ 1e4, coefficients up to 164: the sextic's values near the optimum carry a
+// rounding of ~1e-8), crosses it by 7.5e-8 (margin 0.9999999255 on 20000 directions, for the
+// ellipse of the hull-start version, whose det equals the stored one to 2e-11); a rounding-level
+// change of the circle maximum moves the optimum found there by 4e-8.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -55,7 +59,7 @@ struct Correction {
 };
 constexpr Correction kAdmissibleW1p[] = {
     {124, 34.862753548749026}, {714, 21.537404395861724},    {716, 20.30372958586792},  {1311, 28.619894311758046},
-    {1527, 0.010632840159280833}, {1734, 286.88619357674196}, {2009, 9.1769602220108926}};
+    {1527, 0.010632840159280833}, {1699, 76.20699984402566},  {1734, 286.88619357674196}, {2009, 9.1769602220108926}};
 
 double w1p_reference(std::size_t i) {
   for (const Correction& c : kAdmissibleW1p)
