@@ -135,7 +135,7 @@ void floored(Face& f, double r) {
 // contacts fall between samples; a pair of neighbours stands for one contact).
 bool near_one_of(int i, const int* at) {
   for (int k = 0; k < 3; ++k) {
-    const int d = (i - at[k] + kN) % kN;
+    const int d = i > at[k] ? i - at[k] : at[k] - i;  // cyclically: 0, 1 or kN - 1
     if (d <= 1 || d == kN - 1) return true;
   }
   return false;
