@@ -206,10 +206,15 @@ CircleMax max_abs_on_circle(const EvenForm& f) {
   double v[kSamples + 1], g[kSamples + 1];
   int top = 0;
   for (int k = 0; k < kSamples; ++k) {
-    v[k] = f(tab.cs[k], tab.sn[k]), g[k] = d1(tab.cs[k], tab.sn[k]);
+    v[k] = f(tab.cs[k], tab.sn[k]), g[k] = HUGE_VAL;  // the slopes only where needed (below)
     if (std::fabs(v[k]) > std::fabs(v[top])) top = k;
   }
-  v[kSamples] = v[0], g[kSamples] = g[0];  // T(phi + pi) = T(phi): the even degree
+  v[kSamples] = v[0];  // T(phi + pi) = T(phi): the even degree
+  auto slope = [&](int k) {  // T'(phi_k), k <= kSamples
+    const int i = k == kSamples ? 0 : k;
+    if (g[i] == HUGE_VAL) g[i] = d1(tab.cs[i], tab.sn[i]);
+    return g[i];
+  };
   CircleMax best{std::fabs(v[top]), tab.cs[top], tab.sn[top]};
   if (v[top] == 0) return best;
   const double h = kPi / kSamples, d2h2 = f.deg * f.deg * h * h;
@@ -221,7 +226,7 @@ CircleMax max_abs_on_circle(const EvenForm& f) {
   int first = top;  // the interval after the highest sample is never skipped
   for (int k = 0; k < kSamples; ++k) {
     const bool skip = std::fmax(std::fabs(v[k]), std::fabs(v[k + 1])) + coarse < best.value;
-    in[k] = skip ? HermiteMax{-1, 0} : hermite_max_abs(v[k], v[k + 1], g[k], g[k + 1], h);
+    in[k] = skip ? HermiteMax{-1, 0} : hermite_max_abs(v[k], v[k + 1], slope(k), slope(k + 1), h);
   }
   for (int k = 0; k < kSamples; ++k)
     if (in[k].value > in[first].value) first = k;
