@@ -41,8 +41,9 @@ Sym2 plane_through(const LiftTable& t, const double* w, int i, int k, int j) {
   return {m + d, b, m - d};
 }
 
-// Whether the lifted point k lies above the plane of the face (i, a, j), listed counterclockwise: the 3x3 determinant of the differences to point i
-// is the height of k above the plane times twice the (positive) area of the projected triangle.
+// Whether the lifted point k lies above the plane of the face (i, a, j), listed counterclockwise:
+// the 3x3 determinant of the differences to point i is the height of k above the plane times
+// twice the (positive) area of the projected triangle.
 bool above(const LiftTable& t, const double* w, int i, int a, int j, int k) {
   const double ax = t.x[a] - t.x[i], ay = t.y[a] - t.y[i], aw = w[a] - w[i];
   const double jx = t.x[j] - t.x[i], jy = t.y[j] - t.y[i], jw = w[j] - w[i];
@@ -87,7 +88,8 @@ const InsertionOrder& insertion_order() {
 // sees the boundary edge (prev, next) of its neighbours; the faces below it form a connected
 // region behind that edge (the faces of a convex hull visible from a point outside it), removed
 // by a walk from the edge, and k is joined to the chain of the region's boundary. In random
-// order a point creates less than 3 faces on average (its expected degree): O(kN) tests in all
+// order a point creates less than 3 faces on average (its degree minus one; the mean degree in a
+// triangulated convex polygon is below 4): O(kN) tests in all, the stacks below kN deep
 // (in the polygon's order, or by the apex search of every chord among the points under it, the
 // work is quadratic in the fans around the highest samples).
 using ApexTable = signed char[kN][kN];

@@ -17,8 +17,9 @@
 //     t = |(p, q)|); for fixed G the least admissible s is explicit:
 //        s(G) = max( N(G)^(1/n), r e^t ),   N(G) = max_{|w| = 1} |P(G^(-1/2) w)|,
 //     N(G) the maximum of a trigonometric polynomial of degree 2n, found by 32 samples and
-//     Newton refinement from every sample that may neighbour the highest peak (Bernstein's
-//     inequality bounds the sampling error, the refinement makes it exact to rounding);
+//     Newton refinement on every interval where a higher peak may lie (Bernstein's inequality
+//     bounds the error of the cubic Hermite interpolant, the refinement makes it exact to
+//     rounding); for L^p, a square P = +-(z^T S z)^2 has the closed form H = |S| (no search);
 //  3. start points, globally: the sampled relaxation (ellipse_hull.hpp) keeps the constraint on
 //     64 directions only; it is linear in H while det H is concave, so its minimum is at one of
 //     the vertices of the feasible polyhedron, the faces of the upper convex hull of the lifted
@@ -725,6 +726,7 @@ bool square_of_quadratic(const Problem& pb, Sym2& hc) {
   if (pb.n != 2 || pb.snapped) return false;
   const double* q = pb.P.q;
   const double sign = q[0] > 0 ? 1.0 : -1.0, a = std::sqrt(std::fabs(q[0]));
+  if (!(a > 0.5)) return false;  // |q0| = 1 in the canonical frame
   // Q = a x^2 + b xy + c y^2: Q^2 = a^2 x^4 + 2ab x^3 y + (b^2 + 2ac) x^2 y^2 + 2bc x y^3 + c^2 y^4
   const double b = sign * q[1] / (2 * a), c = (sign * q[2] - b * b) / (2 * a);
   constexpr double kRounding = 1e-13;
