@@ -1,12 +1,17 @@
 // Derivative recovery and expression evaluation: convergence orders, accuracy, throughput.
 //   bench_recovery [max_cells_per_side=256]
 //   bench_recovery N throughput                    the throughput table only
-//   bench_recovery N once <data degree 1|2> <order>  one direct recovery, for instruction
+//   bench_recovery N once <data degree 1|2|3> <order>  one direct recovery, for instruction
 //     counts: valgrind --tool=callgrind bench_recovery 100 once 1 2, then callgrind_annotate
 //     --inclusive=yes and the line of recover_derivatives_p1 / _p2
+//   bench_recovery N dump FILE / N compare FILE  every direct and prepared recovery (P1, P2, P3
+//     data, orders 2..4) written to FILE, or compared with FILE: the largest difference per
+//     case relative to the case's max |d^m f| (to check that a change of the fits' arithmetic
+//     keeps their results)
 #include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <cstdlib>
 #include <random>
 #include <algorithm>
@@ -291,6 +296,7 @@ struct SampledMesh {
   TriangleMesh mesh;
   EdgeTable edges;
   std::vector<double> vv, ev;
+  std::vector<double> thirds, centres;  // P3 nodes: (2a + b)/3, (a + 2b)/3 per edge, barycentres
 };
 SampledMesh sampled_mesh(int n) {
   const AnalyticFunction fun(reference);
@@ -302,8 +308,63 @@ SampledMesh sampled_mesh(int n) {
   for (std::size_t e = 0; e < s.ev.size(); ++e) {
     const Vec2 a = s.mesh.vertices[s.edges.edges[e][0]], b = s.mesh.vertices[s.edges.edges[e][1]];
     s.ev[e] = fun.value(0.5 * (a.x + b.x), 0.5 * (a.y + b.y));
+    for (const double t : {1.0 / 3, 2.0 / 3}) s.thirds.push_back(fun.value(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)));
+  }
+  for (std::size_t t = 0; t < s.mesh.num_triangles(); ++t) {
+    const Vec2 c = s.mesh.barycentre(t);
+    s.centres.push_back(fun.value(c.x, c.y));
   }
   return s;
+}
+
+// Every recovery of the reference data: P1, P2, P3 data, orders 2..4, direct then prepared.
+std::vector<std::vector<double>> all_recoveries(const SampledMesh& s) {
+  std::vector<std::vector<double>> out;
+  for (int degree = 1; degree <= 3; ++degree)
+    for (int order = 2; order <= 4; ++order) {
+      const std::vector<double> none;
+      const std::vector<double>& ev = degree == 2 ? s.ev : degree == 3 ? s.thirds : none;
+      const std::vector<double>& tv = degree == 3 ? s.centres : none;
+      out.push_back(degree == 1   ? recover_derivatives_p1(s.mesh, s.vv, order).values
+                    : degree == 2 ? recover_derivatives_p2(s.mesh, s.edges, s.vv, ev, order).values
+                                  : recover_derivatives_p3(s.mesh, s.edges, s.vv, ev, tv, order).values);
+      const RecoveryOperator op = degree == 1   ? RecoveryOperator::p1(s.mesh, order)
+                                  : degree == 2 ? RecoveryOperator::p2(s.mesh, s.edges, order)
+                                                : RecoveryOperator::p3(s.mesh, s.edges, order);
+      out.push_back(op.apply(s.vv, ev, tv).values);
+    }
+  return out;
+}
+
+// bench_recovery N dump|compare FILE
+int dump_or_compare(int n, bool dump, const char* path) {
+  const std::vector<std::vector<double>> now_fields = all_recoveries(sampled_mesh(n));
+  if (dump) {
+    std::ofstream out(path, std::ios::binary);
+    for (const auto& f : now_fields) out.write(reinterpret_cast<const char*>(f.data()), std::streamsize(f.size() * sizeof(double)));
+    return out ? 0 : 1;
+  }
+  std::ifstream in(path, std::ios::binary);
+  double worst = 0;
+  for (std::size_t c = 0; c < now_fields.size(); ++c) {
+    const auto& f = now_fields[c];
+    std::vector<double> ref(f.size());
+    in.read(reinterpret_cast<char*>(ref.data()), std::streamsize(ref.size() * sizeof(double)));
+    if (!in) return std::printf("%s: too short\n", path), 1;
+    double scale = 0, diff = 0;
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      scale = std::fmax(scale, std::fabs(ref[i]));
+      diff = std::fmax(diff, std::fabs(f[i] - ref[i]));
+      differ += f[i] != ref[i];
+    }
+    const int degree = int(c / 6) + 1, order = int(c % 6 / 2) + 2;
+    std::printf("P%d data, order %d, %-8s: max |d - ref| / max |ref| = %.3e (%zu of %zu values differ)\n", degree, order,
+                c % 2 ? "prepared" : "direct", diff / scale, differ, f.size());
+    worst = std::fmax(worst, diff / scale);
+  }
+  std::printf("worst %.3e\n", worst);
+  return 0;
 }
 
 void throughput(int n) {
@@ -354,14 +415,16 @@ void throughput(int n) {
   std::printf("; degenerate %zu\n", rep.degenerate);
 }
 
-// One direct recovery (P1 or P2 data of the reference function on the perturbed N x N mesh).
+// One direct recovery (P1, P2 or P3 data of the reference function on the perturbed N x N mesh).
 void once(int n, int data_degree, int order) {
   const SampledMesh sampled = sampled_mesh(n);
   const TriangleMesh& mesh = sampled.mesh;
   const EdgeTable& edges = sampled.edges;
   const std::vector<double>&vv = sampled.vv, &ev = sampled.ev;
-  const DerivativeField d = data_degree == 1 ? recover_derivatives_p1(mesh, vv, order)
-                                             : recover_derivatives_p2(mesh, edges, vv, ev, order);
+  const DerivativeField d =
+      data_degree == 1   ? recover_derivatives_p1(mesh, vv, order)
+      : data_degree == 2 ? recover_derivatives_p2(mesh, edges, vv, ev, order)
+                         : recover_derivatives_p3(mesh, edges, vv, sampled.thirds, sampled.centres, order);
   double sum = 0;
   for (double x : d.values) sum += std::fabs(x);
   std::printf("P%d data, order %d, %zu vertices: sum |d^m f| = %.15g\n", data_degree, order, mesh.num_vertices(), sum);
@@ -450,6 +513,8 @@ int main(int argc, char** argv) {
     throughput(max_n);
     return 0;
   }
+  if (argc > 3 && (std::string(argv[2]) == "dump" || std::string(argv[2]) == "compare"))
+    return dump_or_compare(max_n, std::string(argv[2]) == "dump", argv[3]);
   if (argc > 4 && std::string(argv[2]) == "once") {
     once(max_n, std::atoi(argv[3]), std::atoi(argv[4]));
     return 0;
