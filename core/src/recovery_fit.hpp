@@ -111,68 +111,167 @@ void weighted_rows(const FitOffsets& d, const Sym2& a, bool weighted, double* ro
   }
 }
 
-// The normal equations of the weighted least-squares fit of degree Q (the fast path of fit()
-// below; normal_equations.hpp decides whether they are safe, else the caller's pivoted QR
-// decides). The Gram matrix of the weighted monomials is a matrix of moments,
-// G_{jk} = sum_i w_i^2 zeta_i^(alpha_j + alpha_k), so per node only the dim(P_2Q) moments
-// M_ab = sum_i w_i^2 zx_i^a zy_i^b are accumulated (28 for Q = 3 instead of the 55 entries of
-// G), two nodes per step (one per lane; a missing second node has weight 0; the lanes are
-// added at the end, a fixed order: the same bits on any thread). Writes G (upper triangle),
-// Phi^T W f (with values f, else 0), and as scratch `rows` (n dim(P_Q): the monomials) and
-// `w2` (n: the squared weights).
-template <int Q>
-void moment_gram(const FitOffsets& d, const Sym2& a, bool weighted, const double* f, double* rows, double* w2,
-                 double (&g)[dim_poly(Q)][dim_poly(Q)], double (&rhs)[dim_poly(Q)]) {
-  constexpr int P = dim_poly(Q), D = 2 * Q, M = dim_poly(D);
-  using Pair = double __attribute__((vector_size(16)));
-  Pair moment2[M] = {}, rhs2[P] = {}, mono[M];
-  for (int i = 0; i < d.n; i += 2) {  // mono[dim(P_{deg-1}) + j] = zx^(deg-j) zy^j, deg <= 2Q
-    const bool pair = i + 1 < d.n;
-    const Pair dx = {d.x[i], pair ? d.x[i + 1] : 0.0}, dy = {d.y[i], pair ? d.y[i + 1] : 0.0};
-    const Pair zx = a.a * dx + a.b * dy, zy = a.b * dx + a.c * dy;
-    const Pair w = weighted ? 1.0 / (1.0 + 0.5 * (zx * zx + zy * zy)) : Pair{1.0, 1.0};
-    Pair px[D + 1], py[D + 1];
-    px[0] = py[0] = Pair{1.0, 1.0};
-    for (int k = 1; k <= D; ++k) px[k] = px[k - 1] * zx, py[k] = py[k - 1] * zy;
-    monomials_of<M>(px, py, mono);
-    const Pair weight2 = w * w * Pair{1.0, pair ? 1.0 : 0.0};
-    const Pair wf = f ? weight2 * Pair{f[i], pair ? f[i + 1] : 0.0} : Pair{0.0, 0.0};
-    for (int k = 0; k < M; ++k) moment2[k] += weight2 * mono[k];
-    for (int k = 0; k < P; ++k) rhs2[k] += wf * mono[k];
-    w2[i] = weight2[0];
-    for (int k = 0; k < P; ++k) rows[i * P + k] = mono[k][0];
-    if (!pair) break;
-    w2[i + 1] = weight2[1];
-    for (int k = 0; k < P; ++k) rows[(i + 1) * P + k] = mono[k][1];
+// ---- the normal equations from the patch's moments (the fast path of fit() below;
+// normal_equations.hpp decides whether they are safe, else the caller's pivoted QR decides).
+// The Gram matrix of the weighted monomials is a matrix of moments,
+// G_{jk} = sum_i w_i^2 zeta_i^(alpha_j + alpha_k), so only the dim(P_2Q) distinct moments
+// M_ab = sum_i w_i^2 zx_i^a zy_i^b are summed (28 for Q = 3 instead of the 55 entries of G).
+// They are summed degree by degree: the "level" of node i holds w_i^2 zx_i^(d-j) zy_i^j,
+// j = 0..d, and one pass over the nodes advances it to degree d + 1 (d + 2 products) and adds
+// it to the d + 2 moments of that degree, which stay in registers. Two nodes per step (one per
+// lane; an odd patch is padded with a node of weight 0; the lanes are added at the end, a fixed
+// order: the same bits on any thread).
+using Pair = double __attribute__((vector_size(16)));
+inline Pair load_pair(const double* p) {
+  Pair v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store_pair(double* p, Pair v) { __builtin_memcpy(p, &v, sizeof v); }
+
+#ifndef ANISOMETRIC_PASS_REGISTERS
+#define ANISOMETRIC_PASS_REGISTERS 14
+#endif
+// The patch in whitened coordinates, structure of arrays over the nodes padded to an even
+// count `padded` (the pad: zeta = 0, weight 0, value 0), in the caller's scratch.
+struct WhitenedNodes {
+  const double *zx, *zy, *w2;  // w2: the squared weights
+  int n, padded;
+};
+
+// Offsets -> whitened coordinates and squared weights, written to zx, zy, w2 (n rounded up to even).
+inline WhitenedNodes whiten_nodes(const FitOffsets& d, const Sym2& a, bool weighted, double* zx, double* zy, double* w2) {
+  const int padded = (d.n + 1) & ~1;
+  for (int i = 0; i < d.n; ++i) {
+    const double x = a.a * d.x[i] + a.b * d.y[i], y = a.b * d.x[i] + a.c * d.y[i];
+    const double w = weighted ? 1.0 / (1.0 + 0.5 * (x * x + y * y)) : 1.0;
+    zx[i] = x, zy[i] = y, w2[i] = w * w;
   }
-  double moment[M];
-  for (int k = 0; k < M; ++k) moment[k] = moment2[k][0] + moment2[k][1];
-  for (int k = 0; k < P; ++k) rhs[k] = rhs2[k][0] + rhs2[k][1];
+  if (padded > d.n) zx[d.n] = zy[d.n] = w2[d.n] = 0.0;
+  return {zx, zy, w2, d.n, padded};
+}
+
+// Accumulators a pass over the nodes keeps in registers: degree d has d + 1 moments and, for
+// d <= Q, d + 1 right-hand side entries. A pass covers degrees Lo..moment_pass_end(Lo) within
+// kPassRegisters (SSE2 has 16 registers; the levels and the node's zeta, f take the others).
+inline constexpr int kPassRegisters = ANISOMETRIC_PASS_REGISTERS;
+constexpr int moment_pass_end(int lo, int q) {
+  int hi = lo, used = (lo + 1) * (lo <= q ? 2 : 1);
+  while (hi < 2 * q && used + (hi + 2) * (hi + 1 <= q ? 2 : 1) <= kPassRegisters)
+    ++hi, used += (hi + 1) * (hi <= q ? 2 : 1);
+  return hi;
+}
+
+// One pass over the node pairs: the level of degree Lo - 1 (stored by the previous pass; for
+// Lo = 0, the squared weights) is advanced in registers to degrees Lo..Hi, each added to its
+// moments (and, with f, to the right-hand side entries sum_i w_i^2 f_i zeta_i^alpha); the level
+// of degree Hi is stored for the next pass (lev: 2 Q + 1 pairs per node pair).
+template <int Q, int Lo, int Hi>
+inline void moment_pass(const WhitenedNodes& z, const double* f, double* lev, double* moment, double* rhs) {
+  constexpr int L = 2 * Q + 1, first = dim_poly(Lo - 1), count = dim_poly(Hi) - first;
+  constexpr int rhs_hi = Hi < Q ? Hi : Q, rhs_count = Lo <= Q ? dim_poly(rhs_hi) - first : 0;
+  Pair acc[count] = {}, racc[rhs_count > 0 ? rhs_count : 1] = {};
+  const double *zx = z.zx, *zy = z.zy, *w2 = z.w2, *fi = f;
+  double* l = lev;
+  const bool with_f = rhs_count > 0 && f;
+  for (int i = 0; i < z.padded; i += 2, zx += 2, zy += 2, w2 += 2, fi += 2, l += 2 * L) {
+    Pair cur[Hi + 1];
+    const Pair x = load_pair(zx), y = load_pair(zy);
+    if constexpr (Lo == 0) {
+      cur[0] = load_pair(w2);
+    } else {
+      _Pragma("GCC unroll 16") for (int j = 0; j < Lo; ++j) cur[j] = load_pair(l + 2 * j);
+    }
+    const Pair fv = with_f ? load_pair(fi) : Pair{0.0, 0.0};
+    _Pragma("GCC unroll 16") for (int deg = Lo; deg <= Hi; ++deg) {
+      if (deg > 0) {  // degree deg - 1 -> deg
+        cur[deg] = cur[deg - 1] * y;
+        _Pragma("GCC unroll 16") for (int j = 0; j < deg; ++j) cur[j] *= x;
+      }
+      _Pragma("GCC unroll 16") for (int j = 0; j <= deg; ++j) acc[dim_poly(deg - 1) - first + j] += cur[j];
+      if (deg <= Q && with_f) {
+        _Pragma("GCC unroll 16") for (int j = 0; j <= deg; ++j) racc[dim_poly(deg - 1) - first + j] += cur[j] * fv;
+      }
+    }
+    if constexpr (Hi < 2 * Q) {
+      _Pragma("GCC unroll 16") for (int j = 0; j <= Hi; ++j) store_pair(l + 2 * j, cur[j]);
+    }
+  }
+  for (int k = 0; k < count; ++k) moment[first + k] = acc[k][0] + acc[k][1];
+  if (with_f)
+    for (int k = 0; k < rhs_count; ++k) rhs[first + k] = racc[k][0] + racc[k][1];
+}
+
+template <int Q, int Lo>
+inline void moment_passes(const WhitenedNodes& z, const double* f, double* lev, double* moment, double* rhs) {
+  constexpr int Hi = moment_pass_end(Lo, Q);
+  moment_pass<Q, Lo, Hi>(z, f, lev, moment, rhs);
+  if constexpr (Hi < 2 * Q) moment_passes<Q, Hi + 1>(z, f, lev, moment, rhs);
+}
+
+// The moments of degree <= 2Q and (with f, padded like z) the right-hand side Phi^T W f;
+// `lev`: scratch of (2Q + 1) z.padded doubles.
+template <int Q>
+void patch_moments(const WhitenedNodes& z, const double* f, double* lev, double (&moment)[dim_poly(2 * Q)],
+                   double (&rhs)[dim_poly(Q)]) {
+  moment_passes<Q, 0>(z, f, lev, moment, rhs);
+}
+
+// The weighted Gram matrix G (upper triangle) and Phi^T W f of the fit of degree Q from the moments.
+template <int Q>
+void moment_gram(const WhitenedNodes& z, const double* f, double* lev, double (&g)[dim_poly(Q)][dim_poly(Q)],
+                 double (&rhs)[dim_poly(Q)]) {
+  constexpr int P = dim_poly(Q);
+  double moment[dim_poly(2 * Q)];
+  patch_moments<Q>(z, f, lev, moment, rhs);
   for (int r = 0; r < P; ++r)
     for (int c = r; c < P; ++c) g[r][c] = moment[kGramMoments<Q>.index[r][c]];
 }
 
+// The monomials of degree <= Q at node i (the order of the columns of Phi), unweighted.
+template <int Q>
+inline void node_monomials(const WhitenedNodes& z, int i, double (&mono)[dim_poly(Q)]) {
+  double px[Q + 1], py[Q + 1];
+  px[0] = py[0] = 1;
+  for (int k = 1; k <= Q; ++k) px[k] = px[k - 1] * z.zx[i], py[k] = py[k - 1] * z.zy[i];
+  monomials_of<dim_poly(Q)>(px, py, mono);
+}
+
+// Scratch of the moment path in the caller's `rows` (kMaxPatchNodes * kMaxCoefficients
+// doubles): zx, zy, the padded values, the levels.
+struct MomentScratch {
+  double *zx, *zy, *f, *lev;
+  explicit MomentScratch(double* rows)
+      : zx(rows), zy(rows + kMaxPatchNodes), f(rows + 2 * kMaxPatchNodes), lev(rows + 3 * kMaxPatchNodes) {}
+};
+static_assert(3 + 2 * kMaxFitDegree + 1 <= kMaxCoefficients, "the moment scratch fits in the fit's rows");
+
 // The fit's coefficients x by the normal equations, with one step of iterative refinement on
 // the residual when the condition bound exceeds kRefineAbove; false if they are not safe.
-// Scratch as moment_gram.
+// `rows`: scratch (MomentScratch), `w2`: the squared weights out.
 template <int Q>
 bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double* f, double tol, double* rows,
                 double* w2, double (&x)[dim_poly(Q)]) {
   constexpr int P = dim_poly(Q);
   if (d.n < P) return false;
+  const MomentScratch m(rows);
+  const WhitenedNodes z = whiten_nodes(d, a, weighted, m.zx, m.zy, w2);
+  std::copy(f, f + d.n, m.f);
+  if (z.padded > d.n) m.f[d.n] = 0.0;
   double g[P][P], rhs[P];
-  moment_gram<Q>(d, a, weighted, f, rows, w2, g, rhs);
+  moment_gram<Q>(z, m.f, m.lev, g, rhs);
   ScaledCholesky<P> chol;
   if (!scaled_cholesky<P>(g, tol, chol)) return false;
   chol.solve(rhs, x);
   if (chol.kappa <= kRefineAbove) return true;
   double correction[P] = {}, dx[P];
   for (int i = 0; i < d.n; ++i) {  // Phi^T W (f - Phi x): the residual in double precision
-    const double* r = rows + i * P;
+    double r[P];
+    node_monomials<Q>(z, i, r);
     double p0 = 0, p1 = 0;
     for (int k = 0; k + 1 < P; k += 2) p0 += x[k] * r[k], p1 += x[k + 1] * r[k + 1];
     if (P % 2) p0 += x[P - 1] * r[P - 1];
-    const double wr = w2[i] * (f[i] - (p0 + p1));
+    const double wr = z.w2[i] * (f[i] - (p0 + p1));
 #pragma omp simd
     for (int k = 0; k < P; ++k) correction[k] += wr * r[k];
   }
@@ -190,23 +289,29 @@ bool moment_operator(const FitOffsets& d, const Sym2& a, bool weighted, int m, d
                      double* op) {
   constexpr int P = dim_poly(Q);
   if (d.n < P) return false;
+  const MomentScratch ms(rows);
+  const WhitenedNodes z = whiten_nodes(d, a, weighted, ms.zx, ms.zy, w2);
   double g[P][P], rhs[P];
-  moment_gram<Q>(d, a, weighted, nullptr, rows, w2, g, rhs);
+  moment_gram<Q>(z, nullptr, ms.lev, g, rhs);
   ScaledCholesky<P> chol;
   if (!scaled_cholesky<P>(g, tol, chol) || chol.kappa > kOperatorMaxCondition) return false;
+  double ginv[kMaxOrder + 1][P];  // rows j_s of G^-1, times (m-s)! s!
   for (int s = 0; s <= m; ++s) {
     const int j = dim_poly(m - 1) + s;
-    double ginv[P];  // row j of G^-1
+    const double factor = kFactorial[m - s] * kFactorial[s];
     for (int l = 0; l < P; ++l) {
       double sum = 0;
       for (int k = std::max(j, l); k < P; ++k) sum += chol.v[j][k] * chol.v[l][k];
-      ginv[l] = chol.scale[j] * chol.scale[l] * sum;
+      ginv[s][l] = factor * chol.scale[j] * chol.scale[l] * sum;
     }
-    const double factor = kFactorial[m - s] * kFactorial[s];
-    for (int i = 0; i < d.n; ++i) {
+  }
+  for (int i = 0; i < d.n; ++i) {
+    double mono[P];
+    node_monomials<Q>(z, i, mono);
+    for (int s = 0; s <= m; ++s) {
       double sum = 0;
-      for (int l = 0; l < P; ++l) sum += ginv[l] * rows[i * P + l];
-      op[s * d.n + i] = factor * w2[i] * sum;
+      for (int l = 0; l < P; ++l) sum += ginv[s][l] * mono[l];
+      op[s * d.n + i] = z.w2[i] * sum;
     }
   }
   return true;
