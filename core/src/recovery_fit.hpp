@@ -237,6 +237,39 @@ inline void node_monomials(const WhitenedNodes& z, int i, double (&mono)[dim_pol
   monomials_of<dim_poly(Q)>(px, py, mono);
 }
 
+// visit(k, start * zx^a zy^b) for the monomials k < dim(P_Q) of one node pair, in the column
+// order, built degree by degree in registers.
+template <int Q, class Visit>
+inline void for_each_monomial(Pair start, Pair x, Pair y, Visit&& visit) {
+  Pair cur[Q + 1];
+  cur[0] = start;
+  visit(0, cur[0]);
+  _Pragma("GCC unroll 16") for (int deg = 1; deg <= Q; ++deg) {
+    cur[deg] = cur[deg - 1] * y;
+    _Pragma("GCC unroll 16") for (int j = 0; j < deg; ++j) cur[j] *= x;
+    _Pragma("GCC unroll 16") for (int j = 0; j <= deg; ++j) visit(dim_poly(deg - 1) + j, cur[j]);
+  }
+}
+
+// The right-hand side of the refinement step, Phi^T W (f - Phi x) (f padded like z), the
+// residual in double precision; `r`: scratch of z.padded doubles.
+template <int Q>
+void refinement_rhs(const WhitenedNodes& z, const double* f, const double (&x)[dim_poly(Q)], double* r,
+                    double (&out)[dim_poly(Q)]) {
+  constexpr int P = dim_poly(Q);
+  const Pair one = {1.0, 1.0};
+  for (int i = 0; i < z.padded; i += 2) {  // r = f - Phi x
+    Pair p = {0.0, 0.0};
+    for_each_monomial<Q>(one, load_pair(z.zx + i), load_pair(z.zy + i), [&](int k, Pair m) { p += x[k] * m; });
+    store_pair(r + i, load_pair(f + i) - p);
+  }
+  Pair acc[P] = {};
+  for (int i = 0; i < z.padded; i += 2)  // Phi^T W r
+    for_each_monomial<Q>(load_pair(z.w2 + i) * load_pair(r + i), load_pair(z.zx + i), load_pair(z.zy + i),
+                         [&](int k, Pair m) { acc[k] += m; });
+  for (int k = 0; k < P; ++k) out[k] = acc[k][0] + acc[k][1];
+}
+
 // Scratch of the moment path in the caller's `rows` (kMaxPatchNodes * kMaxCoefficients
 // doubles): zx, zy, the padded values, the levels.
 struct MomentScratch {
@@ -246,35 +279,30 @@ struct MomentScratch {
 };
 static_assert(3 + 2 * kMaxFitDegree + 1 <= kMaxCoefficients, "the moment scratch fits in the fit's rows");
 
-// The fit's coefficients x by the normal equations, with one step of iterative refinement on
-// the residual when the condition bound exceeds kRefineAbove; false if they are not safe.
+// The fit's coefficients x by the normal equations (at least those of degree m), with one step
+// of iterative refinement on the residual when the condition bound exceeds kRefineAbove; false
+// if they are not safe.
 // `rows`: scratch (MomentScratch), `w2`: the squared weights out.
 template <int Q>
-bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double* f, double tol, double* rows,
+bool moment_fit(const FitOffsets& d, const Sym2& a, bool weighted, const double* f, int m, double tol, double* rows,
                 double* w2, double (&x)[dim_poly(Q)]) {
   constexpr int P = dim_poly(Q);
   if (d.n < P) return false;
-  const MomentScratch m(rows);
-  const WhitenedNodes z = whiten_nodes(d, a, weighted, m.zx, m.zy, w2);
-  std::copy(f, f + d.n, m.f);
-  if (z.padded > d.n) m.f[d.n] = 0.0;
+  const MomentScratch ms(rows);
+  const WhitenedNodes z = whiten_nodes(d, a, weighted, ms.zx, ms.zy, w2);
+  std::copy(f, f + d.n, ms.f);
+  if (z.padded > d.n) ms.f[d.n] = 0.0;
   double g[P][P], rhs[P];
-  moment_gram<Q>(z, m.f, m.lev, g, rhs);
+  moment_gram<Q>(z, ms.f, ms.lev, g, rhs);
   ScaledCholesky<P> chol;
   if (!scaled_cholesky<P>(g, tol, chol)) return false;
-  chol.solve(rhs, x);
-  if (chol.kappa <= kRefineAbove) return true;
-  double correction[P] = {}, dx[P];
-  for (int i = 0; i < d.n; ++i) {  // Phi^T W (f - Phi x): the residual in double precision
-    double r[P];
-    node_monomials<Q>(z, i, r);
-    double p0 = 0, p1 = 0;
-    for (int k = 0; k + 1 < P; k += 2) p0 += x[k] * r[k], p1 += x[k + 1] * r[k + 1];
-    if (P % 2) p0 += x[P - 1] * r[P - 1];
-    const double wr = z.w2[i] * (f[i] - (p0 + p1));
-#pragma omp simd
-    for (int k = 0; k < P; ++k) correction[k] += wr * r[k];
+  if (chol.kappa <= kRefineAbove) {  // only the coefficients of degree m are wanted
+    chol.solve(rhs, x, dim_poly(m - 1), m + 1);
+    return true;
   }
+  chol.solve(rhs, x);
+  double correction[P], dx[P];
+  refinement_rhs<Q>(z, ms.f, x, ms.lev, correction);
   chol.solve(correction, dx);
   for (int k = 0; k < P; ++k) x[k] += dx[k];
   return true;
@@ -455,7 +483,7 @@ FitResult fit(const FitOffsets& d, const double* f, int m, bool weighted, double
   if (!op) std::fill(dg, dg + m + 1, 0.0);
   if (op) std::fill(op, op + (m + 1) * d.n, 0.0);
   if (d.n == 0 || !whitening_of(d, out.whitening)) return out;
-  if (!op && moment_fit<Q>(d, out.whitening, weighted, f, tol, rows, b, x)) {  // the fast path, else the QR
+  if (!op && moment_fit<Q>(d, out.whitening, weighted, f, m, tol, rows, b, x)) {  // the fast path, else the QR
     out.full_rank = true;
     for (int s = 0; s <= m; ++s) dg[s] = kFactorial[m - s] * kFactorial[s] * x[dim_poly(m - 1) + s];
     return out;

@@ -30,84 +30,103 @@ inline constexpr double kRankMargin = 0.1;
 inline constexpr double kRefineAbove = 1e3;
 
 // The loops of these small fixed-size factorisations are unrolled whole (their triangular bounds
-// become constants).
+// become constants); the row operations run two columns per SSE2 step on rows padded to an
+// even length W (the entries below the diagonal and the pad hold zeros or are never read:
+// each step does exactly the scalar operations of the unpadded loop on the entries it keeps).
 #define ANISOMETRIC_UNROLL _Pragma("GCC unroll 32")
 
+namespace cholesky_detail {
+using Pair = double __attribute__((vector_size(16)));
+inline Pair load(const double* p) {
+  Pair v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store(double* p, Pair v) { __builtin_memcpy(p, &v, sizeof v); }
+constexpr int padded(int p) { return (p + 1) & ~1; }
+}  // namespace cholesky_detail
+
 // The factorisation G_s = U^T U (U = L^T upper triangular), kept as S and V = U^-1 (upper
-// triangular, v[i][j] for j >= i; |L^-1|_F = |V|_F). The loops run along rows.
+// triangular, v[i][j] for j >= i, zeros elsewhere; |L^-1|_F = |V|_F). The loops run along rows.
 template <int P>
 struct ScaledCholesky {
+  static constexpr int W = cholesky_detail::padded(P);
   double scale[P];
-  double v[P][P];
+  alignas(16) double v[P][W];
   double kappa = 0;  // the bound P |V|_F^2 >= cond(G_s)
 
-  // x = G^-1 y (G unscaled): x = S V V^T S y.
-  void solve(const double (&y)[P], double (&x)[P]) const {
-    double t[P] = {};
+  // t = V^T (S y), then x_i = s_i (V t)_i for the `count` indices i from `first` (all by default).
+  void solve(const double (&y)[P], double (&x)[P], int first = 0, int count = P) const {
+    using namespace cholesky_detail;
+    alignas(16) double t[W] = {};
     ANISOMETRIC_UNROLL
-    for (int i = 0; i < P; ++i) {  // t = V^T (S y)
-      const double syi = scale[i] * y[i];
+    for (int i = 0; i < P; ++i) {  // t += (s_i y_i) v[i][.], the zeros of row i included
+      const Pair syi = Pair{1.0, 1.0} * (scale[i] * y[i]);
       ANISOMETRIC_UNROLL
-      for (int j = i; j < P; ++j) t[j] += syi * v[i][j];
+      for (int j = i & ~1; j < W; j += 2) store(t + j, load(t + j) + syi * load(v[i] + j));
     }
-    ANISOMETRIC_UNROLL
-    for (int i = 0; i < P; ++i) {  // x = S V t
+    for (int i = first; i < first + count; ++i) {
       double s = 0;
-      ANISOMETRIC_UNROLL
       for (int j = i; j < P; ++j) s += v[i][j] * t[j];
       x[i] = scale[i] * s;
     }
   }
 };
 
-// The scaled Cholesky factor of g (destroyed) and its inverse, with the acceptance test of the
-// file comment; false if the normal equations must not be used.
+// The scaled Cholesky factor of g (upper triangle read) and its inverse, with the acceptance
+// test of the file comment; false if the normal equations must not be used.
 template <int P>
-bool scaled_cholesky(double (&g)[P][P], double rank_tolerance, ScaledCholesky<P>& out) {
+bool scaled_cholesky(const double (&g)[P][P], double rank_tolerance, ScaledCholesky<P>& out) {
+  using namespace cholesky_detail;
+  constexpr int W = ScaledCholesky<P>::W;
   double gmax = 0, gmin = INFINITY;
   ANISOMETRIC_UNROLL
   for (int j = 0; j < P; ++j) {
-    if (!(g[j][j] > 0) || !std::isfinite(g[j][j])) return false;
-    gmax = std::fmax(gmax, g[j][j]), gmin = std::fmin(gmin, g[j][j]);
-    out.scale[j] = 1 / std::sqrt(g[j][j]);
+    const double d = g[j][j];
+    if (!(d > 0) || !std::isfinite(d)) return false;
+    gmax = d > gmax ? d : gmax, gmin = d < gmin ? d : gmin;
+    out.scale[j] = 1 / std::sqrt(d);
   }
+  alignas(16) double u[P][W];
   ANISOMETRIC_UNROLL
-  for (int i = 0; i < P; ++i)  // G_s, upper triangle
+  for (int i = 0; i < P; ++i)  // G_s, upper triangle; zeros below and in the pad
     ANISOMETRIC_UNROLL
-    for (int j = i; j < P; ++j) g[i][j] *= out.scale[i] * out.scale[j];
+    for (int j = 0; j < W; ++j) u[i][j] = j >= i && j < P ? g[i][j] * (out.scale[i] * out.scale[j]) : 0.0;
   ANISOMETRIC_UNROLL
   for (int k = 0; k < P; ++k) {  // right-looking: row k of U, then the trailing update
-    if (!(g[k][k] > 0)) return false;
-    const double ukk = std::sqrt(g[k][k]), inv = 1 / ukk;
-    g[k][k] = ukk;
+    if (!(u[k][k] > 0)) return false;
+    const double ukk = std::sqrt(u[k][k]);
+    const Pair inv = Pair{1.0, 1.0} * (1 / ukk);
     ANISOMETRIC_UNROLL
-    for (int j = k + 1; j < P; ++j) g[k][j] *= inv;
+    for (int j = k & ~1; j < W; j += 2) store(u[k] + j, load(u[k] + j) * inv);
+    u[k][k] = ukk;
     ANISOMETRIC_UNROLL
     for (int i = k + 1; i < P; ++i) {
-      const double uki = g[k][i];
+      const Pair uki = Pair{1.0, 1.0} * u[k][i];
       ANISOMETRIC_UNROLL
-      for (int j = i; j < P; ++j) g[i][j] -= uki * g[k][j];
+      for (int j = i & ~1; j < W; j += 2) store(u[i] + j, load(u[i] + j) - uki * load(u[k] + j));
     }
   }
-  double frob2 = 0;  // V = U^-1 by back substitution, row by row from the last
+  Pair frob2 = {0.0, 0.0};  // V = U^-1 by back substitution, row by row from the last
   ANISOMETRIC_UNROLL
   for (int i = P - 1; i >= 0; --i) {
-    double row[P] = {};
+    alignas(16) double row[W] = {};
     row[i] = 1;
     ANISOMETRIC_UNROLL
     for (int k = i + 1; k < P; ++k) {
-      const double uik = g[i][k];
+      const Pair uik = Pair{1.0, 1.0} * u[i][k];
       ANISOMETRIC_UNROLL
-      for (int j = k; j < P; ++j) row[j] -= uik * out.v[k][j];
+      for (int j = k & ~1; j < W; j += 2) store(row + j, load(row + j) - uik * load(out.v[k] + j));
     }
-    const double inv = 1 / g[i][i];
+    const Pair inv = Pair{1.0, 1.0} * (1 / u[i][i]);
     ANISOMETRIC_UNROLL
-    for (int j = 0; j < P; ++j) {
-      out.v[i][j] = j >= i ? row[j] * inv : 0.0;
-      frob2 += out.v[i][j] * out.v[i][j];
+    for (int j = 0; j < W; j += 2) {  // row is zero left of i (v[k] is zero left of k > i)
+      const Pair vij = load(row + j) * inv;
+      store(out.v[i] + j, vij);
+      frob2 += vij * vij;
     }
   }
-  out.kappa = P * frob2;
+  out.kappa = P * (frob2[0] + frob2[1]);
   const double rank_limit = kRankMargin / rank_tolerance;
   return out.kappa <= kMaxScaledCondition && out.kappa * (gmax / gmin) <= rank_limit * rank_limit;
 }
