@@ -184,17 +184,13 @@ inline void moment_pass(const WhitenedNodes& z, const double* f, double* lev, do
     }
     const Pair fv = with_f ? load_pair(fi) : Pair{0.0, 0.0};
     _Pragma("GCC unroll 16") for (int deg = Lo; deg <= Hi; ++deg) {
-      if (deg > 0) {  // degree deg - 1 -> deg
-        cur[deg] = cur[deg - 1] * y;
-        _Pragma("GCC unroll 16") for (int j = 0; j < deg; ++j) cur[j] *= x;
+      if (deg > 0) cur[deg] = cur[deg - 1] * y;  // degree deg - 1 -> deg, entry by entry (short live ranges)
+      _Pragma("GCC unroll 16") for (int j = 0; j <= deg; ++j) {
+        if (deg > 0 && j < deg) cur[j] *= x;
+        acc[dim_poly(deg - 1) - first + j] += cur[j];
+        if (deg <= Q && with_f) racc[dim_poly(deg - 1) - first + j] += cur[j] * fv;
+        if (deg == Hi && Hi < 2 * Q) store_pair(l + 2 * j, cur[j]);
       }
-      _Pragma("GCC unroll 16") for (int j = 0; j <= deg; ++j) acc[dim_poly(deg - 1) - first + j] += cur[j];
-      if (deg <= Q && with_f) {
-        _Pragma("GCC unroll 16") for (int j = 0; j <= deg; ++j) racc[dim_poly(deg - 1) - first + j] += cur[j] * fv;
-      }
-    }
-    if constexpr (Hi < 2 * Q) {
-      _Pragma("GCC unroll 16") for (int j = 0; j <= Hi; ++j) store_pair(l + 2 * j, cur[j]);
     }
   }
   for (int k = 0; k < count; ++k) moment[first + k] = acc[k][0] + acc[k][1];
