@@ -93,6 +93,11 @@ struct Layout {
   int data_degree;
   Csr nbr, tris;   // vertex -> neighbours, vertex -> triangles
   VertexEdges vedges;  // vertex -> edges (data_degree > 1)
+  std::vector<Vec2> points;  // the edge and triangle nodes (data_degree > 1), from index num_vertices()
+
+  Vec2 node_point(std::size_t id) const {
+    return id < mesh.num_vertices() ? mesh.vertices[id] : points[id - mesh.num_vertices()];
+  }
 
   std::size_t edge_node(int e, int j) const {
     return mesh.num_vertices() + static_cast<std::size_t>(e) * (data_degree - 1) + j;
@@ -101,7 +106,7 @@ struct Layout {
     return mesh.num_vertices() + edges->edges.size() * 2 + static_cast<std::size_t>(t);
   }
   // j-th node of edge e = (a, b): the midpoint (P2) or (2a + b)/3, (a + 2b)/3 (P3)
-  Vec2 edge_point(int e, int j) const {
+  Vec2 edge_point(std::size_t e, int j) const {
     const Vec2 a = mesh.vertices[edges->edges[e][0]], b = mesh.vertices[edges->edges[e][1]];
     const double s = data_degree == 2 ? 0.5 : (j == 0 ? 1.0 / 3 : 2.0 / 3);
     return {a.x + s * (b.x - a.x), a.y + s * (b.y - a.y)};
@@ -172,7 +177,10 @@ class PatchBuilder {
       const auto& ed = lay_.edges->edges[e];
       const int w = ed[0] == u ? ed[1] : ed[0];
       if (w < u || !inside(w, k)) continue;  // each inside edge once
-      for (int j = 0; j < lay_.data_degree - 1; ++j) push(lay_.edge_node(e, j), lay_.edge_point(e, j));
+      for (int j = 0; j < lay_.data_degree - 1; ++j) {
+        const std::size_t id = lay_.edge_node(e, j);
+        push(id, lay_.node_point(id));
+      }
     }
   }
   void gather_triangles(int u, int k) {
@@ -180,7 +188,7 @@ class PatchBuilder {
       const auto& tri = lay_.mesh.triangles[t];
       if (u != std::min({tri[0], tri[1], tri[2]})) continue;  // each inside triangle once
       if (!inside(tri[0], k) || !inside(tri[1], k) || !inside(tri[2], k)) continue;
-      push(lay_.triangle_node(t), lay_.mesh.barycentre(static_cast<std::size_t>(t)));
+      push(lay_.triangle_node(t), lay_.node_point(lay_.triangle_node(t)));
     }
   }
 
@@ -396,6 +404,17 @@ DerivativeField recover(const Layout& lay, const std::vector<double>& node_value
   return field;
 }
 
+// The coordinates of the edge and triangle nodes, once per layout (the patches read them).
+void node_points(Layout& lay) {
+  if (lay.data_degree == 1) return;
+  const std::size_t ne = lay.edges->edges.size();
+  lay.points.reserve(ne * static_cast<std::size_t>(lay.data_degree - 1) + (lay.data_degree == 3 ? lay.mesh.num_triangles() : 0));
+  for (std::size_t e = 0; e < ne; ++e)
+    for (int j = 0; j < lay.data_degree - 1; ++j) lay.points.push_back(lay.edge_point(e, j));
+  if (lay.data_degree == 3)
+    for (std::size_t t = 0; t < lay.mesh.num_triangles(); ++t) lay.points.push_back(lay.mesh.barycentre(t));
+}
+
 // The checks of the mesh, the edge table and the options, then the layout of the data's
 // nodes (vertices, edge nodes, triangle nodes).
 Layout make_layout(const TriangleMesh& mesh, const EdgeTable* edges, int data_degree, int order,
@@ -411,8 +430,9 @@ Layout make_layout(const TriangleMesh& mesh, const EdgeTable* edges, int data_de
       if (e[0] < 0 || e[1] < 0 || static_cast<std::size_t>(e[0]) >= nv || static_cast<std::size_t>(e[1]) >= nv)
         throw std::invalid_argument(std::string(who) + ": the edge table does not belong to this mesh");
   }
-  Layout lay{mesh, edges, data_degree, vertex_rows(mesh, false), vertex_rows(mesh, true), {}};
+  Layout lay{mesh, edges, data_degree, vertex_rows(mesh, false), vertex_rows(mesh, true), {}, {}};
   if (edges) lay.vedges = vertex_edges(*edges, nv);
+  node_points(lay);
   return lay;
 }
 
