@@ -108,3 +108,36 @@ TEST_CASE("normal equations: never accept a patch the pivoted QR's rank test rej
   CHECK(accepted_count > 100);
   CHECK(rejected_count > 50);
 }
+
+TEST_CASE("normal equations: an odd size (the quartic fit, 15 coefficients, padded rows) solves exactly, partially too") {
+  constexpr int kQ = 15;  // 1, x, y, ..., y^4
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::Matrix<double, Eigen::Dynamic, kQ> phi(30, kQ);
+  for (int i = 0; i < 30; ++i) {
+    const double x = u(rng), y = u(rng);
+    for (int deg = 0, k = 0; deg <= 4; ++deg)
+      for (int j = 0; j <= deg; ++j, ++k) phi(i, k) = std::pow(x, deg - j) * std::pow(y, j);
+  }
+  const Eigen::Matrix<double, kQ, kQ> gram = phi.transpose() * phi;
+  double g[kQ][kQ];
+  for (int i = 0; i < kQ; ++i)
+    for (int j = 0; j < kQ; ++j) g[i][j] = j >= i ? gram(i, j) : 0.0;  // the upper triangle is all it reads
+  ScaledCholesky<kQ> chol;
+  REQUIRE(scaled_cholesky<kQ>(g, kTol, chol));
+  Eigen::Matrix<double, kQ, 1> c;
+  for (int k = 0; k < kQ; ++k) c(k) = 0.25 * (k + 1) * (k % 2 ? -1 : 1);
+  const Eigen::Matrix<double, kQ, 1> rhs = phi.transpose() * (phi * c);
+  double y[kQ], x[kQ], part[kQ];
+  for (int j = 0; j < kQ; ++j) y[j] = rhs(j);
+  chol.solve(y, x);
+  chol.solve(y, part, 6, 4);  // the cubic coefficients only
+  for (int j = 0; j < kQ; ++j) CHECK(x[j] == doctest::Approx(c(j)).epsilon(1e-9));
+  for (int j = 6; j < 10; ++j) CHECK(part[j] == x[j]);
+  // the condition bound bounds the true condition number of the scaled matrix
+  Eigen::Matrix<double, kQ, kQ> gs = gram;
+  for (int i = 0; i < kQ; ++i)
+    for (int j = 0; j < kQ; ++j) gs(i, j) *= chol.scale[i] * chol.scale[j];
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, kQ, kQ>> eig(gs);
+  CHECK(eig.eigenvalues()(kQ - 1) / eig.eigenvalues()(0) <= chol.kappa);
+}
