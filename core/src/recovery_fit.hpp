@@ -121,13 +121,7 @@ void weighted_rows(const FitOffsets& d, const Sym2& a, bool weighted, double* ro
 // it to the d + 2 moments of that degree, which stay in registers. Two nodes per step (one per
 // lane; an odd patch is padded with a node of weight 0; the lanes are added at the end, a fixed
 // order: the same bits on any thread).
-using Pair = double __attribute__((vector_size(16)));
-inline Pair load_pair(const double* p) {
-  Pair v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void store_pair(double* p, Pair v) { __builtin_memcpy(p, &v, sizeof v); }
+// Pair, load_pair, store_pair: normal_equations.hpp.
 
 #ifndef ANISOMETRIC_PASS_REGISTERS
 #define ANISOMETRIC_PASS_REGISTERS 14

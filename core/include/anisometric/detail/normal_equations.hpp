@@ -35,14 +35,16 @@ inline constexpr double kRefineAbove = 1e3;
 // each step does exactly the scalar operations of the unpadded loop on the entries it keeps).
 #define ANISOMETRIC_UNROLL _Pragma("GCC unroll 32")
 
-namespace cholesky_detail {
+// Two doubles per SSE2 step (also the recovery's moments, recovery_fit.hpp): unaligned load/store.
 using Pair = double __attribute__((vector_size(16)));
-inline Pair load(const double* p) {
+inline Pair load_pair(const double* p) {
   Pair v;
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
-inline void store(double* p, Pair v) { __builtin_memcpy(p, &v, sizeof v); }
+inline void store_pair(double* p, Pair v) { __builtin_memcpy(p, &v, sizeof v); }
+
+namespace cholesky_detail {
 constexpr int padded(int p) { return (p + 1) & ~1; }
 }  // namespace cholesky_detail
 
@@ -57,13 +59,12 @@ struct ScaledCholesky {
 
   // t = V^T (S y), then x_i = s_i (V t)_i for the `count` indices i from `first` (all by default).
   void solve(const double (&y)[P], double (&x)[P], int first = 0, int count = P) const {
-    using namespace cholesky_detail;
     alignas(16) double t[W] = {};
     ANISOMETRIC_UNROLL
     for (int i = 0; i < P; ++i) {  // t += (s_i y_i) v[i][.], the zeros of row i included
       const Pair syi = Pair{1.0, 1.0} * (scale[i] * y[i]);
       ANISOMETRIC_UNROLL
-      for (int j = i & ~1; j < W; j += 2) store(t + j, load(t + j) + syi * load(v[i] + j));
+      for (int j = i & ~1; j < W; j += 2) store_pair(t + j, load_pair(t + j) + syi * load_pair(v[i] + j));
     }
     for (int i = first; i < first + count; ++i) {
       double s = 0;
@@ -77,7 +78,6 @@ struct ScaledCholesky {
 // test of the file comment; false if the normal equations must not be used.
 template <int P>
 bool scaled_cholesky(const double (&g)[P][P], double rank_tolerance, ScaledCholesky<P>& out) {
-  using namespace cholesky_detail;
   constexpr int W = ScaledCholesky<P>::W;
   double gmax = 0, gmin = INFINITY;
   ANISOMETRIC_UNROLL
@@ -98,13 +98,13 @@ bool scaled_cholesky(const double (&g)[P][P], double rank_tolerance, ScaledChole
     const double ukk = std::sqrt(u[k][k]);
     const Pair inv = Pair{1.0, 1.0} * (1 / ukk);
     ANISOMETRIC_UNROLL
-    for (int j = k & ~1; j < W; j += 2) store(u[k] + j, load(u[k] + j) * inv);
+    for (int j = k & ~1; j < W; j += 2) store_pair(u[k] + j, load_pair(u[k] + j) * inv);
     u[k][k] = ukk;
     ANISOMETRIC_UNROLL
     for (int i = k + 1; i < P; ++i) {
       const Pair uki = Pair{1.0, 1.0} * u[k][i];
       ANISOMETRIC_UNROLL
-      for (int j = i & ~1; j < W; j += 2) store(u[i] + j, load(u[i] + j) - uki * load(u[k] + j));
+      for (int j = i & ~1; j < W; j += 2) store_pair(u[i] + j, load_pair(u[i] + j) - uki * load_pair(u[k] + j));
     }
   }
   Pair frob2 = {0.0, 0.0};  // V = U^-1 by back substitution, row by row from the last
@@ -116,13 +116,13 @@ bool scaled_cholesky(const double (&g)[P][P], double rank_tolerance, ScaledChole
     for (int k = i + 1; k < P; ++k) {
       const Pair uik = Pair{1.0, 1.0} * u[i][k];
       ANISOMETRIC_UNROLL
-      for (int j = k & ~1; j < W; j += 2) store(row + j, load(row + j) - uik * load(out.v[k] + j));
+      for (int j = k & ~1; j < W; j += 2) store_pair(row + j, load_pair(row + j) - uik * load_pair(out.v[k] + j));
     }
     const Pair inv = Pair{1.0, 1.0} * (1 / u[i][i]);
     ANISOMETRIC_UNROLL
     for (int j = 0; j < W; j += 2) {  // row is zero left of i (v[k] is zero left of k > i)
-      const Pair vij = load(row + j) * inv;
-      store(out.v[i] + j, vij);
+      const Pair vij = load_pair(row + j) * inv;
+      store_pair(out.v[i] + j, vij);
       frob2 += vij * vij;
     }
   }
